@@ -1,0 +1,156 @@
+//! Preference weights over the four constructs.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// The four constructs of the paper, in its canonical order (S, H, Se, C).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Construct {
+    Spatial,
+    Habitual,
+    Semantic,
+    Commonsense,
+}
+
+impl Construct {
+    pub const ALL: [Construct; 4] = [Construct::Spatial, Construct::Habitual, Construct::Semantic, Construct::Commonsense];
+
+    /// JSON key / short id: `spatial|habitual|semantic|commonsense`.
+    pub fn key(self) -> &'static str {
+        match self {
+            Construct::Spatial => "spatial",
+            Construct::Habitual => "habitual",
+            Construct::Semantic => "semantic",
+            Construct::Commonsense => "commonsense",
+        }
+    }
+
+    /// The paper's name of the construct.
+    pub fn title(self) -> &'static str {
+        match self {
+            Construct::Spatial => "spatial practicality",
+            Construct::Habitual => "habitual convenience",
+            Construct::Semantic => "semantic coherence",
+            Construct::Commonsense => "commonsense appropriateness",
+        }
+    }
+
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    pub fn from_key(s: &str) -> Option<Construct> {
+        Construct::ALL.into_iter().find(|c| c.key() == s)
+    }
+}
+
+impl fmt::Display for Construct {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.title())
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum WeightsError {
+    #[error("weight for {0} is not a number")]
+    NotANumber(&'static str),
+    #[error("weight for {0} is negative ({1}); weights must be >= 0")]
+    Negative(&'static str, f64),
+    #[error("all weights are zero; at least one construct must matter")]
+    AllZero,
+    #[error("expected 4 weights (spatial,habitual,semantic,commonsense), got {0}")]
+    WrongCount(usize),
+    #[error("weight {position} ('{text}') is not a number")]
+    Unparsable { position: usize, text: String },
+}
+
+/// Normalised weights w ∈ [0,1]⁴, Σ w = 1. Construct only through [`Weights::new`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Weights([f64; 4]);
+
+impl Weights {
+    /// Validate and normalise raw weights: rejects NaN/infinite, negative and all-zero.
+    pub fn new(raw: [f64; 4]) -> Result<Weights, WeightsError> {
+        for (c, &w) in Construct::ALL.iter().zip(raw.iter()) {
+            if !w.is_finite() {
+                return Err(WeightsError::NotANumber(c.key()));
+            }
+            if w < 0.0 {
+                return Err(WeightsError::Negative(c.key(), w));
+            }
+        }
+        let sum: f64 = raw.iter().sum();
+        if sum <= 0.0 {
+            return Err(WeightsError::AllZero);
+        }
+        Ok(Weights(raw.map(|w| w / sum)))
+    }
+
+    pub fn uniform() -> Weights {
+        Weights([0.25; 4])
+    }
+
+    /// Parse `S,H,Se,C` (e.g. "0.34,0.40,0.18,0.08").
+    pub fn parse_csv(s: &str) -> Result<Weights, WeightsError> {
+        let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+        if parts.len() != 4 {
+            return Err(WeightsError::WrongCount(parts.len()));
+        }
+        let mut raw = [0.0; 4];
+        for (k, p) in parts.iter().enumerate() {
+            raw[k] = p.parse::<f64>().map_err(|_| WeightsError::Unparsable { position: k + 1, text: p.to_string() })?;
+        }
+        Weights::new(raw)
+    }
+
+    pub fn get(&self, c: Construct) -> f64 {
+        self.0[c.index()]
+    }
+
+    pub fn as_array(&self) -> [f64; 4] {
+        self.0
+    }
+
+    /// `{"spatial": .., "habitual": .., "semantic": .., "commonsense": ..}`
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "spatial": self.0[0], "habitual": self.0[1], "semantic": self.0[2], "commonsense": self.0[3],
+        })
+    }
+
+    /// The construct with the largest weight (ties: canonical order).
+    pub fn dominant(&self) -> Construct {
+        let mut best = 0;
+        for k in 1..4 {
+            if self.0[k] > self.0[best] {
+                best = k;
+            }
+        }
+        Construct::ALL[best]
+    }
+}
+
+impl fmt::Display for Weights {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "S {:.3}  H {:.3}  Se {:.3}  C {:.3}", self.0[0], self.0[1], self.0[2], self.0[3])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn normalises_and_rejects_bad_weights() {
+        let w = Weights::new([2.0, 2.0, 0.0, 0.0]).unwrap();
+        assert_eq!(w.as_array(), [0.5, 0.5, 0.0, 0.0]);
+        assert_eq!(Weights::new([f64::NAN, 1.0, 1.0, 1.0]), Err(WeightsError::NotANumber("spatial")));
+        assert!(matches!(Weights::new([1.0, -0.1, 1.0, 1.0]), Err(WeightsError::Negative("habitual", _))));
+        assert_eq!(Weights::new([0.0; 4]), Err(WeightsError::AllZero));
+        assert_eq!(Weights::parse_csv("1,2,3"), Err(WeightsError::WrongCount(3)));
+        assert!(matches!(Weights::parse_csv("1,x,3,4"), Err(WeightsError::Unparsable { position: 2, .. })));
+        assert_eq!(Weights::parse_csv("1,1,1,1").unwrap(), Weights::uniform());
+        assert_eq!(Weights::new([0.37, 0.29, 0.17, 0.17]).unwrap().dominant(), Construct::Spatial);
+    }
+}

@@ -1,0 +1,7 @@
+//! whereto — tell your household robot where things go, and why.
+//!
+//! Pure core: [`scene`], [`constructs`], [`planner`]. Shells (store, llm, cli, tui) live
+//! around it and never leak IO into the core.
+
+pub mod constructs;
+pub mod scene;

@@ -1,0 +1,376 @@
+//! Loading and validating scene files. Every error names the file and the field.
+
+use super::geometry::{self, Reach, Slot};
+use super::matching::perfect_matching;
+use super::model::*;
+use super::{AccessibilitySource, Object, Receptacle, Scene, Surface};
+use nalgebra::Vector3;
+use std::collections::{BTreeMap, HashMap};
+use std::path::Path;
+
+/// Upper bounds that keep every later table (slots², objects²) small enough.
+pub const MAX_OBJECTS: usize = 1000;
+pub const MAX_RECEPTACLES: usize = 500;
+pub const MAX_SLOTS: usize = 5000;
+pub const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
+
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    #[error("no scene named '{name}': give a reference scene ({}) or the path of a scene file", known.join(", "))]
+    NotFound { name: String, known: Vec<String> },
+    #[error("{path}: cannot read scene file: {error}")]
+    Io { path: String, error: std::io::Error },
+    #[error("{source_name}: not a valid scene file: {error}")]
+    Parse { source_name: String, error: String },
+    #[error("{source_name}: {field}: {problem}")]
+    Invalid { source_name: String, field: String, problem: String },
+}
+
+pub fn from_file(path: &Path) -> Result<Scene, SceneError> {
+    let shown = path.display().to_string();
+    let meta = std::fs::metadata(path).map_err(|error| SceneError::Io { path: shown.clone(), error })?;
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(SceneError::Invalid {
+            source_name: shown,
+            field: "(file)".into(),
+            problem: format!("file is {} bytes; scene files are limited to {MAX_FILE_BYTES}", meta.len()),
+        });
+    }
+    let text = std::fs::read_to_string(path).map_err(|error| SceneError::Io { path: shown.clone(), error })?;
+    from_json_str(&text, &shown)
+}
+
+pub fn from_json_str(text: &str, source_name: &str) -> Result<Scene, SceneError> {
+    let file: SceneFile = serde_json::from_str(text)
+        .map_err(|e| SceneError::Parse { source_name: source_name.to_string(), error: e.to_string() })?;
+    validate(file, source_name)
+}
+
+struct Ctx<'a> {
+    source: &'a str,
+}
+
+impl Ctx<'_> {
+    fn err(&self, field: impl Into<String>, problem: impl Into<String>) -> SceneError {
+        SceneError::Invalid { source_name: self.source.to_string(), field: field.into(), problem: problem.into() }
+    }
+    fn finite(&self, field: &str, v: f64) -> Result<f64, SceneError> {
+        if v.is_finite() { Ok(v) } else { Err(self.err(field, format!("expected a finite number, got {v}"))) }
+    }
+    fn range(&self, field: &str, v: f64, lo: f64, hi: f64) -> Result<f64, SceneError> {
+        let v = self.finite(field, v)?;
+        if v < lo || v > hi {
+            return Err(self.err(field, format!("expected a value in [{lo}, {hi}], got {v}")));
+        }
+        Ok(v)
+    }
+    fn positive(&self, field: &str, v: f64) -> Result<f64, SceneError> {
+        let v = self.finite(field, v)?;
+        if v <= 0.0 {
+            return Err(self.err(field, format!("expected a number > 0, got {v}")));
+        }
+        Ok(v)
+    }
+    fn id(&self, field: &str, id: &str) -> Result<(), SceneError> {
+        let ok = !id.is_empty()
+            && id.len() <= 64
+            && id.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'));
+        if ok {
+            Ok(())
+        } else {
+            Err(self.err(field, format!("expected an id of 1-64 characters from [A-Za-z0-9_.-], got {id:?}")))
+        }
+    }
+}
+
+/// Remove control characters (including ESC) from a display name and bound its length.
+pub fn clean_name(s: &str) -> String {
+    s.chars().filter(|c| !c.is_control()).take(240).collect::<String>().trim().to_string()
+}
+
+/// "tea_towel" → "tea towel".
+pub fn name_from_id(id: &str) -> String {
+    id.replace(['_', '-'], " ")
+}
+
+fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
+    let cx = Ctx { source };
+    cx.id("id", &file.id)?;
+    let n = file.objects.len();
+    let m = file.receptacles.len();
+    if n == 0 {
+        return Err(cx.err("objects", "expected at least one object"));
+    }
+    if m == 0 {
+        return Err(cx.err("receptacles", "expected at least one receptacle"));
+    }
+    if n > MAX_OBJECTS {
+        return Err(cx.err("objects", format!("{n} objects; at most {MAX_OBJECTS} are supported")));
+    }
+    if m > MAX_RECEPTACLES {
+        return Err(cx.err("receptacles", format!("{m} receptacles; at most {MAX_RECEPTACLES} are supported")));
+    }
+    let pitch = match file.slot_pitch {
+        Some(p) => cx.positive("slot_pitch", p)?,
+        None => geometry::DEFAULT_SLOT_PITCH,
+    };
+    let reach = match &file.reach {
+        None => Reach::default(),
+        Some(r) => {
+            cx.range("reach.comfortable[0]", r.comfortable[0], 0.0, 3.0)?;
+            cx.range("reach.comfortable[1]", r.comfortable[1], r.comfortable[0], 3.0)?;
+            if let Some(f) = r.floor {
+                cx.range("reach.floor", f, 0.0, 1.0)?;
+            }
+            if let Some(o) = r.overhead {
+                cx.range("reach.overhead", o, r.comfortable[1], 5.0)?;
+            }
+            if let Some(o) = r.overhead_min {
+                cx.range("reach.overhead_min", o, 0.0, 1.0)?;
+            }
+            Reach::from(r)
+        }
+    };
+
+    // Objects.
+    let mut obj_index: HashMap<&str, usize> = HashMap::new();
+    let mut objects = Vec::with_capacity(n);
+    for (i, o) in file.objects.iter().enumerate() {
+        let f = |name: &str| format!("objects[{i}] ({}).{name}", o.id);
+        cx.id(&format!("objects[{i}].id"), &o.id)?;
+        if obj_index.insert(o.id.as_str(), i).is_some() {
+            return Err(cx.err(format!("objects[{i}].id"), format!("duplicate object id '{}'", o.id)));
+        }
+        for (k, v) in o.size.iter().enumerate() {
+            cx.positive(&f(&format!("size[{k}]")), *v)?;
+            cx.range(&f(&format!("size[{k}]")), *v, 0.0, 10.0)?;
+        }
+        let usage = cx.finite(&f("usage"), o.usage)?;
+        if usage < 0.0 {
+            return Err(cx.err(f("usage"), format!("expected a usage frequency >= 0, got {usage}")));
+        }
+        let mut prior = [0.0; 3];
+        for k in 0..3 {
+            prior[k] = cx.range(&f(&format!("spatial_prior[{k}]")), o.spatial_prior[k], -1000.0, 1000.0)?;
+        }
+        let name = o.name.as_deref().map(clean_name).filter(|s| !s.is_empty()).unwrap_or_else(|| name_from_id(&o.id));
+        objects.push(Object {
+            id: o.id.clone(),
+            name,
+            size: o.size,
+            usage,
+            spatial_prior: Vector3::from(prior),
+            spatial_anchor: o.spatial_anchor.as_deref().map(clean_name),
+            tags: o.tags.iter().map(|t| clean_name(t)).collect(),
+        });
+    }
+    if objects.iter().all(|o| o.usage == 0.0) {
+        return Err(cx.err("objects[*].usage", "at least one object needs a usage frequency > 0 (u_max normalises f2)"));
+    }
+
+    // Receptacles and slots.
+    let mut rec_index: HashMap<&str, usize> = HashMap::new();
+    let mut receptacles = Vec::with_capacity(m);
+    let mut slots: Vec<Slot> = Vec::new();
+    for (j, r) in file.receptacles.iter().enumerate() {
+        let f = |name: &str| format!("receptacles[{j}] ({}).{name}", r.id);
+        cx.id(&format!("receptacles[{j}].id"), &r.id)?;
+        if rec_index.insert(r.id.as_str(), j).is_some() {
+            return Err(cx.err(format!("receptacles[{j}].id"), format!("duplicate receptacle id '{}'", r.id)));
+        }
+        if obj_index.contains_key(r.id.as_str()) {
+            return Err(cx.err(format!("receptacles[{j}].id"), format!("'{}' is already an object id", r.id)));
+        }
+        if r.surfaces.is_empty() {
+            return Err(cx.err(f("surfaces"), "expected at least one placement surface"));
+        }
+        let access = r.access.unwrap_or_default();
+        let mut surfaces = Vec::with_capacity(r.surfaces.len());
+        for (s, sf) in r.surfaces.iter().enumerate() {
+            let g = |name: &str| f(&format!("surfaces[{s}].{name}"));
+            let mut c = [0.0; 3];
+            for k in 0..3 {
+                c[k] = cx.range(&g(&format!("center[{k}]")), sf.center[k], -1000.0, 1000.0)?;
+            }
+            for k in 0..2 {
+                cx.positive(&g(&format!("extent[{k}]")), sf.extent[k])?;
+                cx.range(&g(&format!("extent[{k}]")), sf.extent[k], 0.0, 100.0)?;
+            }
+            if let Some(h) = sf.clearance {
+                cx.positive(&g("clearance"), h)?;
+            }
+            let grid = match sf.slots {
+                Some([nx, ny]) => {
+                    if !(1..=64).contains(&nx) || !(1..=64).contains(&ny) {
+                        return Err(cx.err(g("slots"), format!("expected [nx, ny] with each in 1..=64, got [{nx}, {ny}]")));
+                    }
+                    [nx, ny]
+                }
+                None => geometry::grid_for(sf.extent, pitch),
+            };
+            let center = Vector3::from(c);
+            for (position, cell) in geometry::cells(center, sf.extent, grid) {
+                slots.push(Slot { receptacle: j, surface: s, position, cell });
+            }
+            if slots.len() > MAX_SLOTS {
+                return Err(cx.err(g("slots"), format!("the scene has more than {MAX_SLOTS} placement slots")));
+            }
+            surfaces.push(Surface { name: sf.name.as_deref().map(clean_name), center, extent: sf.extent, clearance: sf.clearance, grid });
+        }
+        let (accessibility, accessibility_source) = match r.accessibility {
+            Some(a) => (cx.range(&f("accessibility"), a, 0.0, 1.0)?, AccessibilitySource::Given),
+            None => {
+                let heights: Vec<f64> = surfaces.iter().map(|s| s.center.z).collect();
+                (geometry::reach_accessibility(&reach, access, &heights), AccessibilitySource::Derived)
+            }
+        };
+        let name = r.name.as_deref().map(clean_name).filter(|s| !s.is_empty()).unwrap_or_else(|| name_from_id(&r.id));
+        receptacles.push(Receptacle {
+            id: r.id.clone(),
+            name,
+            access,
+            accessibility,
+            accessibility_source,
+            surfaces,
+            tags: r.tags.iter().map(|t| clean_name(t)).collect(),
+        });
+    }
+
+    // Affinities: symmetric, optional (missing = 0).
+    let mut affinity = vec![0.0; n * n];
+    let mut affinity_reasons = BTreeMap::new();
+    let mut seen_pairs = HashMap::new();
+    for (k, a) in file.affinities.iter().enumerate() {
+        let f = |name: &str| format!("affinities[{k}].{name}");
+        let i = *obj_index.get(a.a.as_str()).ok_or_else(|| cx.err(f("a"), format!("unknown object id '{}'", a.a)))?;
+        let j = *obj_index.get(a.b.as_str()).ok_or_else(|| cx.err(f("b"), format!("unknown object id '{}'", a.b)))?;
+        if i == j {
+            return Err(cx.err(f("b"), format!("an object has no affinity with itself ('{}')", a.a)));
+        }
+        let v = cx.range(&f("value"), a.value, -1.0, 1.0)?;
+        let key = (i.min(j), i.max(j));
+        if let Some(prev) = seen_pairs.insert(key, k) {
+            return Err(cx.err(f("a"), format!("duplicate affinity for ('{}', '{}'), first given at affinities[{prev}]", a.a, a.b)));
+        }
+        affinity[i * n + j] = v;
+        affinity[j * n + i] = v;
+        if let Some(reason) = &a.reason {
+            affinity_reasons.insert(key, clean_name(reason));
+        }
+    }
+
+    // Commonsense: every pair exactly once.
+    let mut commonsense = vec![f64::NAN; n * m];
+    let mut commonsense_notes = BTreeMap::new();
+    for (k, c) in file.commonsense.iter().enumerate() {
+        let f = |name: &str| format!("commonsense[{k}].{name}");
+        let i = *obj_index.get(c.object.as_str()).ok_or_else(|| cx.err(f("object"), format!("unknown object id '{}'", c.object)))?;
+        let j = *rec_index
+            .get(c.receptacle.as_str())
+            .ok_or_else(|| cx.err(f("receptacle"), format!("unknown receptacle id '{}'", c.receptacle)))?;
+        let v = cx.range(&f("score"), c.score, 0.0, 1.0)?;
+        if !commonsense[i * m + j].is_nan() {
+            return Err(cx.err(f("object"), format!("duplicate commonsense score for ('{}', '{}')", c.object, c.receptacle)));
+        }
+        commonsense[i * m + j] = v;
+        if let Some(note) = &c.note {
+            commonsense_notes.insert((i, j), clean_name(note));
+        }
+    }
+    let missing: Vec<String> = (0..n * m)
+        .filter(|&k| commonsense[k].is_nan())
+        .map(|k| format!("({}, {})", objects[k / m].id, receptacles[k % m].id))
+        .collect();
+    if !missing.is_empty() {
+        let shown: Vec<_> = missing.iter().take(5).cloned().collect();
+        return Err(cx.err(
+            "commonsense",
+            format!(
+                "expected a score for every (object, receptacle) pair; {} missing: {}{}",
+                missing.len(),
+                shown.join(", "),
+                if missing.len() > 5 { ", ..." } else { "" }
+            ),
+        ));
+    }
+
+    // Fit: which slots each object fits in.
+    let fits: Vec<Vec<usize>> = objects
+        .iter()
+        .map(|o| {
+            slots
+                .iter()
+                .enumerate()
+                .filter(|(_, s)| geometry::fits(o.size, s.cell, receptacles[s.receptacle].surfaces[s.surface].clearance))
+                .map(|(k, _)| k)
+                .collect()
+        })
+        .collect();
+    for (i, f) in fits.iter().enumerate() {
+        if f.is_empty() {
+            let o = &objects[i];
+            return Err(cx.err(
+                format!("objects[{i}] ({}).size", o.id),
+                format!(
+                    "object of size {:?} fits on no receptacle: no placement slot is large enough (slot pitch {pitch} m)",
+                    o.size
+                ),
+            ));
+        }
+    }
+    if slots.len() < n {
+        return Err(cx.err("receptacles", format!("more objects ({n}) than placement slots ({})", slots.len())));
+    }
+    if let Err(unmatched) = perfect_matching(&fits, slots.len()) {
+        let ids: Vec<&str> = unmatched.iter().map(|&i| objects[i].id.as_str()).collect();
+        return Err(cx.err(
+            "receptacles",
+            format!("more objects than space: no arrangement gives every object a slot; left over: {}", ids.join(", ")),
+        ));
+    }
+
+    // Initial arrangement.
+    let initial = match &file.initial {
+        None => None,
+        Some(map) => {
+            let mut init = vec![usize::MAX; n];
+            for (oid, rid) in map {
+                let i = *obj_index.get(oid.as_str()).ok_or_else(|| cx.err(format!("initial.{oid}"), format!("unknown object id '{oid}'")))?;
+                let j = *rec_index
+                    .get(rid.as_str())
+                    .ok_or_else(|| cx.err(format!("initial.{oid}"), format!("unknown receptacle id '{rid}'")))?;
+                init[i] = j;
+            }
+            if let Some(i) = init.iter().position(|&j| j == usize::MAX) {
+                return Err(cx.err("initial", format!("object '{}' has no initial receptacle (give all or none)", objects[i].id)));
+            }
+            let cands: Vec<Vec<usize>> = (0..n).map(|i| fits[i].iter().copied().filter(|&s| slots[s].receptacle == init[i]).collect()).collect();
+            if let Err(un) = perfect_matching(&cands, slots.len()) {
+                let i = un[0];
+                return Err(cx.err(
+                    format!("initial.{}", objects[i].id),
+                    format!("'{}' does not fit in '{}' (with the other initial objects there)", objects[i].id, receptacles[init[i]].id),
+                ));
+            }
+            Some(init)
+        }
+    };
+
+    Ok(Scene {
+        id: file.id.clone(),
+        name: file.name.as_deref().map(clean_name).filter(|s| !s.is_empty()).unwrap_or_else(|| name_from_id(&file.id)),
+        description: file.description.as_deref().map(clean_name),
+        source: source.to_string(),
+        objects,
+        receptacles,
+        affinity,
+        affinity_reasons,
+        commonsense,
+        commonsense_notes,
+        slots,
+        fits,
+        initial,
+        provenance: file.provenance.clone(),
+        file,
+    })
+}
