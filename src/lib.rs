@@ -4,4 +4,5 @@
 //! around it and never leak IO into the core.
 
 pub mod constructs;
+pub mod planner;
 pub mod scene;

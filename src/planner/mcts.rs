@@ -1,0 +1,405 @@
+//! Monte Carlo Tree Search as in the paper: UCB1 selection with c = 1/√2, horizon T = N,
+//! rollouts to a complete arrangement scored by R, the final action at each node chosen
+//! by mean reward.
+//!
+//! The hot loop allocates nothing: the tree is two flat arenas (nodes, edges), the
+//! partial arrangement is a slot-per-object array plus an occupancy array, and R is
+//! accumulated incrementally from [`crate::constructs::Evaluator::gain`].
+
+use super::{Budget, Plan, PlanStats, PlannerKind, Problem, Progress};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::time::{Duration, Instant};
+
+const NONE: u32 = u32::MAX;
+const UNPLACED: usize = usize::MAX;
+
+/// How rollouts pick the placements below the tree.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Rollout {
+    /// Uniformly random among the free allowed slots.
+    Random,
+    /// The slot with the best immediate gain in R with probability 1 − ε, else random.
+    EpsilonGreedy(f64),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MctsConfig {
+    pub seed: u64,
+    pub budget: Budget,
+    /// UCB exploration constant (the paper: 1/√2).
+    pub c: f64,
+    pub rollout: Rollout,
+    /// Rescale Q to [0,1] with the min/max reward seen so far before applying UCB.
+    pub normalise_q: bool,
+}
+
+impl Default for MctsConfig {
+    fn default() -> Self {
+        MctsConfig {
+            seed: 7,
+            budget: Budget::iterations(super::DEFAULT_ITERATIONS),
+            c: std::f64::consts::FRAC_1_SQRT_2,
+            rollout: Rollout::EpsilonGreedy(0.5),
+            normalise_q: true,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    first: u32,
+    len: u32,
+    untried: u32,
+    visits: u32,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Edge {
+    slot: u32,
+    child: u32,
+    visits: u32,
+    total: f64,
+}
+
+struct Search<'p, 'a> {
+    p: &'p Problem<'a>,
+    cfg: MctsConfig,
+    rng: ChaCha8Rng,
+    nodes: Vec<Node>,
+    edges: Vec<Edge>,
+    slot_of: Vec<usize>,
+    occupied: Vec<bool>,
+    path: Vec<(u32, u32)>,
+    free: Vec<usize>,
+    best: f64,
+    best_arrangement: Vec<usize>,
+    rmin: f64,
+    rmax: f64,
+}
+
+/// Run MCTS. Always returns a complete feasible arrangement.
+pub fn mcts(p: &Problem, cfg: &MctsConfig, mut progress: Option<&mut dyn FnMut(Progress)>) -> Plan {
+    let start = Instant::now();
+    let n = p.n();
+    let mut s = Search {
+        p,
+        cfg: *cfg,
+        rng: ChaCha8Rng::seed_from_u64(cfg.seed),
+        nodes: Vec::with_capacity(1024),
+        edges: Vec::with_capacity(16 * 1024),
+        slot_of: vec![UNPLACED; n],
+        occupied: vec![false; p.eval.n_slots],
+        path: Vec::with_capacity(n),
+        free: Vec::with_capacity(p.eval.n_slots),
+        best: f64::NEG_INFINITY,
+        best_arrangement: Vec::new(),
+        rmin: f64::INFINITY,
+        rmax: f64::NEG_INFINITY,
+    };
+    s.nodes.push(Node {
+        first: NONE,
+        len: 0,
+        untried: 0,
+        visits: 0,
+    });
+    let max_iter = cfg.budget.iterations.unwrap_or(u64::MAX);
+    let max_time = cfg.budget.time;
+    let mut iterations = 0u64;
+    let mut last_report = Duration::ZERO;
+    while iterations < max_iter {
+        s.iterate();
+        iterations += 1;
+        if iterations % 128 == 0 {
+            let elapsed = start.elapsed();
+            if max_time.is_some_and(|t| elapsed >= t) {
+                break;
+            }
+            if let Some(cb) = progress.as_deref_mut()
+                && elapsed - last_report >= Duration::from_millis(50)
+            {
+                last_report = elapsed;
+                let f_iter = if max_iter == u64::MAX {
+                    0.0
+                } else {
+                    iterations as f64 / max_iter as f64
+                };
+                let f_time =
+                    max_time.map_or(0.0, |t| elapsed.as_secs_f64() / t.as_secs_f64().max(1e-9));
+                cb(Progress {
+                    iterations,
+                    elapsed,
+                    best_reward: s.best,
+                    fraction: f_iter.max(f_time).min(1.0),
+                });
+            }
+        }
+        if max_iter == u64::MAX && max_time.is_none() {
+            break; // no budget at all: one iteration
+        }
+    }
+    let (walked, order) = s.extract();
+    let walked_reward = p.eval.reward(&walked);
+    let (arrangement, extraction) =
+        if !s.best_arrangement.is_empty() && s.best > walked_reward + 1e-12 {
+            (s.best_arrangement.clone(), "best-rollout")
+        } else {
+            (walked, "mean-reward")
+        };
+    let stats = PlanStats {
+        planner: PlannerKind::Mcts,
+        seed: Some(cfg.seed),
+        iterations,
+        elapsed: start.elapsed(),
+        certified: None,
+        extraction: Some(extraction),
+        nodes: s.nodes.len() as u64,
+    };
+    let order = if extraction == "mean-reward" {
+        order
+    } else {
+        p.order.clone()
+    };
+    Plan::new(p, arrangement, order, stats)
+}
+
+impl Search<'_, '_> {
+    fn place(&mut self, i: usize, slot: usize) -> f64 {
+        let g = self.p.eval.gain(i, slot, &self.slot_of);
+        self.slot_of[i] = slot;
+        self.occupied[slot] = true;
+        g
+    }
+
+    fn reset(&mut self, depth: usize) {
+        for d in 0..depth {
+            let i = self.p.order[d];
+            let s = self.slot_of[i];
+            if s != UNPLACED {
+                self.occupied[s] = false;
+                self.slot_of[i] = UNPLACED;
+            }
+        }
+    }
+
+    fn expand(&mut self, node: usize, i: usize) {
+        let first = self.edges.len() as u32;
+        // Untried actions are tried best-immediate-gain first (deterministic order).
+        self.free.clear();
+        for &s in &self.p.candidates[i] {
+            if !self.occupied[s] {
+                self.free.push(s);
+            }
+        }
+        let eval = &self.p.eval;
+        let slot_of = &self.slot_of;
+        let mut scored: Vec<(f64, usize)> = self
+            .free
+            .iter()
+            .map(|&s| (eval.gain(i, s, slot_of), s))
+            .collect();
+        scored.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        for (_, s) in scored {
+            self.edges.push(Edge {
+                slot: s as u32,
+                child: NONE,
+                visits: 0,
+                total: 0.0,
+            });
+        }
+        let nd = &mut self.nodes[node];
+        nd.first = first;
+        nd.len = self.edges.len() as u32 - first;
+        nd.untried = 0;
+    }
+
+    fn select(&self, node: usize) -> u32 {
+        let nd = self.nodes[node];
+        let ln_n = (nd.visits.max(1) as f64).ln();
+        let span = self.rmax - self.rmin;
+        let normalise = self.cfg.normalise_q && span > 1e-12;
+        let mut best = nd.first;
+        let mut best_v = f64::NEG_INFINITY;
+        for e in nd.first..nd.first + nd.len {
+            let ed = &self.edges[e as usize];
+            let mut q = ed.total / ed.visits as f64;
+            if normalise {
+                q = ((q - self.rmin) / span).clamp(0.0, 1.0);
+            }
+            let v = q + self.cfg.c * (ln_n / ed.visits as f64).sqrt();
+            if v > best_v {
+                best_v = v;
+                best = e;
+            }
+        }
+        best
+    }
+
+    /// Complete the arrangement below `depth`; returns the total gain or None at a dead end.
+    fn rollout(&mut self, depth: usize) -> Option<f64> {
+        let mut g = 0.0;
+        for d in depth..self.p.n() {
+            let i = self.p.order[d];
+            let s = self.rollout_choice(i)?;
+            g += self.place(i, s);
+        }
+        Some(g)
+    }
+
+    fn rollout_choice(&mut self, i: usize) -> Option<usize> {
+        let cands = &self.p.candidates[i];
+        let greedy = match self.cfg.rollout {
+            Rollout::Random => false,
+            Rollout::EpsilonGreedy(eps) => self.rng.random::<f64>() >= eps,
+        };
+        if greedy {
+            let mut best = None;
+            let mut best_g = f64::NEG_INFINITY;
+            for &s in cands {
+                if !self.occupied[s] {
+                    let g = self.p.eval.gain(i, s, &self.slot_of);
+                    if g > best_g {
+                        best_g = g;
+                        best = Some(s);
+                    }
+                }
+            }
+            return best;
+        }
+        for _ in 0..8 {
+            let s = cands[self.rng.random_range(0..cands.len())];
+            if !self.occupied[s] {
+                return Some(s);
+            }
+        }
+        let free = cands.iter().filter(|&&s| !self.occupied[s]).count();
+        if free == 0 {
+            return None;
+        }
+        let k = self.rng.random_range(0..free);
+        cands.iter().copied().filter(|&s| !self.occupied[s]).nth(k)
+    }
+
+    fn iterate(&mut self) {
+        let n = self.p.n();
+        let mut node = 0usize;
+        let mut depth = 0usize;
+        let mut gain = 0.0;
+        self.path.clear();
+        let reward = loop {
+            if depth == n {
+                break Some(self.p.eval.base + gain);
+            }
+            let i = self.p.order[depth];
+            if self.nodes[node].first == NONE {
+                self.expand(node, i);
+            }
+            let nd = self.nodes[node];
+            if nd.len == 0 {
+                break None;
+            }
+            let (e, fresh) = if nd.untried < nd.len {
+                self.nodes[node].untried += 1;
+                (nd.first + nd.untried, true)
+            } else {
+                (self.select(node), false)
+            };
+            self.path.push((node as u32, e));
+            let slot = self.edges[e as usize].slot as usize;
+            gain += self.place(i, slot);
+            depth += 1;
+            if fresh {
+                break self.rollout(depth).map(|g| self.p.eval.base + gain + g);
+            }
+            let child = self.edges[e as usize].child;
+            node = if child == NONE {
+                let idx = self.nodes.len() as u32;
+                self.nodes.push(Node {
+                    first: NONE,
+                    len: 0,
+                    untried: 0,
+                    visits: 0,
+                });
+                self.edges[e as usize].child = idx;
+                idx as usize
+            } else {
+                child as usize
+            };
+        };
+        let r = match reward {
+            Some(r) => {
+                if r > self.best {
+                    self.best = r;
+                    self.best_arrangement.clone_from(&self.slot_of);
+                }
+                self.rmin = self.rmin.min(r);
+                self.rmax = self.rmax.max(r);
+                r
+            }
+            None => 0.0,
+        };
+        for &(nd, e) in &self.path {
+            self.nodes[nd as usize].visits += 1;
+            let ed = &mut self.edges[e as usize];
+            ed.visits += 1;
+            ed.total += r;
+        }
+        self.reset(n);
+    }
+
+    /// Walk the tree by mean reward; below the tree, complete greedily (keeping the rest
+    /// completable). Returns the arrangement and the placement order.
+    fn extract(&mut self) -> (Vec<usize>, Vec<usize>) {
+        let n = self.p.n();
+        self.reset(n);
+        let mut node = Some(0usize);
+        for d in 0..n {
+            let i = self.p.order[d];
+            let mut chosen = None;
+            if let Some(nd) = node.map(|k| self.nodes[k])
+                && nd.first != NONE
+            {
+                let mut best_mean = f64::NEG_INFINITY;
+                for e in nd.first..nd.first + nd.len {
+                    let ed = self.edges[e as usize];
+                    if ed.visits > 0 && ed.total / ed.visits as f64 > best_mean {
+                        best_mean = ed.total / ed.visits as f64;
+                        chosen = Some(e);
+                    }
+                }
+            }
+            match chosen {
+                Some(e)
+                    if best_mean_is_completable(self, i, self.edges[e as usize].slot as usize) =>
+                {
+                    let ed = self.edges[e as usize];
+                    self.place(i, ed.slot as usize);
+                    node = (ed.child != NONE).then_some(ed.child as usize);
+                }
+                _ => {
+                    node = None;
+                    let s = super::greedy::best_completable_slot(
+                        self.p,
+                        i,
+                        &self.slot_of,
+                        &self.occupied,
+                    )
+                    .expect("Problem::new guarantees a complete arrangement exists");
+                    self.place(i, s);
+                }
+            }
+        }
+        let arrangement = self.slot_of.clone();
+        self.reset(n);
+        (arrangement, self.p.order.clone())
+    }
+}
+
+fn best_mean_is_completable(s: &mut Search, i: usize, slot: usize) -> bool {
+    s.slot_of[i] = slot;
+    s.occupied[slot] = true;
+    let ok = s.p.completable(&s.slot_of, &s.occupied);
+    s.slot_of[i] = UNPLACED;
+    s.occupied[slot] = false;
+    ok
+}

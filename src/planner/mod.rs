@@ -1,0 +1,162 @@
+//! Planners over the paper's action space: MCTS (UCT, c = 1/√2, horizon T = N), an exact
+//! branch-and-bound solver that certifies the optimum, and a greedy baseline.
+//!
+//! Action space: at depth t the next object in a fixed canonical order (most constrained
+//! first) is placed in one of its free, allowed slots. Every complete arrangement is
+//! reachable by exactly one action sequence, so the tree has no transpositions; the set
+//! of reachable arrangements is exactly the feasible set F of the paper.
+
+mod exact;
+mod greedy;
+mod mcts;
+mod problem;
+mod trajectory;
+
+pub use exact::solve_exact;
+pub use greedy::greedy;
+pub use mcts::{MctsConfig, mcts};
+pub use problem::{Constraints, PlanError, Problem};
+pub use trajectory::{Step, trajectory};
+
+use crate::constructs::{Scores, scores};
+use std::time::Duration;
+
+/// Which planner to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlannerKind {
+    Mcts,
+    Exact,
+    Greedy,
+}
+
+impl PlannerKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            PlannerKind::Mcts => "mcts",
+            PlannerKind::Exact => "exact",
+            PlannerKind::Greedy => "greedy",
+        }
+    }
+    pub fn parse(s: &str) -> Option<PlannerKind> {
+        match s {
+            "mcts" => Some(PlannerKind::Mcts),
+            "exact" => Some(PlannerKind::Exact),
+            "greedy" => Some(PlannerKind::Greedy),
+            _ => None,
+        }
+    }
+}
+
+/// A search budget: stop at whichever limit comes first.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Budget {
+    pub iterations: Option<u64>,
+    pub time: Option<Duration>,
+}
+
+impl Budget {
+    pub fn iterations(n: u64) -> Budget {
+        Budget {
+            iterations: Some(n),
+            time: None,
+        }
+    }
+    pub fn time(d: Duration) -> Budget {
+        Budget {
+            iterations: None,
+            time: Some(d),
+        }
+    }
+}
+
+/// Progress of a long run, reported about every 50 ms.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    pub iterations: u64,
+    pub elapsed: Duration,
+    pub best_reward: f64,
+    /// Fraction of the budget used, in [0,1].
+    pub fraction: f64,
+}
+
+/// What a planner ran and how.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanStats {
+    pub planner: PlannerKind,
+    pub seed: Option<u64>,
+    pub iterations: u64,
+    pub elapsed: Duration,
+    /// For the exact solver: whether the search finished (the optimum is certified).
+    pub certified: Option<bool>,
+    /// For MCTS: whether the result came from the mean-reward walk or the best rollout.
+    pub extraction: Option<&'static str>,
+    /// Nodes in the tree (MCTS) or visited (exact).
+    pub nodes: u64,
+}
+
+/// A complete, feasible arrangement with its scores.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// Slot per object (indexed like `scene.objects`).
+    pub arrangement: Vec<usize>,
+    /// The order in which the planner placed the objects (π*).
+    pub order: Vec<usize>,
+    pub scores: Scores,
+    pub reward: f64,
+    pub stats: PlanStats,
+}
+
+impl Plan {
+    pub(crate) fn new(
+        problem: &Problem,
+        arrangement: Vec<usize>,
+        order: Vec<usize>,
+        stats: PlanStats,
+    ) -> Plan {
+        let scores = scores(problem.scene, &arrangement);
+        let reward = scores.reward(&problem.weights);
+        Plan {
+            arrangement,
+            order,
+            scores,
+            reward,
+            stats,
+        }
+    }
+
+    /// Receptacle index per object.
+    pub fn receptacles(&self, scene: &crate::scene::Scene) -> Vec<usize> {
+        self.arrangement
+            .iter()
+            .map(|&s| scene.slots[s].receptacle)
+            .collect()
+    }
+}
+
+/// Options for [`plan`].
+pub struct PlanOptions<'a> {
+    pub kind: PlannerKind,
+    pub seed: u64,
+    pub budget: Budget,
+    pub progress: Option<&'a mut dyn FnMut(Progress)>,
+}
+
+/// Default MCTS budget: enough to reach the certified optimum on the reference scenes
+/// (see `whereto bench`).
+pub const DEFAULT_ITERATIONS: u64 = 4000;
+
+/// Run the chosen planner.
+pub fn plan(problem: &Problem, opts: PlanOptions<'_>) -> Plan {
+    match opts.kind {
+        PlannerKind::Mcts => {
+            let cfg = MctsConfig {
+                seed: opts.seed,
+                budget: opts.budget,
+                ..MctsConfig::default()
+            };
+            mcts(problem, &cfg, opts.progress)
+        }
+        PlannerKind::Exact => solve_exact(problem, opts.budget.time, None),
+        PlannerKind::Greedy => greedy(problem),
+    }
+}
