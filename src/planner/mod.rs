@@ -8,9 +8,9 @@
 
 mod exact;
 mod greedy;
-mod mcts;
+pub mod mcts;
 mod problem;
-mod trajectory;
+pub mod trajectory;
 
 pub use exact::solve_exact;
 pub use greedy::greedy;
@@ -160,3 +160,6 @@ pub fn plan(problem: &Problem, opts: PlanOptions<'_>) -> Plan {
         PlannerKind::Greedy => greedy(problem),
     }
 }
+
+#[cfg(test)]
+mod tests;

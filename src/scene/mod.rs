@@ -9,12 +9,13 @@
 
 mod geometry;
 pub mod matching;
+pub mod synthetic;
 pub mod model;
 mod validate;
 
 pub use geometry::{Slot, reach_accessibility};
 pub use model::{Access, SceneFile};
-pub use validate::{SceneError, from_file, from_json_str};
+pub use validate::{SceneError, from_file, from_json_str, from_scene_file};
 
 use nalgebra::Vector3;
 use std::collections::BTreeMap;

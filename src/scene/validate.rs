@@ -537,3 +537,8 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
         file,
     })
 }
+
+/// Validate an in-memory scene file (e.g. a synthetic one).
+pub fn from_scene_file(file: SceneFile, source_name: &str) -> Result<Scene, SceneError> {
+    validate(file, source_name)
+}
