@@ -36,14 +36,23 @@ fn f1_to_f4_match_hand_computation() {
     let s = scene(0.5);
     let arr = vec![0, 1];
     let sc = scores(&s, &arr);
-    assert!(close(sc.0[0], (1.0 + 1.0 / (1.0 + 20f64.sqrt())) / 2.0), "f1 {}", sc.0[0]);
+    assert!(
+        close(sc.0[0], (1.0 + 1.0 / (1.0 + 20f64.sqrt())) / 2.0),
+        "f1 {}",
+        sc.0[0]
+    );
     assert!(close(sc.0[1], 0.935), "f2 {}", sc.0[1]);
     assert!(close(sc.0[2], 1.0 - 0.5 * 5.0 / 6.0), "f3 {}", sc.0[2]);
     assert!(close(sc.0[3], 0.75), "f4 {}", sc.0[3]);
     let w = Weights::new([1.0, 1.0, 1.0, 1.0]).unwrap();
     let expected = 0.25 * (sc.0[0] + 0.935 + (1.0 - 0.5 * 5.0 / 6.0) + 0.75);
     assert!(close(reward(&s, &w, &arr), expected));
-    assert!(close(sc.reward(&w), 0.25 * (0.591_372_2 + 0.935 + 0.583_333_3 + 0.75)) || (sc.reward(&w) - 0.714_926).abs() < 1e-6);
+    assert!(
+        close(
+            sc.reward(&w),
+            0.25 * (0.591_372_2 + 0.935 + 0.583_333_3 + 0.75)
+        ) || (sc.reward(&w) - 0.714_926).abs() < 1e-6
+    );
 }
 
 #[test]
@@ -69,7 +78,9 @@ fn swapped_arrangement_changes_f1_f2_f4() {
 
 #[test]
 fn decomposition_sums_to_scores_and_evaluator_matches() {
-    let s = crate::scene::from_scene_file(crate::scene::synthetic::synthetic(12, 5, 3), "synthetic").unwrap();
+    let s =
+        crate::scene::from_scene_file(crate::scene::synthetic::synthetic(12, 5, 3), "synthetic")
+            .unwrap();
     let w = Weights::new([0.37, 0.29, 0.17, 0.17]).unwrap();
     // A feasible arrangement: the matching computed by validation.
     let arr = crate::scene::matching::perfect_matching(&s.fits, s.slots.len()).unwrap();

@@ -78,6 +78,7 @@ pub fn solve_exact(p: &Problem, time_limit: Option<Duration>, hint: Option<&[usi
         certified: Some(!b.timed_out),
         extraction: None,
         nodes: b.nodes,
+        polish: None,
     };
     Plan::new(p, b.best_arrangement, p.order.clone(), stats)
 }

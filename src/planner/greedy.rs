@@ -75,6 +75,7 @@ pub fn greedy(p: &Problem) -> Plan {
         certified: None,
         extraction: None,
         nodes: n as u64,
+        polish: None,
     };
     Plan::new(p, slot_of, order, stats)
 }

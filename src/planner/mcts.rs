@@ -32,6 +32,20 @@ pub struct MctsConfig {
     pub rollout: Rollout,
     /// Rescale Q to [0,1] with the min/max reward seen so far before applying UCB.
     pub normalise_q: bool,
+    /// Hill-climb the extracted arrangement with single moves and swaps.
+    pub polish: bool,
+    /// Tree actions: one edge per free slot, or one per receptacle (its best free slot).
+    pub actions: Actions,
+}
+
+/// Granularity of the tree's actions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Actions {
+    /// Every free allowed slot is an action.
+    Slot,
+    /// Every receptacle with a free allowed slot is an action; the slot is the one with the
+    /// best immediate gain (the polish revisits slot choices).
+    Receptacle,
 }
 
 impl Default for MctsConfig {
@@ -42,6 +56,8 @@ impl Default for MctsConfig {
             c: std::f64::consts::FRAC_1_SQRT_2,
             rollout: Rollout::EpsilonGreedy(0.5),
             normalise_q: true,
+            polish: true,
+            actions: Actions::Receptacle,
         }
     }
 }
@@ -72,6 +88,9 @@ struct Search<'p, 'a> {
     occupied: Vec<bool>,
     path: Vec<(u32, u32)>,
     free: Vec<usize>,
+    seen_receptacle: Vec<bool>,
+    /// Each object's best slot by its unary term alone (for rollout lookahead).
+    preferred: Vec<usize>,
     best: f64,
     best_arrangement: Vec<usize>,
     rmin: f64,
@@ -92,6 +111,16 @@ pub fn mcts(p: &Problem, cfg: &MctsConfig, mut progress: Option<&mut dyn FnMut(P
         occupied: vec![false; p.eval.n_slots],
         path: Vec::with_capacity(n),
         free: Vec::with_capacity(p.eval.n_slots),
+        seen_receptacle: Vec::new(),
+        preferred: (0..n)
+            .map(|i| {
+                p.candidates[i]
+                    .iter()
+                    .copied()
+                    .max_by(|&a, &b| p.eval.unary(i, a).total_cmp(&p.eval.unary(i, b)))
+                    .unwrap_or(0)
+            })
+            .collect(),
         best: f64::NEG_INFINITY,
         best_arrangement: Vec::new(),
         rmin: f64::INFINITY,
@@ -140,12 +169,15 @@ pub fn mcts(p: &Problem, cfg: &MctsConfig, mut progress: Option<&mut dyn FnMut(P
     }
     let (walked, order) = s.extract();
     let walked_reward = p.eval.reward(&walked);
-    let (arrangement, extraction) =
+    let (mut arrangement, extraction) =
         if !s.best_arrangement.is_empty() && s.best > walked_reward + 1e-12 {
             (s.best_arrangement.clone(), "best-rollout")
         } else {
             (walked, "mean-reward")
         };
+    let polished = cfg
+        .polish
+        .then(|| super::polish::polish(p, &mut arrangement));
     let stats = PlanStats {
         planner: PlannerKind::Mcts,
         seed: Some(cfg.seed),
@@ -154,6 +186,7 @@ pub fn mcts(p: &Problem, cfg: &MctsConfig, mut progress: Option<&mut dyn FnMut(P
         certified: None,
         extraction: Some(extraction),
         nodes: s.nodes.len() as u64,
+        polish: polished,
     };
     let order = if extraction == "mean-reward" {
         order
@@ -199,6 +232,15 @@ impl Search<'_, '_> {
             .map(|&s| (eval.gain(i, s, slot_of), s))
             .collect();
         scored.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        if self.cfg.actions == Actions::Receptacle {
+            // Keep the first (best) slot of each receptacle.
+            let rec = &self.p.eval.slot_receptacle;
+            let mut seen = std::mem::take(&mut self.seen_receptacle);
+            seen.clear();
+            seen.resize(self.p.scene.n_receptacles(), false);
+            scored.retain(|&(_, s)| !std::mem::replace(&mut seen[rec[s]], true));
+            self.seen_receptacle = seen;
+        }
         for (_, s) in scored {
             self.edges.push(Edge {
                 slot: s as u32,
@@ -216,20 +258,28 @@ impl Search<'_, '_> {
     fn select(&self, node: usize) -> u32 {
         let nd = self.nodes[node];
         let ln_n = (nd.visits.max(1) as f64).ln();
-        let span = self.rmax - self.rmin;
-        let normalise = self.cfg.normalise_q && span > 1e-12;
+        let edges = &self.edges[nd.first as usize..(nd.first + nd.len) as usize];
+        // Q is rescaled to [0,1] over this node's children (their mean rewards), so the
+        // exploration constant c = 1/√2 acts on the spread that matters at this node.
+        let (lo, hi) = if self.cfg.normalise_q {
+            edges
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), e| {
+                    let q = e.total / e.visits as f64;
+                    (lo.min(q), hi.max(q))
+                })
+        } else {
+            (0.0, 1.0)
+        };
+        let span = if hi - lo > 1e-12 { hi - lo } else { 1.0 };
         let mut best = nd.first;
         let mut best_v = f64::NEG_INFINITY;
-        for e in nd.first..nd.first + nd.len {
-            let ed = &self.edges[e as usize];
-            let mut q = ed.total / ed.visits as f64;
-            if normalise {
-                q = ((q - self.rmin) / span).clamp(0.0, 1.0);
-            }
+        for (k, ed) in edges.iter().enumerate() {
+            let q = (ed.total / ed.visits as f64 - lo) / span;
             let v = q + self.cfg.c * (ln_n / ed.visits as f64).sqrt();
             if v > best_v {
                 best_v = v;
-                best = e;
+                best = nd.first + k as u32;
             }
         }
         best
@@ -246,6 +296,24 @@ impl Search<'_, '_> {
         Some(g)
     }
 
+    /// Immediate gain of i at s, minus the pair penalties it would incur with its unplaced
+    /// partners if they ended up at their own best (unary) slots — so greedy rollouts
+    /// anticipate the objects still to come instead of being purely myopic.
+    #[inline]
+    fn lookahead_gain(&self, i: usize, s: usize) -> f64 {
+        let e = &self.p.eval;
+        let mut g = e.unary(i, s);
+        for &j in &e.partners[i] {
+            let t = self.slot_of[j];
+            g -= if t != UNPLACED {
+                e.pair(i, s, j, t)
+            } else {
+                e.pair(i, s, j, self.preferred[j])
+            };
+        }
+        g
+    }
+
     fn rollout_choice(&mut self, i: usize) -> Option<usize> {
         let cands = &self.p.candidates[i];
         let greedy = match self.cfg.rollout {
@@ -257,7 +325,7 @@ impl Search<'_, '_> {
             let mut best_g = f64::NEG_INFINITY;
             for &s in cands {
                 if !self.occupied[s] {
-                    let g = self.p.eval.gain(i, s, &self.slot_of);
+                    let g = self.lookahead_gain(i, s);
                     if g > best_g {
                         best_g = g;
                         best = Some(s);
@@ -328,9 +396,12 @@ impl Search<'_, '_> {
         };
         let r = match reward {
             Some(r) => {
-                if r > self.best {
-                    self.best = r;
+                if r > self.best + 1e-12 {
                     self.best_arrangement.clone_from(&self.slot_of);
+                    self.best = r;
+                    if self.cfg.polish {
+                        self.best += super::polish::polish(self.p, &mut self.best_arrangement).gain;
+                    }
                 }
                 self.rmin = self.rmin.min(r);
                 self.rmax = self.rmax.max(r);

@@ -9,12 +9,14 @@
 mod exact;
 mod greedy;
 pub mod mcts;
+mod polish;
 mod problem;
 pub mod trajectory;
 
 pub use exact::solve_exact;
 pub use greedy::greedy;
 pub use mcts::{MctsConfig, mcts};
+pub use polish::{PolishStats, polish};
 pub use problem::{Constraints, PlanError, Problem};
 pub use trajectory::{Step, trajectory};
 
@@ -92,6 +94,8 @@ pub struct PlanStats {
     pub extraction: Option<&'static str>,
     /// Nodes in the tree (MCTS) or visited (exact).
     pub nodes: u64,
+    /// For MCTS: what the final hill-climbing polish changed (None when disabled).
+    pub polish: Option<PolishStats>,
 }
 
 /// A complete, feasible arrangement with its scores.

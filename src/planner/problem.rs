@@ -111,14 +111,8 @@ impl<'a> Problem<'a> {
                 objects: names.join(", "),
             });
         }
-        let mut order: Vec<usize> = (0..n).collect();
-        order.sort_by(|&a, &b| {
-            candidates[a]
-                .len()
-                .cmp(&candidates[b].len())
-                .then_with(|| scene.objects[a].id.cmp(&scene.objects[b].id))
-        });
         let eval = Evaluator::new(scene, &weights);
+        let order = placement_order(scene, &eval, &candidates);
         Ok(Problem {
             scene,
             weights,
@@ -147,4 +141,34 @@ impl<'a> Problem<'a> {
             .collect();
         perfect_matching(&rest, occupied.len()).is_ok()
     }
+}
+
+/// The canonical placement order: objects whose choice matters most go first — the
+/// largest spread of the unary term over their allowed slots plus their total coupling
+/// Σⱼ |σᵢⱼ| in R units — so the tree decides the consequential placements and rollouts
+/// fill in the rest. Ties by id, so the order is deterministic.
+fn placement_order(scene: &Scene, eval: &Evaluator, candidates: &[Vec<usize>]) -> Vec<usize> {
+    let n = scene.n_objects();
+    let key: Vec<f64> = (0..n)
+        .map(|i| {
+            let (lo, hi) = candidates[i]
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &s| {
+                    (lo.min(eval.unary(i, s)), hi.max(eval.unary(i, s)))
+                });
+            let coupling: f64 = eval.partners[i]
+                .iter()
+                .map(|&j| eval.sigma[i * n + j].abs())
+                .sum::<f64>()
+                * eval.pair_coef;
+            (hi - lo) + coupling
+        })
+        .collect();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| {
+        key[b]
+            .total_cmp(&key[a])
+            .then_with(|| scene.objects[a].id.cmp(&scene.objects[b].id))
+    });
+    order
 }

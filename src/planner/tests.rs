@@ -25,14 +25,23 @@ fn brute_force(p: &Problem) -> f64 {
         }
     }
     let mut best = f64::NEG_INFINITY;
-    rec(p, 0, &mut vec![usize::MAX; p.n()], &mut vec![false; p.eval.n_slots], &mut best);
+    rec(
+        p,
+        0,
+        &mut vec![usize::MAX; p.n()],
+        &mut vec![false; p.eval.n_slots],
+        &mut best,
+    );
     best
 }
 
 fn assert_feasible(p: &Problem, plan: &Plan) {
     let mut used = vec![false; p.eval.n_slots];
     for (i, &s) in plan.arrangement.iter().enumerate() {
-        assert!(p.candidates[i].contains(&s), "object {i} in a slot it may not use");
+        assert!(
+            p.candidates[i].contains(&s),
+            "object {i} in a slot it may not use"
+        );
         assert!(!used[s], "slot {s} used twice");
         used[s] = true;
     }
@@ -48,7 +57,11 @@ fn exact_matches_brute_force_on_small_scenes() {
             assert_eq!(exact.stats.certified, Some(true));
             assert_feasible(&p, &exact);
             let bf = brute_force(&p);
-            assert!((exact.reward - bf).abs() < 1e-9, "seed {seed}: exact {} vs brute force {bf}", exact.reward);
+            assert!(
+                (exact.reward - bf).abs() < 1e-9,
+                "seed {seed}: exact {} vs brute force {bf}",
+                exact.reward
+            );
         }
     }
 }
@@ -57,7 +70,11 @@ fn exact_matches_brute_force_on_small_scenes() {
 fn mcts_is_deterministic_per_seed_and_feasible() {
     let scene = small_scene(15, 6, 11);
     let p = Problem::new(&scene, Weights::uniform(), Constraints::default()).unwrap();
-    let cfg = MctsConfig { seed: 42, budget: Budget::iterations(3000), ..MctsConfig::default() };
+    let cfg = MctsConfig {
+        seed: 42,
+        budget: Budget::iterations(3000),
+        ..MctsConfig::default()
+    };
     let a = mcts(&p, &cfg, None);
     let b = mcts(&p, &cfg, None);
     assert_eq!(a.arrangement, b.arrangement);
@@ -65,7 +82,12 @@ fn mcts_is_deterministic_per_seed_and_feasible() {
     assert_feasible(&p, &a);
     let g = greedy(&p);
     assert_feasible(&p, &g);
-    assert!(a.reward >= g.reward - 0.02, "mcts {} much worse than greedy {}", a.reward, g.reward);
+    assert!(
+        a.reward >= g.reward - 0.02,
+        "mcts {} much worse than greedy {}",
+        a.reward,
+        g.reward
+    );
 }
 
 #[test]
@@ -75,7 +97,12 @@ fn mcts_reaches_optimum_on_small_scenes() {
         let p = Problem::new(&scene, Weights::uniform(), Constraints::default()).unwrap();
         let exact = solve_exact(&p, None, None);
         let m = mcts(&p, &MctsConfig::default(), None);
-        assert!((m.reward - exact.reward).abs() < 1e-9, "seed {seed}: mcts {} exact {}", m.reward, exact.reward);
+        assert!(
+            (m.reward - exact.reward).abs() < 1e-9,
+            "seed {seed}: mcts {} exact {}",
+            m.reward,
+            exact.reward
+        );
     }
 }
 
@@ -85,13 +112,44 @@ fn pins_and_bans_are_hard_constraints() {
     let plain = Problem::new(&scene, Weights::uniform(), Constraints::default()).unwrap();
     let best = solve_exact(&plain, None, None);
     let r0 = scene.slots[best.arrangement[0]].receptacle;
-    let other = (0..scene.n_receptacles()).find(|&r| r != r0 && scene.fits[0].iter().any(|&s| scene.slots[s].receptacle == r)).unwrap();
-    let pinned = Problem::new(&scene, Weights::uniform(), Constraints { pins: vec![(0, other)], bans: vec![] }).unwrap();
-    for plan in [mcts(&pinned, &MctsConfig::default(), None), solve_exact(&pinned, None, None), greedy(&pinned)] {
+    let other = (0..scene.n_receptacles())
+        .find(|&r| {
+            r != r0
+                && scene.fits[0]
+                    .iter()
+                    .any(|&s| scene.slots[s].receptacle == r)
+        })
+        .unwrap();
+    let pinned = Problem::new(
+        &scene,
+        Weights::uniform(),
+        Constraints {
+            pins: vec![(0, other)],
+            bans: vec![],
+        },
+    )
+    .unwrap();
+    for plan in [
+        mcts(&pinned, &MctsConfig::default(), None),
+        solve_exact(&pinned, None, None),
+        greedy(&pinned),
+    ] {
         assert_eq!(scene.slots[plan.arrangement[0]].receptacle, other);
     }
-    let banned = Problem::new(&scene, Weights::uniform(), Constraints { pins: vec![], bans: vec![(0, r0)] }).unwrap();
-    for plan in [mcts(&banned, &MctsConfig::default(), None), solve_exact(&banned, None, None), greedy(&banned)] {
+    let banned = Problem::new(
+        &scene,
+        Weights::uniform(),
+        Constraints {
+            pins: vec![],
+            bans: vec![(0, r0)],
+        },
+    )
+    .unwrap();
+    for plan in [
+        mcts(&banned, &MctsConfig::default(), None),
+        solve_exact(&banned, None, None),
+        greedy(&banned),
+    ] {
         assert_ne!(scene.slots[plan.arrangement[0]].receptacle, r0);
     }
 }
@@ -100,17 +158,37 @@ fn pins_and_bans_are_hard_constraints() {
 fn impossible_constraints_are_clear_errors() {
     let scene = small_scene(6, 3, 2);
     let all: Vec<(usize, usize)> = (0..3).map(|r| (0, r)).collect();
-    let err = Problem::new(&scene, Weights::uniform(), Constraints { pins: vec![], bans: all }).unwrap_err();
+    let err = Problem::new(
+        &scene,
+        Weights::uniform(),
+        Constraints {
+            pins: vec![],
+            bans: all,
+        },
+    )
+    .unwrap_err();
     assert!(err.to_string().contains("nowhere left to go"), "{err}");
-    let err = Problem::new(&scene, Weights::uniform(), Constraints { pins: vec![(0, 1)], bans: vec![(0, 1)] }).unwrap_err();
+    let err = Problem::new(
+        &scene,
+        Weights::uniform(),
+        Constraints {
+            pins: vec![(0, 1)],
+            bans: vec![(0, 1)],
+        },
+    )
+    .unwrap_err();
     assert!(err.to_string().contains("banned"), "{err}");
 }
 
 #[test]
 fn trajectory_moves_only_what_changes_and_ends_in_the_plan() {
     let mut file = synthetic(8, 4, 9);
-    let init: std::collections::BTreeMap<String, String> =
-        file.objects.iter().enumerate().map(|(i, o)| (o.id.clone(), file.receptacles[i % 4].id.clone())).collect();
+    let init: std::collections::BTreeMap<String, String> = file
+        .objects
+        .iter()
+        .enumerate()
+        .map(|(i, o)| (o.id.clone(), file.receptacles[i % 4].id.clone()))
+        .collect();
     file.initial = Some(init);
     let scene = from_scene_file(file, "synthetic").unwrap();
     let p = Problem::new(&scene, Weights::uniform(), Constraints::default()).unwrap();
@@ -119,13 +197,21 @@ fn trajectory_moves_only_what_changes_and_ends_in_the_plan() {
     let start = trajectory::initial_slots(&scene, &plan).unwrap();
     let mut at = start.clone();
     for st in &steps {
-        assert!(at.iter().all(|&s| s != st.to_slot) || st.temporary || steps.iter().any(|x| x.temporary), "target occupied");
+        assert!(
+            at.iter().all(|&s| s != st.to_slot)
+                || st.temporary
+                || steps.iter().any(|x| x.temporary),
+            "target occupied"
+        );
         at[st.object] = st.to_slot;
     }
     assert_eq!(at, plan.arrangement);
     for (i, &s) in start.iter().enumerate() {
         if s == plan.arrangement[i] {
-            assert!(steps.iter().all(|st| st.object != i), "object {i} did not need to move");
+            assert!(
+                steps.iter().all(|st| st.object != i),
+                "object {i} did not need to move"
+            );
         }
     }
 }

@@ -9,8 +9,8 @@
 
 mod geometry;
 pub mod matching;
-pub mod synthetic;
 pub mod model;
+pub mod synthetic;
 mod validate;
 
 pub use geometry::{Slot, reach_accessibility};

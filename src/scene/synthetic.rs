@@ -18,7 +18,8 @@ pub fn synthetic(n: usize, m: usize, seed: u64) -> SceneFile {
     let receptacles: Vec<ReceptacleFile> = (0..m)
         .map(|j| {
             let z = [0.1, 0.45, 0.75, 0.9, 0.9, 1.1, 1.5, 1.8][rng.random_range(0..8)];
-            let access = [Access::Open, Access::Open, Access::Drawer, Access::Door][rng.random_range(0..4)];
+            let access =
+                [Access::Open, Access::Open, Access::Drawer, Access::Door][rng.random_range(0..4)];
             ReceptacleFile {
                 id: format!("r{j:03}"),
                 name: None,
@@ -39,9 +40,17 @@ pub fn synthetic(n: usize, m: usize, seed: u64) -> SceneFile {
         .map(|i| ObjectFile {
             id: format!("o{i:03}"),
             name: None,
-            size: [rng.random_range(0.05..0.28), rng.random_range(0.05..0.28), rng.random_range(0.03..0.3)],
+            size: [
+                rng.random_range(0.05..0.28),
+                rng.random_range(0.05..0.28),
+                rng.random_range(0.03..0.3),
+            ],
             usage: [0.25, 1.0, 3.0, 7.0, 14.0][rng.random_range(0..5)],
-            spatial_prior: [rng.random_range(0.0..6.0), rng.random_range(0.0..5.0), rng.random_range(0.0..2.0)],
+            spatial_prior: [
+                rng.random_range(0.0..6.0),
+                rng.random_range(0.0..5.0),
+                rng.random_range(0.0..2.0),
+            ],
             spatial_anchor: None,
             tags: vec![format!("category{}", cat[i])],
         })
@@ -56,19 +65,38 @@ pub fn synthetic(n: usize, m: usize, seed: u64) -> SceneFile {
             } else {
                 continue;
             };
-            affinities.push(AffinityFile { a: objects[i].id.clone(), b: objects[j].id.clone(), value: v, reason: None });
+            affinities.push(AffinityFile {
+                a: objects[i].id.clone(),
+                b: objects[j].id.clone(),
+                value: v,
+                reason: None,
+            });
         }
     }
-    let preferred: Vec<[usize; 2]> = (0..n_cat).map(|_| [rng.random_range(0..m), rng.random_range(0..m)]).collect();
+    let preferred: Vec<[usize; 2]> = (0..n_cat)
+        .map(|_| [rng.random_range(0..m), rng.random_range(0..m)])
+        .collect();
     let mut commonsense = Vec::with_capacity(n * m);
     for i in 0..n {
-        for j in 0..m {
-            let base: f64 = if preferred[cat[i]].contains(&j) { rng.random_range(0.7..1.0) } else { rng.random_range(0.0..0.5) };
-            commonsense.push(CommonsenseFile { object: objects[i].id.clone(), receptacle: receptacles[j].id.clone(), score: base, note: None });
+        for (j, rec) in receptacles.iter().enumerate() {
+            let base: f64 = if preferred[cat[i]].contains(&j) {
+                rng.random_range(0.7..1.0)
+            } else {
+                rng.random_range(0.0..0.5)
+            };
+            commonsense.push(CommonsenseFile {
+                object: objects[i].id.clone(),
+                receptacle: rec.id.clone(),
+                score: base,
+                note: None,
+            });
         }
     }
     let mut provenance = BTreeMap::new();
-    provenance.insert("generator".to_string(), serde_json::json!({"kind": "synthetic", "n": n, "m": m, "seed": seed}));
+    provenance.insert(
+        "generator".to_string(),
+        serde_json::json!({"kind": "synthetic", "n": n, "m": m, "seed": seed}),
+    );
     SceneFile {
         id: format!("synthetic_n{n}_m{m}_s{seed}"),
         name: Some(format!("synthetic N={n} M={m}")),

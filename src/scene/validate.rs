@@ -200,8 +200,8 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
             ));
         }
         let mut prior = [0.0; 3];
-        for k in 0..3 {
-            prior[k] = cx.range(
+        for (k, slot) in prior.iter_mut().enumerate() {
+            *slot = cx.range(
                 &f(&format!("spatial_prior[{k}]")),
                 o.spatial_prior[k],
                 -1000.0,
@@ -258,8 +258,8 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
         for (s, sf) in r.surfaces.iter().enumerate() {
             let g = |name: &str| f(&format!("surfaces[{s}].{name}"));
             let mut c = [0.0; 3];
-            for k in 0..3 {
-                c[k] = cx.range(&g(&format!("center[{k}]")), sf.center[k], -1000.0, 1000.0)?;
+            for (k, slot) in c.iter_mut().enumerate() {
+                *slot = cx.range(&g(&format!("center[{k}]")), sf.center[k], -1000.0, 1000.0)?;
             }
             for k in 0..2 {
                 cx.positive(&g(&format!("extent[{k}]")), sf.extent[k])?;
