@@ -5,3 +5,5 @@
 
 pub mod constructs;
 pub mod scene;
+pub mod questionnaire;
+pub mod store;
