@@ -2,7 +2,7 @@
 //!
 //! A row is `(kind, payload JSON)`; [`Change`] is its typed form and converts both ways.
 
-use crate::constructs::{Construct, Weights};
+use crate::constructs::{Construct, Weights, WeightsError};
 use crate::questionnaire::{self, ITEMS};
 use serde_json::{Value, json};
 use std::fmt;
@@ -95,13 +95,13 @@ pub enum Change {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("{message}")]
 pub struct ChangeError {
-    pub field: &'static str,
+    pub field: String,
     pub message: String,
 }
 
-fn bad(field: &'static str, message: impl Into<String>) -> ChangeError {
+fn bad(field: &str, message: impl Into<String>) -> ChangeError {
     ChangeError {
-        field,
+        field: field.to_string(),
         message: message.into(),
     }
 }
@@ -173,7 +173,8 @@ impl Change {
             "answer" => parse_answer(payload)?,
             "questionnaire_restart" => Change::QuestionnaireRestart,
             "weights_set" => Change::WeightsSet {
-                weights: weights_from_json(&payload["weights"]).map_err(|m| bad("weights", m))?,
+                weights: weights_from_json(&payload["weights"])
+                    .map_err(|(sub, m)| bad(&format!("weights{sub}"), m))?,
             },
             "weights_reset" => Change::WeightsReset,
             "usage_set" => Change::UsageSet {
@@ -275,24 +276,35 @@ pub(crate) fn likert_value(v: &Value) -> Result<u8, String> {
 }
 
 /// Weights from `{"spatial": .., "habitual": .., "semantic": .., "commonsense": ..}`,
-/// validated and normalised by [`Weights::new`].
-pub(crate) fn weights_from_json(v: &Value) -> Result<Weights, String> {
+/// validated and normalised by [`Weights::new`]. The error is `(sub-path, message)`,
+/// the sub-path being `""` or `".habitual"` etc.
+pub(crate) fn weights_from_json(v: &Value) -> Result<Weights, (String, String)> {
+    let whole = |m: &str| (String::new(), m.to_string());
     let obj = v
         .as_object()
-        .ok_or("must be an object {spatial, habitual, semantic, commonsense}")?;
+        .ok_or_else(|| whole("must be an object {spatial, habitual, semantic, commonsense}"))?;
     if let Some(k) = obj.keys().find(|k| Construct::from_key(k).is_none()) {
-        return Err(format!(
-            "unknown construct '{k}' (expected spatial, habitual, semantic, commonsense)"
+        return Err((
+            format!(".{k}"),
+            "unknown construct (expected spatial, habitual, semantic, commonsense)".into(),
         ));
     }
     let mut raw = [0.0; 4];
     for c in Construct::ALL {
-        raw[c.index()] = obj
-            .get(c.key())
-            .and_then(Value::as_f64)
-            .ok_or_else(|| format!("{} must be a number", c.key()))?;
+        raw[c.index()] = obj.get(c.key()).and_then(Value::as_f64).ok_or_else(|| {
+            (
+                format!(".{}", c.key()),
+                "missing or not a number".to_string(),
+            )
+        })?;
     }
-    Weights::new(raw).map_err(|e| e.to_string())
+    Weights::new(raw).map_err(|e| {
+        let sub = match &e {
+            WeightsError::NotANumber(k) | WeightsError::Negative(k, _) => format!(".{k}"),
+            _ => String::new(),
+        };
+        (sub, e.to_string())
+    })
 }
 
 fn text(payload: &Value, field: &'static str) -> Result<String, ChangeError> {
@@ -432,7 +444,7 @@ mod tests {
             &json!({"weights": {"spatial": -1, "habitual": 1, "semantic": 1, "commonsense": 1}}),
         )
         .unwrap_err();
-        assert_eq!(e.field, "weights");
+        assert_eq!(e.field, "weights.spatial");
         assert!(e.message.contains("negative"), "{}", e.message);
         let e = Change::from_parts(
             "weights_set",

@@ -125,13 +125,16 @@ fn read_up_to(f: &mut std::fs::File, buf: &mut [u8]) -> std::io::Result<usize> {
 
 /// Accept our own database (schema version ≤ ours) or an empty one; refuse others.
 fn check_schema(conn: &Connection, path: &Path) -> Result<()> {
-    let probe = |sql: &str| {
-        conn.query_row(sql, [], |r| r.get::<_, i64>(0))
-            .map_err(|e| not_whereto(path, e.to_string()))
-    };
-    let app_id = probe("PRAGMA application_id")?;
-    let version = probe("PRAGMA user_version")?;
-    let objects = probe("SELECT count(*) FROM sqlite_master")?;
+    // One statement, so one snapshot: another process may be migrating right now.
+    let (app_id, version, objects): (i64, i64, i64) = conn
+        .query_row(
+            "SELECT (SELECT application_id FROM pragma_application_id()),
+                    (SELECT user_version FROM pragma_user_version()),
+                    (SELECT count(*) FROM sqlite_master)",
+            [],
+            |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?)),
+        )
+        .map_err(|e| not_whereto(path, e.to_string()))?;
     if app_id == i64::from(APPLICATION_ID) {
         if version > SCHEMA_VERSION {
             return Err(StoreError::TooNew {

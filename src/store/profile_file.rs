@@ -75,9 +75,9 @@ pub fn parse(v: &Value) -> Result<ProfileFile, FieldError> {
     let description = optional_string(obj.get("description"), "description")?;
     let weights = match obj.get("weights") {
         None | Some(Value::Null) => None,
-        Some(w) => Some(weights_from_json(w).map_err(|m| FieldError {
-            field: "weights".into(),
-            message: m,
+        Some(w) => Some(weights_from_json(w).map_err(|(sub, message)| FieldError {
+            field: format!("weights{sub}"),
+            message,
         })?),
     };
     let answers = match obj.get("answers") {
@@ -431,8 +431,12 @@ mod tests {
             json!({"spatial": -1, "habitual": 1, "semantic": 1, "commonsense": 1}),
         ))
         .unwrap_err();
-        assert_eq!(e.field, "weights");
+        assert_eq!(e.field, "weights.spatial");
         assert!(e.message.contains("negative"));
+        let bad_h = json!({"spatial": 1, "habitual": "a", "semantic": 1, "commonsense": 1});
+        assert_eq!(field_of(with("weights", bad_h)), "weights.habitual");
+        let zero = json!({"spatial": 0, "habitual": 0, "semantic": 0, "commonsense": 0});
+        assert_eq!(field_of(with("weights", zero)), "weights");
         assert_eq!(
             field_of(with("answers", json!({"general": {"spatial_1": 7}}))),
             "answers.general.spatial_1"
