@@ -40,6 +40,11 @@ pub enum StoreError {
     UserExists(String),
     #[error("profile file: {field}: {message}; nothing was imported")]
     Import { field: String, message: String },
+    #[error(
+        "user '{user}' has no weights yet ({answered} of 12 questionnaire items answered); \
+         finish `whereto questionnaire --user {user}` or use `whereto profile set-weights {user} S,H,Se,C`"
+    )]
+    NoWeights { user: String, answered: usize },
     #[error("nothing to undo for user '{0}'")]
     NothingToUndo(String),
     #[error("invalid scene id '{0}': must not be empty")]

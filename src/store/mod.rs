@@ -217,6 +217,16 @@ impl Store {
         Ok(derive(&self.history(user)?, scene))
     }
 
+    /// The weights to plan with for `user` in `scene`: the state's weights, or
+    /// [`StoreError::NoWeights`] (saying how to get some) when there are none yet.
+    pub fn weights_for(&self, user: &str, scene: Option<&str>) -> Result<Weights> {
+        let st = self.state(user, scene)?;
+        st.weights.ok_or_else(|| StoreError::NoWeights {
+            user: user.to_string(),
+            answered: st.answers().0.answered(),
+        })
+    }
+
     /// Delete a user and everything recorded about them.
     pub fn delete_user(&self, user: &str) -> Result<()> {
         let tx = self.conn.unchecked_transaction()?;

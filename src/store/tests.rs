@@ -379,3 +379,34 @@ fn refuses_newer_schema_untouched() {
     assert!(e.to_string().contains("newer whereto"));
     assert_eq!(std::fs::read(&path).unwrap(), before);
 }
+
+#[test]
+fn weights_for_explains_missing_weights() {
+    let s = Store::open_in_memory().unwrap();
+    s.ensure_user("new").unwrap();
+    s.record(
+        "new",
+        NewEvent::new(
+            Change::Answer {
+                item: "spatial_1",
+                value: 3,
+            },
+            Source::Questionnaire,
+        ),
+    )
+    .unwrap();
+    let e = s
+        .weights_for("new", Some("kitchen"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("no weights yet (1 of 12"), "{e}");
+    assert!(matches!(
+        s.weights_for("ghost", None),
+        Err(StoreError::UnknownUser { .. })
+    ));
+    let s = store_with_p24();
+    assert_eq!(
+        s.weights_for("p24", Some("kitchen")).unwrap(),
+        p24_weights()
+    );
+}
