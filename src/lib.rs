@@ -6,3 +6,5 @@
 pub mod constructs;
 pub mod planner;
 pub mod scene;
+pub mod questionnaire;
+pub mod store;
