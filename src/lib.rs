@@ -3,8 +3,12 @@
 //! Pure core: [`scene`], [`constructs`], [`planner`]. Shells (store, llm, cli, tui) live
 //! around it and never leak IO into the core.
 
+pub mod bench;
 pub mod constructs;
 pub mod planner;
-pub mod scene;
+pub mod profiles;
 pub mod questionnaire;
+pub mod report;
+pub mod scene;
+pub mod session;
 pub mod store;

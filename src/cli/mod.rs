@@ -1,7 +1,12 @@
-//! Command-line interface (provisional: `questionnaire` and `profile` only).
+//! Command-line interface: thin subcommands over the library's `Session`.
 
+pub mod bench;
+pub mod common;
+pub mod eval;
+pub mod plan;
 pub mod profile;
 pub mod questionnaire;
+pub mod scene;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -26,6 +31,14 @@ pub enum Command {
     Questionnaire(questionnaire::QuestionnaireArgs),
     /// List, show, change, export, import and delete profiles.
     Profile(profile::ProfileArgs),
+    /// Plan where everything goes, and show the trajectory.
+    Plan(plan::PlanArgs),
+    /// List or show scenes (every prior the planner uses).
+    Scene(scene::SceneArgs),
+    /// Object accuracy and Jaccard similarity of a plan against a ground truth.
+    Eval(eval::EvalArgs),
+    /// Planner quality and speed (reference and synthetic scenes).
+    Bench(bench::BenchArgs),
 }
 
 /// Parse the command line, run it, and report errors on stderr.
@@ -48,5 +61,9 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
     match &cli.command {
         Command::Questionnaire(a) => questionnaire::run(a, &db),
         Command::Profile(a) => profile::run(a, &db),
+        Command::Plan(a) => plan::run(a, &db),
+        Command::Scene(a) => scene::run(a, &db),
+        Command::Eval(a) => eval::run(a, &db),
+        Command::Bench(a) => bench::run(a),
     }
 }

@@ -11,7 +11,7 @@ mod error;
 mod event;
 pub mod migrations;
 mod open;
-mod profile_file;
+pub mod profile_file;
 mod time;
 
 pub use derive::{ProfileState, WeightsSource, derive, undo_target, undone_ids};

@@ -1,0 +1,30 @@
+//! `whereto bench`.
+
+use anyhow::Result;
+use clap::Args;
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// Smaller budgets (a smoke run, ~1 minute).
+    #[arg(long)]
+    pub quick: bool,
+    /// MCTS seeds per reference-scene profile.
+    #[arg(long, default_value_t = 10)]
+    pub seeds: u64,
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: &BenchArgs) -> Result<()> {
+    let seeds = args.seeds.max(1);
+    let v = whereto::bench::run(whereto::bench::BenchOptions {
+        quick: args.quick,
+        seeds,
+    });
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    } else {
+        print!("{}", whereto::bench::render(&v));
+    }
+    Ok(())
+}

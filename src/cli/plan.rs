@@ -1,0 +1,128 @@
+//! `whereto plan`: plan an arrangement and print it (table or `--json`).
+
+use super::common::{PlannerArgs, WeightArgs, describe_source, session_for};
+use anyhow::Result;
+use clap::Args;
+use std::io::IsTerminal;
+use std::path::Path;
+use whereto::planner::Progress;
+use whereto::session::{PlanOutcome, Session};
+
+#[derive(Args, Debug)]
+pub struct PlanArgs {
+    /// A reference scene (kitchen, living_room) or the path of a scene file.
+    #[arg(long)]
+    pub scene: String,
+    #[command(flatten)]
+    pub weights: WeightArgs,
+    #[command(flatten)]
+    pub planner: PlannerArgs,
+    /// Print the plan as JSON (the documented contract).
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: &PlanArgs, db: &Path) -> Result<()> {
+    let mut session = session_for(&args.scene, &args.weights, db, false)?;
+    session.config = args.planner.config()?;
+    let outcome = plan_with_progress(&session)?;
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&whereto::report::plan_json(&session, &outcome))?
+        );
+    } else {
+        print_plan(&session, &outcome, &describe_source(&args.weights));
+    }
+    Ok(())
+}
+
+/// Plan, showing progress on stderr for runs longer than a moment when it is a terminal.
+pub fn plan_with_progress(session: &Session) -> Result<PlanOutcome> {
+    let show = std::io::stderr().is_terminal();
+    let mut last = 0.0;
+    let mut cb = |p: Progress| {
+        if show && p.elapsed.as_millis() >= 500 && p.fraction - last >= 0.02 {
+            last = p.fraction;
+            eprint!(
+                "\rplanning… {:>3.0}%  {} iterations  best R {:.4}",
+                p.fraction * 100.0,
+                p.iterations,
+                p.best_reward
+            );
+        }
+    };
+    let outcome = session.plan(Some(&mut cb))?;
+    if show && last > 0.0 {
+        eprintln!();
+    }
+    Ok(outcome)
+}
+
+/// The human-readable plan.
+pub fn print_plan(session: &Session, outcome: &PlanOutcome, source: &str) {
+    let scene = &session.scene;
+    let plan = &outcome.plan;
+    println!("{} — weights {} ({source})", scene.name, session.weights);
+    for n in &session.notices {
+        println!("note: {n}");
+    }
+    let width = scene
+        .objects
+        .iter()
+        .map(|o| o.name.len())
+        .max()
+        .unwrap_or(10);
+    for (i, &s) in plan.arrangement.iter().enumerate() {
+        let r = &scene.receptacles[scene.slots[s].receptacle];
+        let pinned = session.constraints.pinned(i).is_some();
+        println!(
+            "  {:<width$}  →  {}{}",
+            scene.objects[i].name,
+            r.name,
+            if pinned { "  (pinned)" } else { "" }
+        );
+    }
+    let f = plan.scores.0;
+    println!(
+        "scores: spatial {:.3}  habitual {:.3}  semantic {:.3}  commonsense {:.3}   R = {:.4}",
+        f[0], f[1], f[2], f[3], plan.reward
+    );
+    if outcome.trajectory.is_empty() {
+        println!("nothing to move");
+    } else {
+        println!("trajectory ({} steps):", outcome.trajectory.len());
+        for (k, st) in outcome.trajectory.iter().enumerate() {
+            let from = st
+                .from
+                .map(|r| scene.receptacles[r].name.as_str())
+                .unwrap_or("(not placed)");
+            println!(
+                "  {:>2}. {} : {} → {}{}",
+                k + 1,
+                scene.objects[st.object].name,
+                from,
+                scene.receptacles[st.to].name,
+                if st.temporary { " (temporary)" } else { "" }
+            );
+        }
+    }
+    let st = &plan.stats;
+    let mut line = format!("planner: {}", st.planner.name());
+    if let Some(seed) = st.seed {
+        line += &format!(", seed {seed}");
+    }
+    line += &format!(
+        ", {} iterations, {:.1} ms",
+        st.iterations,
+        st.elapsed.as_secs_f64() * 1000.0
+    );
+    if let Some(c) = st.certified {
+        line += if c {
+            ", optimum certified"
+        } else {
+            ", time limit hit: not certified"
+        };
+    }
+    println!("{line}");
+}

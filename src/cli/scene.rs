@@ -1,0 +1,110 @@
+//! `whereto scene list | show`.
+
+use super::common::open_store;
+use anyhow::Result;
+use clap::{Args, Subcommand};
+use std::path::Path;
+use whereto::session::{Facts, Session};
+
+#[derive(Args, Debug)]
+pub struct SceneArgs {
+    #[command(subcommand)]
+    pub command: SceneCommand,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum SceneCommand {
+    /// The reference scenes shipped with whereto.
+    List,
+    /// The scene as the planner uses it, every prior included.
+    Show {
+        /// A reference scene id or the path of a scene file.
+        scene: String,
+        /// Show usage as adjusted for this person.
+        #[arg(long)]
+        user: Option<String>,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+pub fn run(args: &SceneArgs, db: &Path) -> Result<()> {
+    match &args.command {
+        SceneCommand::List => {
+            for (id, _) in whereto::scene::REFERENCE_SCENES {
+                let s = whereto::scene::load(id)?;
+                println!(
+                    "{id:<12} {} objects, {} receptacles, {} slots — {}",
+                    s.n_objects(),
+                    s.n_receptacles(),
+                    s.slots.len(),
+                    s.name
+                );
+            }
+            Ok(())
+        }
+        SceneCommand::Show { scene, user, json } => {
+            let mut scene = whereto::scene::load(scene)?;
+            if let Some(u) = user {
+                let store = open_store(db)?;
+                let state = store.state(u, Some(&scene.id))?;
+                let mut session = Session::new(scene, whereto::constructs::Weights::uniform());
+                session.apply_facts(&Facts {
+                    usage: state.usage.clone(),
+                    pins: state.pins.clone(),
+                    bans: state.bans.iter().cloned().collect(),
+                })?;
+                for n in &session.notices {
+                    eprintln!("note: {n}");
+                }
+                scene = session.scene;
+            }
+            if *json {
+                println!(
+                    "{}",
+                    serde_json::to_string_pretty(&whereto::report::scene_json(&scene))?
+                );
+            } else {
+                print_scene(&scene);
+            }
+            Ok(())
+        }
+    }
+}
+
+fn print_scene(scene: &whereto::scene::Scene) {
+    println!("{} ({}) — {}", scene.name, scene.id, scene.source);
+    if let Some(d) = &scene.description {
+        println!("{d}");
+    }
+    println!("\nobjects (usage per week, spatial prior):");
+    for o in &scene.objects {
+        println!(
+            "  {:<24} {:>5.2}/wk  v* = ({:.2}, {:.2}, {:.2}){}",
+            o.id,
+            o.usage,
+            o.spatial_prior.x,
+            o.spatial_prior.y,
+            o.spatial_prior.z,
+            o.spatial_anchor
+                .as_ref()
+                .map(|a| format!("  [{a}]"))
+                .unwrap_or_default()
+        );
+    }
+    println!("\nreceptacles (accessibility, slots):");
+    for (j, r) in scene.receptacles.iter().enumerate() {
+        let slots = scene.slots.iter().filter(|s| s.receptacle == j).count();
+        println!("  {:<24} α = {:.3}  {} slots", r.id, r.accessibility, slots);
+    }
+    println!("\ncommonsense (best receptacle per object):");
+    for (i, o) in scene.objects.iter().enumerate() {
+        let (best, score) = (0..scene.n_receptacles())
+            .map(|j| (j, scene.commonsense_score(i, j)))
+            .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
+        println!(
+            "  {:<24} {} ({:.2})",
+            o.id, scene.receptacles[best].id, score
+        );
+    }
+}

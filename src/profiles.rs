@@ -1,0 +1,102 @@
+//! Weight profiles usable with `--profile`: the four of the paper's Table 3 (embedded,
+//! from `profiles/`), or any profile file (the export format, `profiles/README.md`).
+
+use crate::constructs::Weights;
+use crate::store::profile_file;
+use std::path::Path;
+
+/// The Table 3 profiles shipped with whereto.
+pub const BUILTIN: &[(&str, &str)] = &[
+    (
+        "spatial-dominant",
+        include_str!("../profiles/spatial-dominant.json"),
+    ),
+    ("balanced", include_str!("../profiles/balanced.json")),
+    (
+        "habitual-dominant",
+        include_str!("../profiles/habitual-dominant.json"),
+    ),
+    (
+        "semantic-dominant",
+        include_str!("../profiles/semantic-dominant.json"),
+    ),
+];
+
+#[derive(Debug, thiserror::Error)]
+pub enum ProfileError {
+    #[error("no profile named '{0}': use one of {known} or the path of a profile file", known = BUILTIN.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", "))]
+    NotFound(String),
+    #[error("{path}: cannot read profile: {error}")]
+    Io { path: String, error: std::io::Error },
+    #[error("{path}: not a JSON profile file: {error}")]
+    Json { path: String, error: String },
+    #[error("{path}: {field}: {message}")]
+    Field {
+        path: String,
+        field: String,
+        message: String,
+    },
+    #[error("{path}: the profile has no weights (answers incomplete and no \"weights\")")]
+    NoWeights { path: String },
+}
+
+/// Load the weights of a built-in profile by name, or of a profile file by path.
+pub fn load_weights(name_or_path: &str) -> Result<(String, Weights), ProfileError> {
+    let (source, text) = match BUILTIN.iter().find(|(n, _)| *n == name_or_path) {
+        Some((n, t)) => (format!("embedded:{n}"), t.to_string()),
+        None => {
+            let p = Path::new(name_or_path);
+            if !p.exists() {
+                return Err(ProfileError::NotFound(name_or_path.to_string()));
+            }
+            let t = std::fs::read_to_string(p).map_err(|error| ProfileError::Io {
+                path: name_or_path.into(),
+                error,
+            })?;
+            (name_or_path.to_string(), t)
+        }
+    };
+    let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| ProfileError::Json {
+        path: source.clone(),
+        error: e.to_string(),
+    })?;
+    let file = profile_file::parse(&value).map_err(|e| ProfileError::Field {
+        path: source.clone(),
+        field: e.field,
+        message: e.message,
+    })?;
+    let weights = match file.weights {
+        Some(w) => w,
+        None => file
+            .answers
+            .get(&None)
+            .and_then(|a| crate::questionnaire::weights_from_answers(a).ok())
+            .ok_or(ProfileError::NoWeights { path: source })?,
+    };
+    Ok((file.user, weights))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn builtin_profiles_are_table_3() {
+        let expect = [
+            ("spatial-dominant", [0.37, 0.29, 0.17, 0.17]),
+            ("balanced", [0.25, 0.25, 0.25, 0.25]),
+            ("habitual-dominant", [0.34, 0.40, 0.18, 0.08]),
+            ("semantic-dominant", [0.26, 0.21, 0.30, 0.23]),
+        ];
+        for (name, w) in expect {
+            let (_, got) = load_weights(name).expect("builtin profile loads");
+            for (g, e) in got.as_array().iter().zip(w) {
+                assert!((g - e).abs() < 1e-9, "{name}");
+            }
+        }
+        assert!(matches!(
+            load_weights("nope"),
+            Err(ProfileError::NotFound(_))
+        ));
+    }
+}

@@ -1,0 +1,182 @@
+//! Machine-readable reports (`--json` contracts) and plain-text tables, computed from a
+//! session and its plan. Scripts and robots read these: keys and meanings are stable.
+
+use crate::planner::{PlanStats, Step};
+use crate::scene::{AccessibilitySource, Scene};
+use crate::session::{PlanOutcome, Session};
+use serde_json::{Value, json};
+
+fn v3(v: &nalgebra::Vector3<f64>) -> Value {
+    json!([v.x, v.y, v.z])
+}
+
+/// `planner` block of `plan --json`.
+pub fn planner_json(stats: &PlanStats) -> Value {
+    let mut v = json!({
+        "name": stats.planner.name(),
+        "seed": stats.seed,
+        "iterations": stats.iterations,
+        "elapsed_ms": stats.elapsed.as_secs_f64() * 1000.0,
+        "nodes": stats.nodes,
+    });
+    if let Some(c) = stats.certified {
+        v["certified_optimal"] = json!(c);
+    }
+    if let Some(e) = stats.extraction {
+        v["extraction"] = json!(e);
+    }
+    if let Some(p) = stats.polish {
+        v["polish"] = json!({"moves": p.moves, "gain": p.gain});
+    }
+    v
+}
+
+/// The trajectory π* as JSON steps.
+pub fn trajectory_json(scene: &Scene, steps: &[Step]) -> Value {
+    Value::Array(
+        steps
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                let mut v = json!({
+                    "step": k + 1,
+                    "object": scene.objects[s.object].id,
+                    "from": s.from.map(|r| scene.receptacles[r].id.clone()),
+                    "to": scene.receptacles[s.to].id,
+                    "position": v3(&scene.slots[s.to_slot].position),
+                });
+                if s.temporary {
+                    v["temporary"] = json!(true);
+                }
+                v
+            })
+            .collect(),
+    )
+}
+
+/// `plan --json` (the contract in issue 2, plus extras).
+pub fn plan_json(session: &Session, outcome: &PlanOutcome) -> Value {
+    let scene = &session.scene;
+    let plan = &outcome.plan;
+    let placements: Vec<Value> = plan
+        .arrangement
+        .iter()
+        .enumerate()
+        .map(|(i, &s)| {
+            let slot = &scene.slots[s];
+            json!({
+                "object": scene.objects[i].id,
+                "receptacle": scene.receptacles[slot.receptacle].id,
+                "position": v3(&slot.position),
+                "surface": slot.surface,
+                "slot": s,
+            })
+        })
+        .collect();
+    let c = &session.constraints;
+    json!({
+        "scene": scene.id,
+        "user": session.user,
+        "weights": session.weights.to_json(),
+        "placements": placements,
+        "scores": plan.scores.to_json(),
+        "reward": plan.reward,
+        "trajectory": trajectory_json(scene, &outcome.trajectory),
+        "planner": planner_json(&plan.stats),
+        "priors": {"commonsense": session.priors_source},
+        "constraints": {
+            "pins": c.pins.iter().map(|&(o, r)| json!({"object": scene.objects[o].id, "receptacle": scene.receptacles[r].id})).collect::<Vec<_>>(),
+            "bans": c.bans.iter().map(|&(o, r)| json!({"object": scene.objects[o].id, "receptacle": scene.receptacles[r].id})).collect::<Vec<_>>(),
+        },
+        "notices": session.notices,
+    })
+}
+
+/// `scene show --json`: the scene exactly as the planner uses it, every prior included.
+pub fn scene_json(scene: &Scene) -> Value {
+    let n = scene.n_objects();
+    let objects: Vec<Value> = scene
+        .objects
+        .iter()
+        .map(|o| {
+            json!({
+                "id": o.id, "name": o.name, "size": o.size, "usage": o.usage,
+                "spatial_prior": v3(&o.spatial_prior), "spatial_anchor": o.spatial_anchor, "tags": o.tags,
+            })
+        })
+        .collect();
+    let receptacles: Vec<Value> = scene
+        .receptacles
+        .iter()
+        .map(|r| {
+            json!({
+                "id": r.id, "name": r.name, "accessibility": r.accessibility,
+                "accessibility_source": match r.accessibility_source { AccessibilitySource::Given => "given", AccessibilitySource::Derived => "derived:reach-zone" },
+                "access": r.access, "tags": r.tags,
+                "surfaces": r.surfaces.iter().map(|s| json!({
+                    "name": s.name, "center": v3(&s.center), "extent": s.extent, "clearance": s.clearance, "slots": s.grid,
+                })).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    let mut affinities = Vec::new();
+    for i in 0..n {
+        for j in i + 1..n {
+            let v = scene.sigma(i, j);
+            if v != 0.0 {
+                affinities.push(json!({
+                    "a": scene.objects[i].id, "b": scene.objects[j].id, "value": v,
+                    "reason": scene.affinity_reasons.get(&(i, j)),
+                }));
+            }
+        }
+    }
+    let mut commonsense = Vec::with_capacity(n * scene.n_receptacles());
+    for i in 0..n {
+        for j in 0..scene.n_receptacles() {
+            commonsense.push(json!({
+                "object": scene.objects[i].id, "receptacle": scene.receptacles[j].id,
+                "score": scene.commonsense_score(i, j), "note": scene.commonsense_notes.get(&(i, j)),
+            }));
+        }
+    }
+    let slots: Vec<Value> = scene
+        .slots
+        .iter()
+        .map(|s| json!({"receptacle": scene.receptacles[s.receptacle].id, "surface": s.surface, "position": v3(&s.position), "cell": s.cell}))
+        .collect();
+    json!({
+        "id": scene.id, "name": scene.name, "source": scene.source,
+        "objects": objects, "receptacles": receptacles, "affinities": affinities, "commonsense": commonsense,
+        "slots": slots,
+        "initial": scene.initial.as_ref().map(|init| init.iter().enumerate().map(|(i, &r)| (scene.objects[i].id.clone(), json!(scene.receptacles[r].id))).collect::<serde_json::Map<_, _>>()),
+        "usage_max": scene.usage_max(),
+        "provenance": scene.provenance,
+    })
+}
+
+/// Object accuracy and Jaccard similarity (paper §4.2) of a receptacle assignment against
+/// a ground truth (object index → receptacle index, for the objects the truth names).
+pub fn agreement(plan: &[usize], truth: &[(usize, usize)]) -> (f64, f64) {
+    if truth.is_empty() {
+        return (0.0, 0.0);
+    }
+    let hits = truth.iter().filter(|&&(o, r)| plan[o] == r).count();
+    let accuracy = hits as f64 / truth.len() as f64;
+    // Sets of (object, receptacle) pairs over the objects the truth covers.
+    let union = 2 * truth.len() - hits;
+    (accuracy, hits as f64 / union as f64)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn agreement_counts() {
+        let plan = vec![0, 1, 2, 2];
+        let truth = vec![(0, 0), (1, 2), (2, 2), (3, 0)];
+        let (acc, jac) = super::agreement(&plan, &truth);
+        assert!((acc - 0.5).abs() < 1e-12);
+        // |∩| = 2, |∪| = 4 + 4 − 2 = 6
+        assert!((jac - 2.0 / 6.0).abs() < 1e-12);
+    }
+}
