@@ -28,7 +28,7 @@ pub struct PlannerArgs {
     /// Random seed (same seed, same plan, on every machine).
     #[arg(long, default_value_t = 7)]
     pub seed: u64,
-    /// MCTS iteration budget [default: 4000].
+    /// MCTS iteration budget [default: 2000].
     #[arg(long, conflicts_with = "time_ms")]
     pub iterations: Option<u64>,
     /// Time budget in milliseconds instead of iterations.

@@ -93,6 +93,9 @@ struct Search<'p, 'a> {
     preferred: Vec<usize>,
     best: f64,
     best_arrangement: Vec<usize>,
+    /// Best raw rollout reward seen below each root edge.
+    branch_best: Vec<f64>,
+    scratch: Vec<usize>,
     rmin: f64,
     rmax: f64,
 }
@@ -123,6 +126,8 @@ pub fn mcts(p: &Problem, cfg: &MctsConfig, mut progress: Option<&mut dyn FnMut(P
             .collect(),
         best: f64::NEG_INFINITY,
         best_arrangement: Vec::new(),
+        branch_best: Vec::new(),
+        scratch: Vec::new(),
         rmin: f64::INFINITY,
         rmax: f64::NEG_INFINITY,
     };
@@ -396,11 +401,22 @@ impl Search<'_, '_> {
         };
         let r = match reward {
             Some(r) => {
-                if r > self.best + 1e-12 {
-                    self.best_arrangement.clone_from(&self.slot_of);
-                    self.best = r;
+                // Incumbents are kept per first decision (root edge), so every basin the
+                // tree explores gets its best rollout polished — not only the global best.
+                let root_edge = self.path.first().map_or(0, |&(_, e)| e as usize);
+                if self.branch_best.len() <= root_edge {
+                    self.branch_best.resize(root_edge + 1, f64::NEG_INFINITY);
+                }
+                if r > self.branch_best[root_edge] + 1e-12 {
+                    self.branch_best[root_edge] = r;
+                    self.scratch.clone_from(&self.slot_of);
+                    let mut value = r;
                     if self.cfg.polish {
-                        self.best += super::polish::polish(self.p, &mut self.best_arrangement).gain;
+                        value += super::polish::polish_with(self.p, &mut self.scratch, false).gain;
+                    }
+                    if value > self.best + 1e-12 {
+                        self.best = value;
+                        std::mem::swap(&mut self.best_arrangement, &mut self.scratch);
                     }
                 }
                 self.rmin = self.rmin.min(r);

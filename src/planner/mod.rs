@@ -147,7 +147,7 @@ pub struct PlanOptions<'a> {
 
 /// Default MCTS budget: enough to reach the certified optimum on the reference scenes
 /// (see `whereto bench`).
-pub const DEFAULT_ITERATIONS: u64 = 4000;
+pub const DEFAULT_ITERATIONS: u64 = 2000;
 
 /// Run the chosen planner.
 pub fn plan(problem: &Problem, opts: PlanOptions<'_>) -> Plan {

@@ -19,6 +19,11 @@ pub struct PolishStats {
 
 /// Polish `arrangement` in place; returns how many moves/swaps were applied and the gain.
 pub fn polish(p: &Problem, arrangement: &mut [usize]) -> PolishStats {
+    polish_with(p, arrangement, true)
+}
+
+/// Polish; `compound` enables the (costlier) relocate-and-reseat neighbourhood.
+pub fn polish_with(p: &Problem, arrangement: &mut [usize], compound: bool) -> PolishStats {
     let n = p.n();
     let mut occupied = vec![false; p.eval.n_slots];
     for &s in arrangement.iter() {
@@ -70,7 +75,7 @@ pub fn polish(p: &Problem, arrangement: &mut [usize]) -> PolishStats {
                     gained = true;
                 }
             }
-            if gained || relocate_and_reseat(p, arrangement, &mut occupied) {
+            if gained || (compound && relocate_and_reseat(p, arrangement, &mut occupied)) {
                 moves += 1;
                 continue;
             }
@@ -110,7 +115,7 @@ enum Change {
     Eject(usize, usize, usize, usize),
 }
 
-/// Move related objects i and j together to two free slots.
+/// Move related objects i and j together to two free slots of one receptacle.
 fn pair_moves(
     p: &Problem,
     arr: &mut [usize],
@@ -128,8 +133,14 @@ fn pair_moves(
             continue;
         }
         let gi = p.eval.gain(i, ti, arr);
+        let rec = p.eval.slot_receptacle[ti];
         for &tj in &p.candidates[j] {
-            if tj == ti || (occupied[tj] && tj != si && tj != sj) || (ti == si && tj == sj) {
+            // Related objects move together: both into the same receptacle.
+            if p.eval.slot_receptacle[tj] != rec
+                || tj == ti
+                || (occupied[tj] && tj != si && tj != sj)
+                || (ti == si && tj == sj)
+            {
                 continue;
             }
             let d = gi + p.eval.gain(j, tj, arr) - p.eval.pair(i, ti, j, tj) - old;
