@@ -4,5 +4,7 @@
 //! around it and never leak IO into the core.
 
 pub mod constructs;
+pub mod dialogue;
+pub mod explain;
 pub mod planner;
 pub mod scene;

@@ -1,0 +1,219 @@
+//! Resolving what a person calls an object or a receptacle ("the cleaner", "island",
+//! "fruit bowl") to a scene index, by ids, names and words of names with fuzzy word
+//! matching. The most specific match wins; ties and unknown names are reported with the
+//! candidates, never guessed.
+
+use crate::scene::Scene;
+use strsim::{jaro_winkler, normalized_damerau_levenshtein};
+
+/// Words ignored when matching names.
+const STOPWORDS: &[&str] = &[
+    "the", "a", "an", "my", "our", "your", "this", "that", "these", "those", "of", "some", "on",
+    "in", "at", "to", "into", "onto", "it", "its", "i", "we", "me", "please", "and", "for", "with",
+    "from", "all", "any", "thing", "things", "one", "stuff", "again",
+];
+
+/// Minimum Jaro–Winkler similarity for a fuzzy word match (words of ≥ 4 letters).
+pub const FUZZY_JARO_WINKLER: f64 = 0.88;
+/// Minimum normalised Damerau–Levenshtein similarity for a fuzzy word match.
+pub const FUZZY_EDIT: f64 = 0.75;
+
+/// What kind of thing a name refers to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    Object,
+    Receptacle,
+}
+
+impl Kind {
+    pub fn noun(self) -> &'static str {
+        match self {
+            Kind::Object => "object",
+            Kind::Receptacle => "place",
+        }
+    }
+}
+
+/// A name that could not be resolved.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NameError {
+    #[error("I don't know which {} you mean by \"{text}\"", kind.noun())]
+    Unknown {
+        kind: Kind,
+        text: String,
+        known: Vec<String>,
+    },
+    #[error("\"{text}\" could be more than one {}: {}", kind.noun(), candidates.join(", "))]
+    Ambiguous {
+        kind: Kind,
+        text: String,
+        candidates: Vec<String>,
+    },
+}
+
+impl NameError {
+    /// Names to suggest to the person.
+    pub fn suggestions(&self) -> Vec<String> {
+        match self {
+            NameError::Unknown { known, .. } => known.clone(),
+            NameError::Ambiguous { candidates, .. } => candidates.clone(),
+        }
+    }
+}
+
+/// Lower-case words of a text (split on anything not alphanumeric), without stopwords.
+pub fn content_words(text: &str) -> Vec<String> {
+    text.to_lowercase()
+        .split(|c: char| !c.is_alphanumeric())
+        .filter(|w| !w.is_empty() && !STOPWORDS.contains(w))
+        .map(str::to_string)
+        .collect()
+}
+
+/// Same word, allowing a plural `s`/`es`.
+pub fn word_eq(a: &str, b: &str) -> bool {
+    a == b || plural_of(a, b) || plural_of(b, a)
+}
+
+fn plural_of(singular: &str, plural: &str) -> bool {
+    plural
+        .strip_prefix(singular)
+        .is_some_and(|rest| rest == "s" || rest == "es")
+}
+
+/// Fuzzy word match for typos ("kettel", "towl"): both words of ≥ 4 letters and similar.
+pub fn word_fuzzy(a: &str, b: &str) -> bool {
+    a.chars().count() >= 4
+        && b.chars().count() >= 4
+        && jaro_winkler(a, b) >= FUZZY_JARO_WINKLER
+        && normalized_damerau_levenshtein(a, b) >= FUZZY_EDIT
+}
+
+/// How well a span matches one alias; compared lexicographically (greater is better).
+type Score = (u8, usize, usize, i64);
+
+fn score(span: &[String], alias: &[String]) -> Option<Score> {
+    if alias.is_empty() {
+        return None;
+    }
+    let exact_full =
+        span.len() == alias.len() && span.iter().zip(alias).all(|(a, b)| word_eq(a, b));
+    let mut matched = 0;
+    let mut exact = 0;
+    for w in span {
+        if alias.iter().any(|a| word_eq(w, a)) {
+            matched += 1;
+            exact += 1;
+        } else if alias.iter().any(|a| word_fuzzy(w, a)) {
+            matched += 1;
+        }
+    }
+    if matched == 0 {
+        return None;
+    }
+    let unmatched_alias = alias
+        .iter()
+        .filter(|a| !span.iter().any(|w| word_eq(w, a) || word_fuzzy(w, a)))
+        .count();
+    Some((
+        u8::from(exact_full),
+        matched,
+        exact,
+        -(unmatched_alias as i64),
+    ))
+}
+
+/// The (id, name) of every entity of a kind.
+fn entities(scene: &Scene, kind: Kind) -> Vec<(&str, &str)> {
+    match kind {
+        Kind::Object => scene
+            .objects
+            .iter()
+            .map(|o| (o.id.as_str(), o.name.as_str()))
+            .collect(),
+        Kind::Receptacle => scene
+            .receptacles
+            .iter()
+            .map(|r| (r.id.as_str(), r.name.as_str()))
+            .collect(),
+    }
+}
+
+/// Resolve a span of text to an entity of `kind`.
+pub fn resolve(scene: &Scene, kind: Kind, text: &str) -> Result<usize, NameError> {
+    let span = content_words(text);
+    let all = entities(scene, kind);
+    let unknown = || NameError::Unknown {
+        kind,
+        text: text.trim().to_string(),
+        known: nearest_names(&all, text),
+    };
+    if span.is_empty() {
+        return Err(unknown());
+    }
+    let mut scored: Vec<(usize, Score)> = all
+        .iter()
+        .enumerate()
+        .filter_map(|(k, (id, name))| {
+            let s1 = score(&span, &content_words(id));
+            let s2 = score(&span, &content_words(name));
+            s1.max(s2).map(|s| (k, s))
+        })
+        .collect();
+    scored.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+    let Some(&(best, top)) = scored.first() else {
+        return Err(unknown());
+    };
+    let tied: Vec<usize> = scored
+        .iter()
+        .filter(|(_, s)| *s == top)
+        .map(|(k, _)| *k)
+        .collect();
+    if tied.len() > 1 {
+        return Err(NameError::Ambiguous {
+            kind,
+            text: text.trim().to_string(),
+            candidates: tied.iter().map(|&k| all[k].1.to_string()).collect(),
+        });
+    }
+    Ok(best)
+}
+
+/// Resolve an object name.
+pub fn resolve_object(scene: &Scene, text: &str) -> Result<usize, NameError> {
+    resolve(scene, Kind::Object, text)
+}
+
+/// Resolve a receptacle name.
+pub fn resolve_receptacle(scene: &Scene, text: &str) -> Result<usize, NameError> {
+    resolve(scene, Kind::Receptacle, text)
+}
+
+/// Up to 8 names, most similar to `text` first (all of them when there are few).
+fn nearest_names(all: &[(&str, &str)], text: &str) -> Vec<String> {
+    let t = text.trim().to_lowercase();
+    let mut names: Vec<(f64, &str)> = all.iter().map(|(_, n)| (jaro_winkler(&t, n), *n)).collect();
+    names.sort_by(|a, b| b.0.total_cmp(&a.0));
+    names
+        .into_iter()
+        .take(8)
+        .map(|(_, n)| n.to_string())
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn words_match_with_plurals_and_typos() {
+        assert!(word_eq("drawer", "drawers"));
+        assert!(word_eq("glass", "glasses"));
+        assert!(!word_eq("bag", "bags2"));
+        assert!(word_fuzzy("kettel", "kettle"));
+        assert!(word_fuzzy("towl", "towel"));
+        assert!(!word_fuzzy("table", "cable"));
+        assert!(!word_fuzzy("candle", "cable"));
+        assert!(!word_fuzzy("tea", "tee"));
+    }
+}
