@@ -1,7 +1,9 @@
 //! Resolving what a person calls an object or a receptacle ("the cleaner", "island",
 //! "fruit bowl") to a scene index, by ids, names and words of names with fuzzy word
-//! matching. The most specific match wins; ties and unknown names are reported with the
-//! candidates, never guessed.
+//! matching. The best match wins: an exact name, then the most words matched, then a
+//! match of the head noun ("island" → kitchen island, not bowl on the kitchen island),
+//! then exact over fuzzy words; ties and unknown names are reported with the candidates,
+//! never guessed.
 
 use crate::scene::Scene;
 use strsim::{jaro_winkler, normalized_damerau_levenshtein};
@@ -90,9 +92,24 @@ pub fn word_fuzzy(a: &str, b: &str) -> bool {
 }
 
 /// How well a span matches one alias; compared lexicographically (greater is better).
-type Score = (u8, usize, usize, i64);
+type Score = (u8, usize, bool, usize);
 
-fn score(span: &[String], alias: &[String]) -> Option<Score> {
+/// The head noun of a name: the last word before a preposition ("bowl on kitchen
+/// island" → bowl, "bag of potatoes" → bag), else the last word.
+fn head(name: &str) -> Option<String> {
+    let lower = name.to_lowercase();
+    let words: Vec<&str> = lower
+        .split(|c: char| !c.is_alphanumeric())
+        .filter(|w| !w.is_empty())
+        .collect();
+    let cut = words
+        .iter()
+        .position(|w| matches!(*w, "on" | "of" | "in" | "with" | "for" | "under" | "by"))
+        .unwrap_or(words.len());
+    words[..cut].last().map(|w| w.to_string())
+}
+
+fn score(span: &[String], alias: &[String], head: Option<&str>) -> Option<Score> {
     if alias.is_empty() {
         return None;
     }
@@ -111,16 +128,8 @@ fn score(span: &[String], alias: &[String]) -> Option<Score> {
     if matched == 0 {
         return None;
     }
-    let unmatched_alias = alias
-        .iter()
-        .filter(|a| !span.iter().any(|w| word_eq(w, a) || word_fuzzy(w, a)))
-        .count();
-    Some((
-        u8::from(exact_full),
-        matched,
-        exact,
-        -(unmatched_alias as i64),
-    ))
+    let head_matched = head.is_some_and(|h| span.iter().any(|w| word_eq(w, h) || word_fuzzy(w, h)));
+    Some((u8::from(exact_full), matched, head_matched, exact))
 }
 
 /// The (id, name) of every entity of a kind.
@@ -155,8 +164,12 @@ pub fn resolve(scene: &Scene, kind: Kind, text: &str) -> Result<usize, NameError
         .iter()
         .enumerate()
         .filter_map(|(k, (id, name))| {
-            let s1 = score(&span, &content_words(id));
-            let s2 = score(&span, &content_words(name));
+            let s1 = score(
+                &span,
+                &content_words(id),
+                head(&id.replace('_', " ")).as_deref(),
+            );
+            let s2 = score(&span, &content_words(name), head(name).as_deref());
             s1.max(s2).map(|s| (k, s))
         })
         .collect();

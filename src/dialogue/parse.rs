@@ -1065,7 +1065,17 @@ fn weights(w: &[&str]) -> Option<Parsed> {
     let mut all_used = vec![false; w.len()];
     let named = constructs(w, &mut all_used);
     if named.is_empty() {
-        return single_letter_set(w);
+        if let Some(r) = single_letter_set(w) {
+            return Some(r);
+        }
+        let mut used = vec![false; w.len()];
+        let directed = [ZERO, LESS, MORE].iter().any(|p| consume(w, &mut used, p));
+        return directed.then(|| {
+            Err(refuse_with(
+                "more or less of what? Name a construct: layout, convenience, grouping or what other people expect",
+                &["convenience matters more to me", "a bit less about layout"],
+            ))
+        });
     }
     if let Some(n) = number(w) {
         return Some(match (n, named.as_slice()) {
@@ -1119,8 +1129,13 @@ fn single_letter_set(w: &[&str]) -> Option<Parsed> {
 fn clause(c: &[&str]) -> Result<Option<WeightChange>, NotUnderstood> {
     let mut used = vec![false; c.len()];
     let named = constructs(c, &mut used);
-    let zero = consume(c, &mut used, ZERO);
+    let all = consume(
+        c,
+        &mut used,
+        &[&["do", "not", "care", "at", "all"], &["not", "at", "all"]],
+    );
     let less = consume(c, &mut used, LESS);
+    let zero = consume(c, &mut used, ZERO) || all;
     let more = consume(c, &mut used, MORE);
     let construct = match named.as_slice() {
         [] if zero || less || more => {

@@ -1,0 +1,232 @@
+//! Exact wording of explanations on a tiny hand-made scene.
+
+use whereto::constructs::Weights;
+use whereto::explain::{ExplainError, explain_placement, explain_versus};
+use whereto::planner::Constraints;
+use whereto::scene::{Scene, from_json_str};
+
+/// Four receptacles in a row along x (1 m apart), one slot each except the counter (2).
+pub const TINY: &str = r#"{
+  "id": "tiny",
+  "slot_pitch": 0.3,
+  "objects": [
+    {"id": "surface_cleaner_bottle", "name": "surface cleaner bottle", "size": [0.1,0.1,0.25], "usage": 1, "spatial_prior": [0.0, 0.0, 0.9], "tags": ["cleaning"]},
+    {"id": "electric_kettle", "name": "kettle", "size": [0.2,0.2,0.25], "usage": 14, "spatial_prior": [0.0, 0.0, 0.9], "spatial_anchor": "sink"},
+    {"id": "apples", "size": [0.1,0.1,0.1], "usage": 7, "spatial_prior": [3.0, 0.0, 0.9]},
+    {"id": "bananas", "size": [0.1,0.1,0.1], "usage": 7, "spatial_prior": [3.0, 0.0, 0.9]}
+  ],
+  "receptacles": [
+    {"id": "countertop", "accessibility": 1.0, "surfaces": [{"center": [0.0, 0.0, 0.9], "extent": [0.6, 0.3]}]},
+    {"id": "lower_cabinet", "name": "lower cabinet", "access": "door", "accessibility": 0.3, "surfaces": [{"center": [1.0, 0.0, 0.3], "extent": [0.3, 0.3], "clearance": 0.3}]},
+    {"id": "upper_cupboards", "name": "upper cupboards", "access": "door", "accessibility": 0.5, "surfaces": [{"center": [2.0, 0.0, 1.6], "extent": [0.3, 0.3], "clearance": 0.2}]},
+    {"id": "bowl_on_kitchen_island", "name": "bowl on the kitchen island", "accessibility": 0.9, "surfaces": [{"center": [3.0, 0.0, 0.9], "extent": [0.6, 0.3]}]}
+  ],
+  "affinities": [{"a": "apples", "b": "bananas", "value": 0.9, "reason": "fruit goes together"}],
+  "commonsense": [
+    {"object": "surface_cleaner_bottle", "receptacle": "countertop", "score": 0.3},
+    {"object": "surface_cleaner_bottle", "receptacle": "lower_cabinet", "score": 1.0, "note": "cleaning products are kept away from food"},
+    {"object": "surface_cleaner_bottle", "receptacle": "upper_cupboards", "score": 0.2},
+    {"object": "surface_cleaner_bottle", "receptacle": "bowl_on_kitchen_island", "score": 0.0},
+    {"object": "electric_kettle", "receptacle": "countertop", "score": 1.0},
+    {"object": "electric_kettle", "receptacle": "lower_cabinet", "score": 0.3},
+    {"object": "electric_kettle", "receptacle": "upper_cupboards", "score": 0.3},
+    {"object": "electric_kettle", "receptacle": "bowl_on_kitchen_island", "score": 0.0},
+    {"object": "apples", "receptacle": "countertop", "score": 0.5},
+    {"object": "apples", "receptacle": "lower_cabinet", "score": 0.1},
+    {"object": "apples", "receptacle": "upper_cupboards", "score": 0.2},
+    {"object": "apples", "receptacle": "bowl_on_kitchen_island", "score": 1.0},
+    {"object": "bananas", "receptacle": "countertop", "score": 0.5},
+    {"object": "bananas", "receptacle": "lower_cabinet", "score": 0.1},
+    {"object": "bananas", "receptacle": "upper_cupboards", "score": 0.2},
+    {"object": "bananas", "receptacle": "bowl_on_kitchen_island", "score": 1.0}
+  ]
+}"#;
+
+fn tiny() -> Scene {
+    from_json_str(TINY, "tiny").expect("tiny scene is valid")
+}
+
+fn slot_in(scene: &Scene, receptacle: &str, k: usize) -> usize {
+    let r = scene.receptacle_index(receptacle).unwrap();
+    scene
+        .slots
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.receptacle == r)
+        .nth(k)
+        .unwrap()
+        .0
+}
+
+fn arrangement(s: &Scene) -> Vec<usize> {
+    vec![
+        slot_in(s, "lower_cabinet", 0),
+        slot_in(s, "countertop", 0),
+        slot_in(s, "bowl_on_kitchen_island", 0),
+        slot_in(s, "bowl_on_kitchen_island", 1),
+    ]
+}
+
+fn text(w: [f64; 4], object: usize, c: &Constraints) -> String {
+    let s = tiny();
+    let w = Weights::new(w).unwrap();
+    explain_placement(&s, &w, &arrangement(&s), object, c).text
+}
+
+const CLEANER: usize = 0;
+const KETTLE: usize = 1;
+const BANANAS: usize = 3;
+
+#[test]
+fn primary_with_secondary_and_trade_off() {
+    assert_eq!(
+        text([0.25; 4], CLEANER, &Constraints::default()),
+        "Surface cleaner bottle → lower cabinet, mainly for habitual convenience: you use it about once a week, \
+         so it can live somewhere out of the way; commonsense appropriateness helps too: cleaning products are \
+         kept away from food. The countertop would be closer to its usual spot (spatial practicality), but that \
+         mattered less to you."
+    );
+}
+
+#[test]
+fn commonsense_note_is_the_evidence() {
+    assert_eq!(
+        text([0.1, 0.1, 0.1, 0.7], CLEANER, &Constraints::default()),
+        "Surface cleaner bottle → lower cabinet, mainly for commonsense appropriateness: cleaning products are kept away from food."
+    );
+}
+
+#[test]
+fn a_better_alternative_is_admitted() {
+    assert_eq!(
+        text([0.6, 0.1, 0.2, 0.1], CLEANER, &Constraints::default()),
+        "Surface cleaner bottle → lower cabinet, although the countertop would score slightly higher (mostly spatial practicality)."
+    );
+}
+
+#[test]
+fn pinned_objects_say_so() {
+    let s = tiny();
+    let pin = Constraints {
+        pins: vec![(CLEANER, s.receptacle_index("lower_cabinet").unwrap())],
+        bans: vec![],
+    };
+    assert_eq!(
+        text([0.6, 0.1, 0.2, 0.1], CLEANER, &pin),
+        "Surface cleaner bottle → lower cabinet: you asked for it to be here. Without the pin, the countertop would \
+         suit your preferences better (mostly spatial practicality)."
+    );
+    assert_eq!(
+        text([0.1, 0.1, 0.1, 0.7], CLEANER, &pin),
+        "Surface cleaner bottle → lower cabinet: you asked for it to be here. It would be my choice anyway \
+         (commonsense appropriateness: cleaning products are kept away from food)."
+    );
+}
+
+#[test]
+fn no_free_alternative() {
+    let ex = {
+        let s = tiny();
+        let w = Weights::uniform();
+        explain_placement(&s, &w, &arrangement(&s), KETTLE, &Constraints::default())
+    };
+    assert!(ex.runner_up.is_none());
+    assert_eq!(ex.contributions, [0.0; 4]);
+    assert_eq!(
+        ex.text,
+        "Kettle → countertop: the other places it fits are all taken."
+    );
+}
+
+#[test]
+fn neighbours_with_their_reason() {
+    let t = text([0.05, 0.05, 0.85, 0.05], BANANAS, &Constraints::default());
+    assert!(
+        t.starts_with("Bananas → bowl on the kitchen island, mainly for semantic coherence: it is next to the apples (fruit goes together)."),
+        "{t}"
+    );
+}
+
+#[test]
+fn natural_spot_and_easiest_reach() {
+    let s = tiny();
+    let x = arrangement(&s);
+    let t = explain_versus(
+        &s,
+        &Weights::new([0.1, 0.6, 0.1, 0.2]).unwrap(),
+        &x,
+        KETTLE,
+        1,
+        &Constraints::default(),
+    )
+    .unwrap()
+    .text;
+    assert_eq!(
+        t,
+        "Kettle → countertop rather than the lower cabinet, mainly for habitual convenience: you use it several \
+         times a day, and this is the easiest place to reach. (Putting it there would mean swapping it with the \
+         surface cleaner bottle.)"
+    );
+    let t = explain_versus(
+        &s,
+        &Weights::new([0.6, 0.1, 0.2, 0.1]).unwrap(),
+        &x,
+        KETTLE,
+        3,
+        &Constraints::default(),
+    )
+    .unwrap()
+    .text;
+    assert!(
+        t.contains("mainly for spatial practicality: this is its natural spot, by the sink."),
+        "{t}"
+    );
+}
+
+#[test]
+fn why_not_a_place_it_cannot_fit() {
+    let s = tiny();
+    let x = arrangement(&s);
+    let upper = s.receptacle_index("upper_cupboards").unwrap();
+    let e = explain_versus(
+        &s,
+        &Weights::uniform(),
+        &x,
+        KETTLE,
+        upper,
+        &Constraints::default(),
+    )
+    .unwrap_err();
+    assert!(matches!(e, ExplainError::DoesNotFit { .. }));
+    assert_eq!(
+        e.to_string(),
+        "the kettle cannot go in the upper cupboards: it is too tall (0.25 m; there is 0.20 m of room)"
+    );
+    let here = explain_versus(
+        &s,
+        &Weights::uniform(),
+        &x,
+        KETTLE,
+        0,
+        &Constraints::default(),
+    )
+    .unwrap_err();
+    assert!(matches!(here, ExplainError::AlreadyThere { .. }));
+}
+
+#[test]
+fn json_form_has_the_fields_plan_json_needs() {
+    let s = tiny();
+    let w = Weights::uniform();
+    let ex = explain_placement(&s, &w, &arrangement(&s), CLEANER, &Constraints::default());
+    let j = ex.to_json(&s);
+    assert_eq!(j["primary_construct"], "habitual");
+    assert_eq!(j["runner_up"]["receptacle"], "countertop");
+    assert_eq!(j["runner_up"]["position"].as_array().map(Vec::len), Some(3));
+    assert_eq!(j["explanation"], ex.text.as_str());
+    let sum: f64 = ["spatial", "habitual", "semantic", "commonsense"]
+        .iter()
+        .map(|k| j["contributions"][k].as_f64().unwrap())
+        .sum();
+    assert!((sum - j["runner_up"]["margin"].as_f64().unwrap()).abs() < 1e-12);
+}
