@@ -166,6 +166,9 @@ fn explanations_match_the_decomposition_on_reference_plans() {
                 },
             );
             let mcts_optimal = certified && mcts.reward >= exact.reward - 1e-12;
+            eprintln!(
+                "{name} {profile:?}: exact certified {certified}, mcts optimal {mcts_optimal}"
+            );
             check_arrangement(
                 &scene,
                 &w,
