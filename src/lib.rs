@@ -4,6 +4,7 @@
 //! around it and never leak IO into the core.
 
 pub mod bench;
+pub mod chat;
 pub mod constructs;
 pub mod dialogue;
 pub mod explain;

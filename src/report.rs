@@ -64,13 +64,28 @@ pub fn plan_json(session: &Session, outcome: &PlanOutcome) -> Value {
         .enumerate()
         .map(|(i, &s)| {
             let slot = &scene.slots[s];
-            json!({
+            let mut v = json!({
                 "object": scene.objects[i].id,
                 "receptacle": scene.receptacles[slot.receptacle].id,
                 "position": v3(&slot.position),
                 "surface": slot.surface,
                 "slot": s,
-            })
+            });
+            if let Some(e) = outcome.explanations.get(i) {
+                let ej = e.to_json(scene);
+                for key in [
+                    "explanation",
+                    "primary_construct",
+                    "secondary_construct",
+                    "against_construct",
+                    "pinned",
+                    "runner_up",
+                    "contributions",
+                ] {
+                    v[key] = ej[key].clone();
+                }
+            }
+            v
         })
         .collect();
     let c = &session.constraints;

@@ -3,6 +3,7 @@
 //! planner settings. Planning, trajectories and reports are computed here once.
 
 use crate::constructs::Weights;
+use crate::explain::{Explanation, explain_all};
 use crate::planner::{
     self, Budget, Constraints, Plan, PlanError, PlanOptions, PlannerKind, Problem, Progress, Step,
 };
@@ -32,6 +33,8 @@ impl Default for PlannerConfig {
 pub struct PlanOutcome {
     pub plan: Plan,
     pub trajectory: Vec<Step>,
+    /// One explanation per object, computed from the score decomposition.
+    pub explanations: Vec<Explanation>,
 }
 
 /// Facts stated by the person, by id (as stored), applied to a scene.
@@ -167,6 +170,16 @@ impl Session {
             },
         );
         let trajectory = planner::trajectory(&self.scene, &plan);
-        Ok(PlanOutcome { plan, trajectory })
+        let explanations = explain_all(
+            &self.scene,
+            &self.weights,
+            &plan.arrangement,
+            &self.constraints,
+        );
+        Ok(PlanOutcome {
+            plan,
+            trajectory,
+            explanations,
+        })
     }
 }

@@ -1,8 +1,10 @@
 //! Command-line interface: thin subcommands over the library's `Session`.
 
 pub mod bench;
+pub mod chat;
 pub mod common;
 pub mod eval;
+pub mod explain;
 pub mod plan;
 pub mod profile;
 pub mod questionnaire;
@@ -37,6 +39,10 @@ pub enum Command {
     Scene(scene::SceneArgs),
     /// Object accuracy and Jaccard similarity of a plan against a ground truth.
     Eval(eval::EvalArgs),
+    /// Why is an object where it is, and why not somewhere else?
+    Explain(explain::ExplainArgs),
+    /// Talk it over: re-weight, state facts, pin, ban, ask why, undo.
+    Chat(chat::ChatArgs),
     /// Planner quality and speed (reference and synthetic scenes).
     Bench(bench::BenchArgs),
 }
@@ -65,5 +71,7 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
         Command::Scene(a) => scene::run(a, &db),
         Command::Eval(a) => eval::run(a, &db),
         Command::Bench(a) => bench::run(a),
+        Command::Explain(a) => explain::run(a, &db),
+        Command::Chat(a) => chat::run(a, &db, None),
     }
 }

@@ -75,14 +75,21 @@ pub fn print_plan(session: &Session, outcome: &PlanOutcome, source: &str) {
         .unwrap_or(10);
     for (i, &s) in plan.arrangement.iter().enumerate() {
         let r = &scene.receptacles[scene.slots[s].receptacle];
-        let pinned = session.constraints.pinned(i).is_some();
+        let primary = outcome
+            .explanations
+            .get(i)
+            .map(|e| e.primary.title())
+            .unwrap_or("");
         println!(
-            "  {:<width$}  →  {}{}",
-            scene.objects[i].name,
-            r.name,
-            if pinned { "  (pinned)" } else { "" }
+            "  {:<width$}  →  {:<34} {primary}",
+            scene.objects[i].name, r.name
         );
     }
+    println!();
+    for e in &outcome.explanations {
+        println!("  • {}", whereto::dialogue::sanitize(&e.text));
+    }
+    println!();
     let f = plan.scores.0;
     println!(
         "scores: spatial {:.3}  habitual {:.3}  semantic {:.3}  commonsense {:.3}   R = {:.4}",

@@ -1,0 +1,73 @@
+//! `whereto explain`: "why here?" and, with `--versus`, "why not there?".
+
+use super::common::{PlannerArgs, WeightArgs, session_for};
+use anyhow::{Result, anyhow};
+use clap::Args;
+use std::path::Path;
+use whereto::dialogue::names::{resolve_object, resolve_receptacle};
+
+#[derive(Args, Debug)]
+pub struct ExplainArgs {
+    #[arg(long)]
+    pub scene: String,
+    #[command(flatten)]
+    pub weights: WeightArgs,
+    #[command(flatten)]
+    pub planner: PlannerArgs,
+    /// The object to explain (id or name).
+    #[arg(long)]
+    pub object: String,
+    /// Why not this receptacle instead? (id or name)
+    #[arg(long)]
+    pub versus: Option<String>,
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: &ExplainArgs, db: &Path) -> Result<()> {
+    let mut session = session_for(&args.scene, &args.weights, db, true)?;
+    session.config = args.planner.config()?;
+    let scene = &session.scene;
+    let object = resolve_object(scene, &args.object)
+        .map_err(|e| anyhow!("--object '{}': {e}", args.object))?;
+    let versus = match &args.versus {
+        Some(r) => Some(resolve_receptacle(scene, r).map_err(|e| anyhow!("--versus '{r}': {e}"))?),
+        None => None,
+    };
+    let outcome = session.plan(None)?;
+    let arrangement = &outcome.plan.arrangement;
+    let e = match versus {
+        None => outcome.explanations[object].clone(),
+        Some(r) => whereto::explain::explain_versus(
+            scene,
+            &session.weights,
+            arrangement,
+            object,
+            r,
+            &session.constraints,
+        )?,
+    };
+    if args.json {
+        let mut v = e.to_json(scene);
+        v["scene"] = serde_json::json!(scene.id);
+        v["weights"] = session.weights.to_json();
+        v["margin"] = serde_json::json!(e.margin);
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    } else {
+        println!("{}", whereto::dialogue::sanitize(&e.text));
+        let c = e.contributions;
+        println!(
+            "weighted difference against {}: spatial {:+.4}  habitual {:+.4}  semantic {:+.4}  commonsense {:+.4}  (margin {:+.4})",
+            e.runner_up
+                .as_ref()
+                .map(|a| scene.receptacles[a.receptacle].id.as_str())
+                .unwrap_or("no alternative"),
+            c[0],
+            c[1],
+            c[2],
+            c[3],
+            e.margin
+        );
+    }
+    Ok(())
+}
