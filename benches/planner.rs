@@ -13,9 +13,15 @@ fn reference(c: &mut Criterion) {
         let scene = load(id).expect("reference scene");
         let w = Weights::new([0.34, 0.40, 0.18, 0.08]).expect("weights");
         let p = Problem::new(&scene, w, Constraints::default()).expect("satisfiable");
-        c.bench_function(&format!("{id}/mcts-default"), |b| b.iter(|| black_box(mcts(&p, &MctsConfig::default(), None).reward)));
-        c.bench_function(&format!("{id}/exact"), |b| b.iter(|| black_box(solve_exact(&p, None, None).reward)));
-        c.bench_function(&format!("{id}/greedy"), |b| b.iter(|| black_box(greedy(&p).reward)));
+        c.bench_function(&format!("{id}/mcts-default"), |b| {
+            b.iter(|| black_box(mcts(&p, &MctsConfig::default(), None).reward))
+        });
+        c.bench_function(&format!("{id}/exact"), |b| {
+            b.iter(|| black_box(solve_exact(&p, None, None).reward))
+        });
+        c.bench_function(&format!("{id}/greedy"), |b| {
+            b.iter(|| black_box(greedy(&p).reward))
+        });
     }
 }
 
@@ -24,10 +30,21 @@ fn throughput(c: &mut Criterion) {
     let p = Problem::new(&scene, Weights::uniform(), Constraints::default()).expect("satisfiable");
     let mut g = c.benchmark_group("n10-10k-iterations");
     g.throughput(criterion::Throughput::Elements(10_000));
-    for (name, rollout, actions) in
-        [("uct-random", Rollout::Random, Actions::Slot), ("default-rollout", Rollout::EpsilonGreedy(0.5), Actions::Receptacle)]
-    {
-        let cfg = MctsConfig { budget: Budget::iterations(10_000), rollout, actions, polish: false, ..MctsConfig::default() };
+    for (name, rollout, actions) in [
+        ("uct-random", Rollout::Random, Actions::Slot),
+        (
+            "default-rollout",
+            Rollout::EpsilonGreedy(0.5),
+            Actions::Receptacle,
+        ),
+    ] {
+        let cfg = MctsConfig {
+            budget: Budget::iterations(10_000),
+            rollout,
+            actions,
+            polish: false,
+            ..MctsConfig::default()
+        };
         g.bench_function(name, |b| b.iter(|| black_box(mcts(&p, &cfg, None).reward)));
     }
     g.finish();
