@@ -82,7 +82,8 @@ fn primary_with_secondary_and_trade_off() {
     assert_eq!(
         text([0.25; 4], CLEANER, &Constraints::default()),
         "Surface cleaner bottle → lower cabinet, mainly for habitual convenience: you use it about once a week, \
-         so it can live somewhere out of the way; commonsense appropriateness helps too: cleaning products are \
+         less often than your most-used things, so a less reachable spot suits it and keeps the handiest places \
+         free; commonsense appropriateness helps too: cleaning products are \
          kept away from food. The countertop would be closer to its usual spot (spatial practicality), but that \
          mattered less to you."
     );
