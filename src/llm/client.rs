@@ -1,0 +1,477 @@
+//! Chat-completions backends: the synchronous [`ChatBackend`] boundary, the real
+//! [`HttpBackend`] (reqwest on its own tokio runtime) and [`build_backend`].
+
+use super::config::{LlmChoice, LlmConfig, ResolvedLlm};
+use super::replay::{RecordingBackend, ReplayBackend};
+use super::{LlmError, Problem, sanitize_snippet};
+use serde::{Deserialize, Serialize};
+use serde_json::{Value, json};
+use sha2::{Digest, Sha256};
+use std::time::Duration;
+
+/// One chat message.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ChatMessage {
+    pub role: String,
+    pub content: String,
+}
+
+impl ChatMessage {
+    pub fn system(content: impl Into<String>) -> Self {
+        ChatMessage {
+            role: "system".into(),
+            content: content.into(),
+        }
+    }
+    pub fn user(content: impl Into<String>) -> Self {
+        ChatMessage {
+            role: "user".into(),
+            content: content.into(),
+        }
+    }
+    pub fn assistant(content: impl Into<String>) -> Self {
+        ChatMessage {
+            role: "assistant".into(),
+            content: content.into(),
+        }
+    }
+}
+
+/// A chat-completions request: exactly what is hashed for recordings and sent (as the
+/// body of `POST {base_url}/chat/completions`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChatRequest {
+    pub model: String,
+    pub messages: Vec<ChatMessage>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub response_format: Option<Value>,
+}
+
+impl ChatRequest {
+    /// The first user message (for error messages that name a request).
+    pub fn first_user(&self) -> &str {
+        self.messages
+            .iter()
+            .find(|m| m.role == "user")
+            .map(|m| m.content.as_str())
+            .unwrap_or("")
+    }
+}
+
+/// The part of a chat completion whereto uses. `content` is untrusted text.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChatReply {
+    pub content: String,
+    /// The model the server says answered (sanitised).
+    #[serde(default)]
+    pub model: Option<String>,
+    #[serde(default)]
+    pub finish_reason: Option<String>,
+}
+
+/// Something that answers chat requests, synchronously. Implementations must be usable
+/// from plain threads and from inside a running tokio runtime without panicking.
+pub trait ChatBackend: Send + Sync {
+    fn chat(&self, req: &ChatRequest) -> Result<ChatReply, LlmError>;
+    /// The server's base URL (or `replay:FILE`), for cache keys and messages.
+    fn base_url(&self) -> &str;
+    /// The model requests are made for.
+    fn model(&self) -> &str;
+}
+
+impl<B: ChatBackend + ?Sized> ChatBackend for Box<B> {
+    fn chat(&self, req: &ChatRequest) -> Result<ChatReply, LlmError> {
+        (**self).chat(req)
+    }
+    fn base_url(&self) -> &str {
+        (**self).base_url()
+    }
+    fn model(&self) -> &str {
+        (**self).model()
+    }
+}
+
+/// SHA-256 (hex) of the request body that matters: model, messages and response_format.
+pub fn request_hash(req: &ChatRequest) -> String {
+    let canonical = json!({
+        "model": req.model,
+        "messages": req.messages,
+        "response_format": req.response_format,
+    });
+    hex_sha256(canonical.to_string().as_bytes())
+}
+
+pub(crate) fn hex_sha256(bytes: &[u8]) -> String {
+    let digest = Sha256::digest(bytes);
+    digest.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// The backend for a resolved `--llm` choice; `None` for `off`.
+pub fn build_backend(resolved: &ResolvedLlm) -> Result<Option<Box<dyn ChatBackend>>, LlmError> {
+    let cfg = &resolved.config;
+    Ok(match &resolved.choice {
+        LlmChoice::Off => None,
+        LlmChoice::OpenAi | LlmChoice::Ollama => Some(Box::new(HttpBackend::new(cfg.clone())?)),
+        LlmChoice::Replay(path) => {
+            let model = cfg.model_given.then_some(cfg.model.as_str());
+            Some(Box::new(ReplayBackend::open(path, model)?))
+        }
+        LlmChoice::Record(path) => Some(Box::new(RecordingBackend::new(
+            HttpBackend::new(cfg.clone())?,
+            path,
+        )?)),
+    })
+}
+
+/// The real client: OpenAI-compatible chat completions over reqwest, with timeouts and
+/// retries (429 and 5xx with exponential backoff honouring `Retry-After`; never 401/403
+/// or `insufficient_quota`; a timeout once).
+pub struct HttpBackend {
+    config: LlmConfig,
+    client: reqwest::Client,
+    rt: Option<tokio::runtime::Runtime>,
+}
+
+impl std::fmt::Debug for HttpBackend {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("HttpBackend")
+            .field("config", &self.config)
+            .finish_non_exhaustive()
+    }
+}
+
+impl HttpBackend {
+    pub fn new(config: LlmConfig) -> Result<Self, LlmError> {
+        let err = |detail: String| LlmError::Server {
+            server: config.base_url.clone(),
+            model: config.model.clone(),
+            problem: Problem::Transport { detail },
+        };
+        let client = reqwest::Client::builder()
+            .connect_timeout(config.connect_timeout)
+            .read_timeout(config.read_timeout)
+            .user_agent(concat!("whereto/", env!("CARGO_PKG_VERSION")))
+            .build()
+            .map_err(|e| err(format!("cannot build the HTTP client: {e}")))?;
+        let rt = tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(1)
+            .thread_name("whereto-llm")
+            .enable_all()
+            .build()
+            .map_err(|e| err(format!("cannot start the async runtime: {e}")))?;
+        Ok(HttpBackend {
+            config,
+            client,
+            rt: Some(rt),
+        })
+    }
+
+    pub fn config(&self) -> &LlmConfig {
+        &self.config
+    }
+
+    fn error(&self, problem: Problem) -> LlmError {
+        LlmError::Server {
+            server: self.config.base_url.clone(),
+            model: self.config.model.clone(),
+            problem,
+        }
+    }
+}
+
+impl Drop for HttpBackend {
+    fn drop(&mut self) {
+        // Dropping a runtime blocks, which panics inside another runtime; this does not.
+        if let Some(rt) = self.rt.take() {
+            rt.shutdown_background();
+        }
+    }
+}
+
+impl ChatBackend for HttpBackend {
+    fn chat(&self, req: &ChatRequest) -> Result<ChatReply, LlmError> {
+        let Some(rt) = &self.rt else {
+            return Err(self.error(Problem::Transport {
+                detail: "the client was shut down".into(),
+            }));
+        };
+        let fut = send_with_retries(self.client.clone(), self.config.clone(), req.clone());
+        // Run on our own runtime and wait on a plain channel: works from a plain thread and
+        // from inside another runtime (no nested block_on).
+        let (tx, rx) = std::sync::mpsc::channel();
+        rt.spawn(async move {
+            let _ = tx.send(fut.await);
+        });
+        match rx.recv() {
+            Ok(r) => r.map_err(|p| self.error(p)),
+            Err(_) => Err(self.error(Problem::Transport {
+                detail: "the request task ended unexpectedly".into(),
+            })),
+        }
+    }
+    fn base_url(&self) -> &str {
+        &self.config.base_url
+    }
+    fn model(&self) -> &str {
+        &self.config.model
+    }
+}
+
+/// Does an error body say the server refused the requested response format?
+pub(crate) fn mentions_response_format(body: &str) -> bool {
+    let b = body.to_ascii_lowercase();
+    [
+        "response_format",
+        "json_schema",
+        "json schema",
+        "response format",
+        "json_object",
+    ]
+    .iter()
+    .any(|k| b.contains(k))
+}
+
+/// A one-line, sanitised summary of an error body (the server's `error.message` when it
+/// sends the OpenAI error shape).
+pub(crate) fn error_detail(body: &str) -> String {
+    let parsed: Option<Value> = serde_json::from_str(body).ok();
+    let msg = parsed.as_ref().and_then(|v| {
+        v.pointer("/error/message")
+            .and_then(Value::as_str)
+            .map(str::to_string)
+            .or_else(|| v.get("error").and_then(Value::as_str).map(str::to_string))
+            .or_else(|| {
+                v.get("detail").map(|d| {
+                    d.as_str()
+                        .map(str::to_string)
+                        .unwrap_or_else(|| d.to_string())
+                })
+            })
+            .or_else(|| v.get("message").and_then(Value::as_str).map(str::to_string))
+    });
+    sanitize_snippet(msg.as_deref().unwrap_or(body), 240)
+}
+
+fn retry_after(headers: &reqwest::header::HeaderMap) -> Option<Duration> {
+    let v = headers.get(reqwest::header::RETRY_AFTER)?.to_str().ok()?;
+    let secs: f64 = v.trim().parse().ok()?;
+    (secs.is_finite() && secs >= 0.0).then(|| Duration::from_secs_f64(secs.min(3600.0)))
+}
+
+async fn send_with_retries(
+    client: reqwest::Client,
+    config: LlmConfig,
+    req: ChatRequest,
+) -> Result<ChatReply, Problem> {
+    let url = format!("{}/chat/completions", config.base_url);
+    let mut attempts: u32 = 0;
+    let mut retries: u32 = 0;
+    let mut timeouts: u32 = 0;
+    loop {
+        attempts += 1;
+        let mut rb = client.post(&url).json(&req);
+        if let Some(key) = &config.api_key {
+            rb = rb.bearer_auth(key.expose());
+        }
+        let timeout_problem = || Problem::Timeout {
+            secs: config.read_timeout.as_secs(),
+            attempts,
+        };
+        let resp = match rb.send().await {
+            Ok(r) => r,
+            Err(e) if e.is_timeout() => {
+                if timeouts < 1 {
+                    timeouts += 1;
+                    continue;
+                }
+                return Err(if e.is_connect() {
+                    Problem::Connect {
+                        detail: format!(
+                            "no connection within {} s",
+                            config.connect_timeout.as_secs()
+                        ),
+                    }
+                } else {
+                    timeout_problem()
+                });
+            }
+            Err(e) if e.is_connect() => {
+                return Err(Problem::Connect {
+                    detail: connect_detail(&e),
+                });
+            }
+            Err(e) => {
+                return Err(Problem::Transport {
+                    detail: sanitize_snippet(&e.to_string(), 240),
+                });
+            }
+        };
+        let status = resp.status().as_u16();
+        let ra = retry_after(resp.headers());
+        let body = match resp.text().await {
+            Ok(t) => t,
+            Err(e) if e.is_timeout() => {
+                if timeouts < 1 {
+                    timeouts += 1;
+                    continue;
+                }
+                return Err(timeout_problem());
+            }
+            Err(e) => {
+                return Err(Problem::BadReply {
+                    detail: format!(
+                        "the reply body could not be read ({})",
+                        sanitize_snippet(&e.to_string(), 200)
+                    ),
+                });
+            }
+        };
+        if (200..300).contains(&status) {
+            return parse_completion(&body);
+        }
+        let detail = error_detail(&body);
+        let status_problem = |attempts| Problem::Status {
+            status,
+            body: body.clone(),
+            detail: detail.clone(),
+            attempts,
+        };
+        let transient = match status {
+            429 => {
+                if body.contains("insufficient_quota") {
+                    return Err(Problem::Quota { detail });
+                }
+                true
+            }
+            // A server that cannot do the requested response format is not going to
+            // learn it by being asked again: let the caller fall back at once.
+            s if s >= 500 => !(req.response_format.is_some() && mentions_response_format(&body)),
+            _ => false,
+        };
+        if !transient || retries >= config.max_retries {
+            return Err(status_problem(attempts));
+        }
+        let delay = config.backoff.delay(retries, ra);
+        retries += 1;
+        tokio::time::sleep(delay).await;
+    }
+}
+
+fn connect_detail(e: &reqwest::Error) -> String {
+    let mut source: Option<&dyn std::error::Error> = Some(e);
+    let mut last = String::new();
+    while let Some(s) = source {
+        last = s.to_string();
+        source = s.source();
+    }
+    let l = last.to_ascii_lowercase();
+    if l.contains("refused") {
+        "connection refused".into()
+    } else if l.contains("dns") || l.contains("resolve") || l.contains("lookup") {
+        format!(
+            "the host name did not resolve: {}",
+            sanitize_snippet(&last, 160)
+        )
+    } else {
+        sanitize_snippet(&last, 200)
+    }
+}
+
+/// Parse a chat-completions body; never indexes `choices[0]` unchecked.
+pub(crate) fn parse_completion(body: &str) -> Result<ChatReply, Problem> {
+    let v: Value = serde_json::from_str(body).map_err(|e| Problem::BadReply {
+        detail: format!(
+            "the body is not valid JSON ({e}); it may have been cut off: {}",
+            sanitize_snippet(body, 120)
+        ),
+    })?;
+    let choice = v
+        .get("choices")
+        .and_then(Value::as_array)
+        .and_then(|c| c.first())
+        .ok_or_else(|| Problem::BadReply {
+            detail: "no choices in the completion".into(),
+        })?;
+    let message = choice.get("message");
+    let content = message
+        .and_then(|m| m.get("content"))
+        .and_then(Value::as_str);
+    let Some(content) = content else {
+        let refusal = message
+            .and_then(|m| m.get("refusal"))
+            .and_then(Value::as_str)
+            .map(|r| format!("the model refused: {}", sanitize_snippet(r, 200)));
+        return Err(Problem::BadReply {
+            detail: refusal.unwrap_or_else(|| "the first choice has no message content".into()),
+        });
+    };
+    Ok(ChatReply {
+        content: content.to_string(),
+        model: v
+            .get("model")
+            .and_then(Value::as_str)
+            .map(|m| sanitize_snippet(m, 120)),
+        finish_reason: choice
+            .get("finish_reason")
+            .and_then(Value::as_str)
+            .map(|m| sanitize_snippet(m, 40)),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_completions_defensively() {
+        let ok = r#"{"model":"m\u001b[31m","choices":[{"message":{"role":"assistant","content":"hi"},"finish_reason":"stop"}]}"#;
+        let r = parse_completion(ok).unwrap();
+        assert_eq!(r.content, "hi");
+        assert_eq!(r.model.as_deref(), Some("m"));
+        assert!(matches!(
+            parse_completion(r#"{"choices":[]}"#),
+            Err(Problem::BadReply { .. })
+        ));
+        assert!(matches!(
+            parse_completion(r#"{"choices":[{"message":{}}]}"#),
+            Err(Problem::BadReply { .. })
+        ));
+        assert!(matches!(
+            parse_completion(r#"{"choices":[{"mess"#),
+            Err(Problem::BadReply { .. })
+        ));
+        let refused = r#"{"choices":[{"message":{"content":null,"refusal":"no"}}]}"#;
+        assert!(
+            parse_completion(refused)
+                .unwrap_err()
+                .to_string()
+                .contains("refused")
+        );
+    }
+
+    #[test]
+    fn hash_depends_on_model_messages_and_format() {
+        let a = ChatRequest {
+            model: "m".into(),
+            messages: vec![ChatMessage::user("x")],
+            response_format: None,
+        };
+        let mut b = a.clone();
+        assert_eq!(request_hash(&a), request_hash(&b));
+        b.response_format = Some(json!({"type": "json_object"}));
+        assert_ne!(request_hash(&a), request_hash(&b));
+        let mut c = a.clone();
+        c.model = "n".into();
+        assert_ne!(request_hash(&a), request_hash(&c));
+        assert_eq!(request_hash(&a).len(), 64);
+    }
+
+    #[test]
+    fn error_detail_prefers_the_message() {
+        assert_eq!(
+            error_detail(r#"{"error":{"message":"bad key","type":"x"}}"#),
+            "bad key"
+        );
+        assert_eq!(error_detail("plain\u{1b}[31m text"), "plain text");
+    }
+}

@@ -1,0 +1,32 @@
+//! The LLM shell: an OpenAI-compatible chat-completions client (with recording and
+//! replay), structured JSON requests with local validation, and the commonsense priors
+//! (f4) derived from a JSON graph of the scene.
+//!
+//! Everything here is synchronous at the boundary ([`ChatBackend::chat`] blocks), so the
+//! pure core and the CLI need no async; [`HttpBackend`] drives reqwest on its own tokio
+//! runtime and is safe to call from inside another runtime or from a TUI thread.
+//!
+//! Nothing a server returns is trusted: replies are parsed and validated locally,
+//! every string that may reach a terminal goes through [`sanitize`], and the API key is a
+//! [`Secret`] that never prints.
+
+pub mod cache;
+pub mod client;
+pub mod config;
+mod error;
+pub mod json;
+pub mod priors;
+pub mod prompt;
+pub mod replay;
+mod sanitize;
+
+pub use cache::{MemoryCache, PriorCache, cache_key};
+pub use client::{
+    ChatBackend, ChatMessage, ChatReply, ChatRequest, HttpBackend, build_backend, request_hash,
+};
+pub use config::{LlmArgs, LlmChoice, LlmConfig, ResolvedLlm, Secret};
+pub use error::{LlmError, Problem};
+pub use json::{FormatMode, JsonMeta, extract_json, json_request};
+pub use priors::{PriorSource, PriorsOptions, PriorsOutcome, derive_priors, scene_graph};
+pub use replay::{RecordingBackend, ReplayBackend};
+pub use sanitize::{sanitize, sanitize_snippet};

@@ -1,0 +1,106 @@
+//! Terminal-safe text: strip escape sequences and control characters from untrusted
+//! strings (LLM replies, server error bodies) before they can reach a terminal.
+
+/// Remove ANSI/VT escape sequences (CSI, OSC, DCS/PM/APC strings, two-byte escapes),
+/// C0 controls other than `\n` and `\t`, DEL, C1 controls (U+0080–U+009F, including the
+/// single-character CSI U+009B) and bidirectional overrides (U+202A–U+202E,
+/// U+2066–U+2069) that can make text display differently from what it is.
+pub fn sanitize(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    let mut it = s.chars().peekable();
+    while let Some(c) = it.next() {
+        match c {
+            '\u{1b}' => match it.next() {
+                // CSI: parameters and intermediates, then one final byte 0x40..=0x7e.
+                Some('[') => {
+                    for c in it.by_ref() {
+                        if ('\u{40}'..='\u{7e}').contains(&c) {
+                            break;
+                        }
+                    }
+                }
+                // OSC, DCS, SOS, PM, APC: a string ended by BEL or ST (ESC \).
+                Some(']' | 'P' | 'X' | '^' | '_') => skip_string(&mut it),
+                // Any other escape: ESC + one character (already consumed).
+                _ => {}
+            },
+            '\u{9b}' => {
+                for c in it.by_ref() {
+                    if ('\u{40}'..='\u{7e}').contains(&c) {
+                        break;
+                    }
+                }
+            }
+            '\u{9d}' | '\u{90}' | '\u{98}' | '\u{9e}' | '\u{9f}' => skip_string(&mut it),
+            '\n' | '\t' => out.push(c),
+            c if c.is_control() => {}
+            '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}' => {}
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+fn skip_string(it: &mut std::iter::Peekable<std::str::Chars<'_>>) {
+    while let Some(c) = it.next() {
+        match c {
+            '\u{7}' | '\u{9c}' => break,
+            '\u{1b}' => {
+                if it.peek() == Some(&'\\') {
+                    it.next();
+                }
+                break;
+            }
+            _ => {}
+        }
+    }
+}
+
+/// [`sanitize`], newlines folded to spaces, and cut to at most `max` characters (with
+/// `…` when cut): for quoting untrusted text inside a one-line message.
+pub fn sanitize_snippet(s: &str, max: usize) -> String {
+    let clean: String = sanitize(s)
+        .chars()
+        .map(|c| if c == '\n' || c == '\t' { ' ' } else { c })
+        .collect();
+    let clean = clean.trim();
+    if clean.chars().count() > max {
+        let mut cut: String = clean.chars().take(max).collect();
+        cut.push('…');
+        cut
+    } else {
+        clean.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn strips_csi_osc_and_controls() {
+        assert_eq!(sanitize("a\u{1b}[31mred\u{1b}[0m b"), "ared b");
+        assert_eq!(sanitize("\u{1b}[2J\u{1b}[Hclear"), "clear");
+        assert_eq!(sanitize("x\u{1b}]0;title\u{7}y"), "xy");
+        assert_eq!(
+            sanitize("x\u{1b}]8;;http://e\u{1b}\\link\u{1b}]8;;\u{1b}\\y"),
+            "xlinky"
+        );
+        assert_eq!(sanitize("bell\u{7}\u{8}\r\0!"), "bell!");
+        assert_eq!(sanitize("c1\u{9b}31mred"), "c1red");
+        assert_eq!(sanitize("bidi\u{202e}txt"), "biditxt");
+        assert_eq!(
+            sanitize("keep\nlines\tand tabs, ünïcödé"),
+            "keep\nlines\tand tabs, ünïcödé"
+        );
+        assert_eq!(sanitize("\u{1b}"), "");
+        assert_eq!(sanitize("\u{1b}[31"), "");
+        assert_eq!(sanitize("\u{1b}cz"), "z");
+    }
+
+    #[test]
+    fn snippet_folds_and_cuts() {
+        assert_eq!(sanitize_snippet(" a\nb\u{1b}[1m c ", 10), "a b c");
+        assert_eq!(sanitize_snippet("abcdefghij", 4), "abcd…");
+    }
+}
