@@ -84,7 +84,7 @@ real_llm_start() {
   real_llm_log "starting llama_cpp.server on $(real_llm_url) (log: $REAL_LLM_LOG)"
   "$REAL_LLM_VENV/bin/python" -m llama_cpp.server --model "$REAL_LLM_GGUF" \
     --model_alias "$REAL_LLM_ALIAS" --host "$REAL_LLM_HOST" --port "$REAL_LLM_PORT" \
-    --n_ctx 4096 >"$REAL_LLM_LOG" 2>&1 &
+    --n_ctx 8192 >"$REAL_LLM_LOG" 2>&1 &
   echo $! >"$REAL_LLM_PIDFILE"
   local deadline=$((SECONDS + 60))
   until real_llm_ready; do

@@ -1,0 +1,83 @@
+//! Shared helpers of the `tests/llm_*.rs` suites (wiremock servers, replies, scenes).
+#![allow(dead_code)]
+
+use serde_json::{Value, json};
+use std::time::Duration;
+use whereto::llm::config::Backoff;
+use whereto::llm::{HttpBackend, LlmConfig};
+use whereto::scene::Scene;
+use wiremock::MockServer;
+
+/// A runtime for wiremock (its servers run on their own thread; the runtime only drives
+/// setup), and a started server.
+pub fn server() -> (tokio::runtime::Runtime, MockServer) {
+    let rt = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .unwrap();
+    let server = rt.block_on(MockServer::start());
+    (rt, server)
+}
+
+/// A fast config for a wiremock server: tiny backoff, short timeouts. `model` should be
+/// unique per test: the working response format is remembered per (URL, model) for the
+/// process, and wiremock reuses ports.
+pub fn config(server: &MockServer, model: &str) -> LlmConfig {
+    let mut c = LlmConfig::new(&format!("{}/v1", server.uri()), model);
+    c.read_timeout = Duration::from_secs(5);
+    c.connect_timeout = Duration::from_secs(2);
+    c.backoff = Backoff {
+        base: Duration::from_millis(10),
+        factor: 2.0,
+        cap: Duration::from_millis(50),
+        retry_after_cap: Duration::from_secs(2),
+    };
+    c
+}
+
+pub fn backend(server: &MockServer, model: &str) -> HttpBackend {
+    HttpBackend::new(config(server, model)).unwrap()
+}
+
+/// An OpenAI chat-completion body whose message content is `content`.
+pub fn completion(content: &str) -> Value {
+    json!({
+        "id": "chatcmpl-test",
+        "object": "chat.completion",
+        "model": "test-model",
+        "choices": [{"index": 0, "message": {"role": "assistant", "content": content}, "finish_reason": "stop"}],
+        "usage": {"prompt_tokens": 1, "completion_tokens": 1, "total_tokens": 2}
+    })
+}
+
+pub fn kitchen() -> Scene {
+    whereto::scene::load("kitchen").unwrap()
+}
+
+/// All candidate pairs of a scene as (object id, receptacle id).
+pub fn candidate_ids(scene: &Scene) -> Vec<(String, String)> {
+    whereto::llm::priors::candidate_pairs(scene)
+        .into_iter()
+        .flat_map(|(i, rs)| rs.into_iter().map(move |j| (i, j)).collect::<Vec<_>>())
+        .map(|(i, j)| (scene.objects[i].id.clone(), scene.receptacles[j].id.clone()))
+        .collect()
+}
+
+/// A complete, valid reply: a deterministic score in [0,1] for every candidate pair.
+pub fn full_reply(scene: &Scene) -> Value {
+    let scores: Vec<Value> = candidate_ids(scene)
+        .into_iter()
+        .enumerate()
+        .map(|(k, (o, r))| json!({"object": o, "receptacle": r, "score": ((k * 37) % 101) as f64 / 100.0}))
+        .collect();
+    json!({"scores": scores})
+}
+
+/// The JSON bodies of the requests a server received.
+pub fn bodies(rt: &tokio::runtime::Runtime, server: &MockServer) -> Vec<Value> {
+    rt.block_on(server.received_requests())
+        .unwrap_or_default()
+        .iter()
+        .map(|r| serde_json::from_slice(&r.body).unwrap_or(Value::Null))
+        .collect()
+}
