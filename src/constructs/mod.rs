@@ -64,10 +64,7 @@ pub fn decompose(scene: &Scene, arrangement: &[usize]) -> Vec<[f64; 4]> {
     assert_eq!(arrangement.len(), n, "arrangement must place every object");
     let nf = n as f64;
     let umax = scene.usage_max();
-    let pos: Vec<&Vector3<f64>> = arrangement
-        .iter()
-        .map(|&s| &scene.slots[s].position)
-        .collect();
+    let pos: Vec<&Vector3<f64>> = arrangement.iter().map(|&s| &scene.slots[s].position).collect();
     let mut out = Vec::with_capacity(n);
     for i in 0..n {
         let o = &scene.objects[i];
@@ -77,10 +74,7 @@ pub fn decompose(scene: &Scene, arrangement: &[usize]) -> Vec<[f64; 4]> {
         let f3 = if n < 2 {
             1.0
         } else {
-            let pen: f64 = (0..n)
-                .filter(|&j| j != i)
-                .map(|j| pair_penalty(scene.sigma(i, j), (pos[i] - pos[j]).norm()))
-                .sum();
+            let pen: f64 = (0..n).filter(|&j| j != i).map(|j| pair_penalty(scene.sigma(i, j), (pos[i] - pos[j]).norm())).sum();
             1.0 / nf - pen / (nf * (nf - 1.0))
         };
         let f4 = scene.commonsense_score(i, rec) / nf;
@@ -147,27 +141,13 @@ impl Evaluator {
                 unary[i * s_count + s] = (w[0] * f1 + w[1] * f2 + w[3] * f4) / nf;
             }
         }
-        let (pair_coef, base) = if n < 2 {
-            (0.0, w[2])
-        } else {
-            (2.0 * w[2] / (nf * (nf - 1.0)), w[2])
-        };
-        let partners = (0..n)
-            .map(|i| {
-                (0..n)
-                    .filter(|&j| j != i && scene.sigma(i, j) != 0.0)
-                    .collect()
-            })
-            .collect();
+        let (pair_coef, base) = if n < 2 { (0.0, w[2]) } else { (2.0 * w[2] / (nf * (nf - 1.0)), w[2]) };
+        let partners = (0..n).map(|i| (0..n).filter(|&j| j != i && scene.sigma(i, j) != 0.0).collect()).collect();
         Evaluator {
             n,
             n_slots: s_count,
             unary,
-            pos: scene
-                .slots
-                .iter()
-                .map(|s| [s.position.x, s.position.y, s.position.z])
-                .collect(),
+            pos: scene.slots.iter().map(|s| [s.position.x, s.position.y, s.position.z]).collect(),
             slot_receptacle: scene.slots.iter().map(|s| s.receptacle).collect(),
             sigma: scene.affinity.clone(),
             pair_coef,
@@ -192,11 +172,7 @@ impl Evaluator {
     #[inline]
     pub fn pair(&self, i: usize, s: usize, j: usize, t: usize) -> f64 {
         let sigma = self.sigma[i * self.n + j];
-        if sigma == 0.0 {
-            0.0
-        } else {
-            self.pair_coef * pair_penalty(sigma, self.dist(s, t))
-        }
+        if sigma == 0.0 { 0.0 } else { self.pair_coef * pair_penalty(sigma, self.dist(s, t)) }
     }
 
     /// The change in R from placing object i at slot s, given the slots of already placed

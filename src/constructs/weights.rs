@@ -14,12 +14,7 @@ pub enum Construct {
 }
 
 impl Construct {
-    pub const ALL: [Construct; 4] = [
-        Construct::Spatial,
-        Construct::Habitual,
-        Construct::Semantic,
-        Construct::Commonsense,
-    ];
+    pub const ALL: [Construct; 4] = [Construct::Spatial, Construct::Habitual, Construct::Semantic, Construct::Commonsense];
 
     /// JSON key / short id: `spatial|habitual|semantic|commonsense`.
     pub fn key(self) -> &'static str {
@@ -104,10 +99,7 @@ impl Weights {
         }
         let mut raw = [0.0; 4];
         for (k, p) in parts.iter().enumerate() {
-            raw[k] = p.parse::<f64>().map_err(|_| WeightsError::Unparsable {
-                position: k + 1,
-                text: p.to_string(),
-            })?;
+            raw[k] = p.parse::<f64>().map_err(|_| WeightsError::Unparsable { position: k + 1, text: p.to_string() })?;
         }
         Weights::new(raw)
     }
@@ -141,11 +133,7 @@ impl Weights {
 
 impl fmt::Display for Weights {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "S {:.3}  H {:.3}  Se {:.3}  C {:.3}",
-            self.0[0], self.0[1], self.0[2], self.0[3]
-        )
+        write!(f, "S {:.3}  H {:.3}  Se {:.3}  C {:.3}", self.0[0], self.0[1], self.0[2], self.0[3])
     }
 }
 
@@ -157,27 +145,12 @@ mod tests {
     fn normalises_and_rejects_bad_weights() {
         let w = Weights::new([2.0, 2.0, 0.0, 0.0]).unwrap();
         assert_eq!(w.as_array(), [0.5, 0.5, 0.0, 0.0]);
-        assert_eq!(
-            Weights::new([f64::NAN, 1.0, 1.0, 1.0]),
-            Err(WeightsError::NotANumber("spatial"))
-        );
-        assert!(matches!(
-            Weights::new([1.0, -0.1, 1.0, 1.0]),
-            Err(WeightsError::Negative("habitual", _))
-        ));
+        assert_eq!(Weights::new([f64::NAN, 1.0, 1.0, 1.0]), Err(WeightsError::NotANumber("spatial")));
+        assert!(matches!(Weights::new([1.0, -0.1, 1.0, 1.0]), Err(WeightsError::Negative("habitual", _))));
         assert_eq!(Weights::new([0.0; 4]), Err(WeightsError::AllZero));
-        assert_eq!(
-            Weights::parse_csv("1,2,3"),
-            Err(WeightsError::WrongCount(3))
-        );
-        assert!(matches!(
-            Weights::parse_csv("1,x,3,4"),
-            Err(WeightsError::Unparsable { position: 2, .. })
-        ));
+        assert_eq!(Weights::parse_csv("1,2,3"), Err(WeightsError::WrongCount(3)));
+        assert!(matches!(Weights::parse_csv("1,x,3,4"), Err(WeightsError::Unparsable { position: 2, .. })));
         assert_eq!(Weights::parse_csv("1,1,1,1").unwrap(), Weights::uniform());
-        assert_eq!(
-            Weights::new([0.37, 0.29, 0.17, 0.17]).unwrap().dominant(),
-            Construct::Spatial
-        );
+        assert_eq!(Weights::new([0.37, 0.29, 0.17, 0.17]).unwrap().dominant(), Construct::Spatial);
     }
 }

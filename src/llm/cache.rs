@@ -7,8 +7,9 @@ use super::client::hex_sha256;
 use std::collections::HashMap;
 use std::sync::Mutex;
 
-/// Where validated LLM replies are kept. Implementations must tolerate concurrent use.
-pub trait PriorCache: Send + Sync {
+/// Where validated LLM replies are kept. (No `Sync` bound: a store holding a
+/// `rusqlite::Connection` can implement it directly.)
+pub trait PriorCache {
     /// The stored reply (the validated JSON text) for `key`, if any.
     fn get(&self, key: &str) -> Option<String>;
     /// Store (or replace) a reply. `request` is the request messages as JSON text (no

@@ -264,12 +264,17 @@ async fn send_with_retries(
     req: ChatRequest,
 ) -> Result<ChatReply, Problem> {
     let url = format!("{}/chat/completions", config.base_url);
+    // The body: the request (what recordings hash) plus transport settings.
+    let mut body = serde_json::to_value(&req).unwrap_or(Value::Null);
+    if let (Some(n), Some(obj)) = (config.max_tokens, body.as_object_mut()) {
+        obj.insert("max_tokens".into(), json!(n));
+    }
     let mut attempts: u32 = 0;
     let mut retries: u32 = 0;
     let mut timeouts: u32 = 0;
     loop {
         attempts += 1;
-        let mut rb = client.post(&url).json(&req);
+        let mut rb = client.post(&url).json(&body);
         if let Some(key) = &config.api_key {
             rb = rb.bearer_auth(key.expose());
         }
@@ -308,7 +313,7 @@ async fn send_with_retries(
         };
         let status = resp.status().as_u16();
         let ra = retry_after(resp.headers());
-        let body = match resp.text().await {
+        let text = match resp.text().await {
             Ok(t) => t,
             Err(e) if e.is_timeout() => {
                 if timeouts < 1 {
@@ -327,25 +332,25 @@ async fn send_with_retries(
             }
         };
         if (200..300).contains(&status) {
-            return parse_completion(&body);
+            return parse_completion(&text);
         }
-        let detail = error_detail(&body);
+        let detail = error_detail(&text);
         let status_problem = |attempts| Problem::Status {
             status,
-            body: body.clone(),
+            body: text.clone(),
             detail: detail.clone(),
             attempts,
         };
         let transient = match status {
             429 => {
-                if body.contains("insufficient_quota") {
+                if text.contains("insufficient_quota") {
                     return Err(Problem::Quota { detail });
                 }
                 true
             }
             // A server that cannot do the requested response format is not going to
             // learn it by being asked again: let the caller fall back at once.
-            s if s >= 500 => !(req.response_format.is_some() && mentions_response_format(&body)),
+            s if s >= 500 => !(req.response_format.is_some() && mentions_response_format(&text)),
             _ => false,
         };
         if !transient || retries >= config.max_retries {

@@ -14,6 +14,7 @@
 //! timeout_secs = 60         # read timeout
 //! connect_timeout_secs = 10
 //! max_retries = 3
+//! max_tokens = 4096         # 0 = never send max_tokens
 //! ```
 //!
 //! The API key comes only from `OPENAI_API_KEY` or the config file — never from a flag —
@@ -164,6 +165,10 @@ pub struct LlmConfig {
     /// Retries after the first attempt for 429 and 5xx.
     pub max_retries: u32,
     pub backoff: Backoff,
+    /// `max_tokens` sent with every request. Default 4096 for a server on this machine
+    /// (a small local model may otherwise ramble until its context is full) and unset for
+    /// remote servers (some OpenAI models refuse the parameter).
+    pub max_tokens: Option<u32>,
 }
 
 impl LlmConfig {
@@ -180,6 +185,7 @@ impl LlmConfig {
             read_timeout: Duration::from_secs(if local { 300 } else { 60 }),
             max_retries: 3,
             backoff: Backoff::default(),
+            max_tokens: local.then_some(4096),
             base_url,
         }
     }
@@ -241,6 +247,10 @@ pub struct LlmArgs {
     /// Retries for HTTP 429 and 5xx [default 3].
     #[arg(long = "llm-retries", value_name = "N")]
     pub max_retries: Option<u32>,
+    /// Cap on reply tokens (`max_tokens`) [default 4096 for a server on this machine,
+    /// unset otherwise; 0 = never send it].
+    #[arg(long = "llm-max-tokens", value_name = "N")]
+    pub max_tokens: Option<u32>,
     /// Config file [default: $XDG_CONFIG_HOME/whereto/config.toml].
     #[arg(
         long = "llm-config",
@@ -260,6 +270,7 @@ struct ConfigFile {
     timeout_secs: Option<u64>,
     connect_timeout_secs: Option<u64>,
     max_retries: Option<u32>,
+    max_tokens: Option<u32>,
 }
 
 /// The outcome of resolving [`LlmArgs`]: the choice, the server settings and any
@@ -373,6 +384,9 @@ impl LlmArgs {
         }
         if let Some(n) = self.max_retries.or(file.max_retries) {
             config.max_retries = n.min(10);
+        }
+        if let Some(n) = self.max_tokens.or(file.max_tokens) {
+            config.max_tokens = (n > 0).then_some(n);
         }
         Ok(ResolvedLlm {
             choice,

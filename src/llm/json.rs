@@ -211,7 +211,7 @@ pub fn json_request<T>(
             server: base,
             model,
             problem: Problem::Invalid {
-                detail: format!("first reply: {first_problem}; after repair: {second}"),
+                detail: format!("first reply ({mode}): {first_problem}; after repair: {second}"),
             },
         }),
     }

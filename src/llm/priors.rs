@@ -332,17 +332,16 @@ fn list<T: AsRef<str>>(items: &[T], max: usize) -> String {
     s
 }
 
-/// Merge checked entries over the curated table. Returns the table, the pairs from the
-/// model, and warnings.
-fn merge(
-    scene: &Scene,
-    entries: &[RawScore],
-    malformed: usize,
-) -> (
+/// A merged table, the pairs from the model, and warnings.
+type Merged = (
     Vec<(usize, usize, f64)>,
     BTreeSet<(usize, usize)>,
     Vec<String>,
-) {
+);
+
+/// Merge checked entries over the curated table. Returns the table, the pairs from the
+/// model, and warnings.
+fn merge(scene: &Scene, entries: &[RawScore], malformed: usize) -> Merged {
     let m = scene.n_receptacles();
     let candidates: BTreeSet<(usize, usize)> = candidate_pairs(scene)
         .into_iter()

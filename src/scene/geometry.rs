@@ -25,11 +25,7 @@ pub fn grid_for(extent: [f64; 2], pitch: f64) -> [usize; 2] {
 }
 
 /// The cells of a surface, row by row (y outer, x inner).
-pub fn cells(
-    center: Vector3<f64>,
-    extent: [f64; 2],
-    grid: [usize; 2],
-) -> Vec<(Vector3<f64>, [f64; 2])> {
+pub fn cells(center: Vector3<f64>, extent: [f64; 2], grid: [usize; 2]) -> Vec<(Vector3<f64>, [f64; 2])> {
     let (nx, ny) = (grid[0].max(1), grid[1].max(1));
     let cw = extent[0] / nx as f64;
     let cd = extent[1] / ny as f64;
@@ -38,11 +34,7 @@ pub fn cells(
     let mut out = Vec::with_capacity(nx * ny);
     for iy in 0..ny {
         for ix in 0..nx {
-            let p = Vector3::new(
-                x0 + cw * (ix as f64 + 0.5),
-                y0 + cd * (iy as f64 + 0.5),
-                center.z,
-            );
+            let p = Vector3::new(x0 + cw * (ix as f64 + 0.5), y0 + cd * (iy as f64 + 0.5), center.z);
             out.push((p, [cw, cd]));
         }
     }
@@ -72,12 +64,7 @@ pub struct Reach {
 
 impl Default for Reach {
     fn default() -> Self {
-        Reach {
-            comfortable: [0.75, 1.35],
-            floor: 0.2,
-            overhead: 1.9,
-            overhead_min: 0.3,
-        }
+        Reach { comfortable: [0.75, 1.35], floor: 0.2, overhead: 1.9, overhead_min: 0.3 }
     }
 }
 
@@ -98,11 +85,7 @@ impl From<&ReachFile> for Reach {
 pub fn height_factor(reach: &Reach, z: f64) -> f64 {
     let [lo, hi] = reach.comfortable;
     let v = if z < lo {
-        if lo <= 0.0 {
-            1.0
-        } else {
-            reach.floor + (1.0 - reach.floor) * (z.max(0.0) / lo)
-        }
+        if lo <= 0.0 { 1.0 } else { reach.floor + (1.0 - reach.floor) * (z.max(0.0) / lo) }
     } else if z <= hi {
         1.0
     } else if reach.overhead <= hi {
@@ -129,11 +112,7 @@ pub fn reach_accessibility(reach: &Reach, access: Access, surface_heights: &[f64
     if surface_heights.is_empty() {
         return 0.0;
     }
-    let mean = surface_heights
-        .iter()
-        .map(|&z| height_factor(reach, z))
-        .sum::<f64>()
-        / surface_heights.len() as f64;
+    let mean = surface_heights.iter().map(|&z| height_factor(reach, z)).sum::<f64>() / surface_heights.len() as f64;
     (mean * access_factor(access)).clamp(0.0, 1.0)
 }
 

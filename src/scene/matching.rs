@@ -4,10 +4,7 @@
 /// Find a slot for every object such that no slot is used twice, where object `i` may use
 /// the slots in `candidates[i]`. Returns the slot per object, or the objects left unmatched
 /// by a maximum matching (Kuhn's augmenting paths, O(N·E)).
-pub fn perfect_matching(
-    candidates: &[Vec<usize>],
-    n_slots: usize,
-) -> Result<Vec<usize>, Vec<usize>> {
+pub fn perfect_matching(candidates: &[Vec<usize>], n_slots: usize) -> Result<Vec<usize>, Vec<usize>> {
     let n = candidates.len();
     let mut slot_owner: Vec<Option<usize>> = vec![None; n_slots];
     let mut unmatched = Vec::new();
@@ -29,12 +26,7 @@ pub fn perfect_matching(
     Ok(out)
 }
 
-fn augment(
-    i: usize,
-    candidates: &[Vec<usize>],
-    owner: &mut [Option<usize>],
-    seen: &mut [bool],
-) -> bool {
+fn augment(i: usize, candidates: &[Vec<usize>], owner: &mut [Option<usize>], seen: &mut [bool]) -> bool {
     // Iterative DFS would avoid deep recursion; N is bounded by validation (≤ 1000), so the
     // recursion depth is bounded too.
     for &s in &candidates[i] {

@@ -149,9 +149,6 @@ pub fn load(id_or_path: &str) -> Result<Scene, SceneError> {
     }
     Err(SceneError::NotFound {
         name: id_or_path.to_string(),
-        known: REFERENCE_SCENES
-            .iter()
-            .map(|(id, _)| id.to_string())
-            .collect(),
+        known: REFERENCE_SCENES.iter().map(|(id, _)| id.to_string()).collect(),
     })
 }

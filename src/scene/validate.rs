@@ -23,41 +23,26 @@ pub enum SceneError {
     #[error("{source_name}: not a valid scene file: {error}")]
     Parse { source_name: String, error: String },
     #[error("{source_name}: {field}: {problem}")]
-    Invalid {
-        source_name: String,
-        field: String,
-        problem: String,
-    },
+    Invalid { source_name: String, field: String, problem: String },
 }
 
 pub fn from_file(path: &Path) -> Result<Scene, SceneError> {
     let shown = path.display().to_string();
-    let meta = std::fs::metadata(path).map_err(|error| SceneError::Io {
-        path: shown.clone(),
-        error,
-    })?;
+    let meta = std::fs::metadata(path).map_err(|error| SceneError::Io { path: shown.clone(), error })?;
     if meta.len() > MAX_FILE_BYTES {
         return Err(SceneError::Invalid {
             source_name: shown,
             field: "(file)".into(),
-            problem: format!(
-                "file is {} bytes; scene files are limited to {MAX_FILE_BYTES}",
-                meta.len()
-            ),
+            problem: format!("file is {} bytes; scene files are limited to {MAX_FILE_BYTES}", meta.len()),
         });
     }
-    let text = std::fs::read_to_string(path).map_err(|error| SceneError::Io {
-        path: shown.clone(),
-        error,
-    })?;
+    let text = std::fs::read_to_string(path).map_err(|error| SceneError::Io { path: shown.clone(), error })?;
     from_json_str(&text, &shown)
 }
 
 pub fn from_json_str(text: &str, source_name: &str) -> Result<Scene, SceneError> {
-    let file: SceneFile = serde_json::from_str(text).map_err(|e| SceneError::Parse {
-        source_name: source_name.to_string(),
-        error: e.to_string(),
-    })?;
+    let file: SceneFile = serde_json::from_str(text)
+        .map_err(|e| SceneError::Parse { source_name: source_name.to_string(), error: e.to_string() })?;
     validate(file, source_name)
 }
 
@@ -67,18 +52,10 @@ struct Ctx<'a> {
 
 impl Ctx<'_> {
     fn err(&self, field: impl Into<String>, problem: impl Into<String>) -> SceneError {
-        SceneError::Invalid {
-            source_name: self.source.to_string(),
-            field: field.into(),
-            problem: problem.into(),
-        }
+        SceneError::Invalid { source_name: self.source.to_string(), field: field.into(), problem: problem.into() }
     }
     fn finite(&self, field: &str, v: f64) -> Result<f64, SceneError> {
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(self.err(field, format!("expected a finite number, got {v}")))
-        }
+        if v.is_finite() { Ok(v) } else { Err(self.err(field, format!("expected a finite number, got {v}"))) }
     }
     fn range(&self, field: &str, v: f64, lo: f64, hi: f64) -> Result<f64, SceneError> {
         let v = self.finite(field, v)?;
@@ -97,28 +74,18 @@ impl Ctx<'_> {
     fn id(&self, field: &str, id: &str) -> Result<(), SceneError> {
         let ok = !id.is_empty()
             && id.len() <= 64
-            && id
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'));
+            && id.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'));
         if ok {
             Ok(())
         } else {
-            Err(self.err(
-                field,
-                format!("expected an id of 1-64 characters from [A-Za-z0-9_.-], got {id:?}"),
-            ))
+            Err(self.err(field, format!("expected an id of 1-64 characters from [A-Za-z0-9_.-], got {id:?}")))
         }
     }
 }
 
 /// Remove control characters (including ESC) from a display name and bound its length.
 pub fn clean_name(s: &str) -> String {
-    s.chars()
-        .filter(|c| !c.is_control())
-        .take(240)
-        .collect::<String>()
-        .trim()
-        .to_string()
+    s.chars().filter(|c| !c.is_control()).take(240).collect::<String>().trim().to_string()
 }
 
 /// "tea_towel" → "tea towel".
@@ -138,16 +105,10 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
         return Err(cx.err("receptacles", "expected at least one receptacle"));
     }
     if n > MAX_OBJECTS {
-        return Err(cx.err(
-            "objects",
-            format!("{n} objects; at most {MAX_OBJECTS} are supported"),
-        ));
+        return Err(cx.err("objects", format!("{n} objects; at most {MAX_OBJECTS} are supported")));
     }
     if m > MAX_RECEPTACLES {
-        return Err(cx.err(
-            "receptacles",
-            format!("{m} receptacles; at most {MAX_RECEPTACLES} are supported"),
-        ));
+        return Err(cx.err("receptacles", format!("{m} receptacles; at most {MAX_RECEPTACLES} are supported")));
     }
     let pitch = match file.slot_pitch {
         Some(p) => cx.positive("slot_pitch", p)?,
@@ -157,12 +118,7 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
         None => Reach::default(),
         Some(r) => {
             cx.range("reach.comfortable[0]", r.comfortable[0], 0.0, 3.0)?;
-            cx.range(
-                "reach.comfortable[1]",
-                r.comfortable[1],
-                r.comfortable[0],
-                3.0,
-            )?;
+            cx.range("reach.comfortable[1]", r.comfortable[1], r.comfortable[0], 3.0)?;
             if let Some(f) = r.floor {
                 cx.range("reach.floor", f, 0.0, 1.0)?;
             }
@@ -183,10 +139,7 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
         let f = |name: &str| format!("objects[{i}] ({}).{name}", o.id);
         cx.id(&format!("objects[{i}].id"), &o.id)?;
         if obj_index.insert(o.id.as_str(), i).is_some() {
-            return Err(cx.err(
-                format!("objects[{i}].id"),
-                format!("duplicate object id '{}'", o.id),
-            ));
+            return Err(cx.err(format!("objects[{i}].id"), format!("duplicate object id '{}'", o.id)));
         }
         for (k, v) in o.size.iter().enumerate() {
             cx.positive(&f(&format!("size[{k}]")), *v)?;
@@ -194,26 +147,13 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
         }
         let usage = cx.finite(&f("usage"), o.usage)?;
         if usage < 0.0 {
-            return Err(cx.err(
-                f("usage"),
-                format!("expected a usage frequency >= 0, got {usage}"),
-            ));
+            return Err(cx.err(f("usage"), format!("expected a usage frequency >= 0, got {usage}")));
         }
         let mut prior = [0.0; 3];
         for k in 0..3 {
-            prior[k] = cx.range(
-                &f(&format!("spatial_prior[{k}]")),
-                o.spatial_prior[k],
-                -1000.0,
-                1000.0,
-            )?;
+            prior[k] = cx.range(&f(&format!("spatial_prior[{k}]")), o.spatial_prior[k], -1000.0, 1000.0)?;
         }
-        let name = o
-            .name
-            .as_deref()
-            .map(clean_name)
-            .filter(|s| !s.is_empty())
-            .unwrap_or_else(|| name_from_id(&o.id));
+        let name = o.name.as_deref().map(clean_name).filter(|s| !s.is_empty()).unwrap_or_else(|| name_from_id(&o.id));
         objects.push(Object {
             id: o.id.clone(),
             name,
@@ -225,10 +165,7 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
         });
     }
     if objects.iter().all(|o| o.usage == 0.0) {
-        return Err(cx.err(
-            "objects[*].usage",
-            "at least one object needs a usage frequency > 0 (u_max normalises f2)",
-        ));
+        return Err(cx.err("objects[*].usage", "at least one object needs a usage frequency > 0 (u_max normalises f2)"));
     }
 
     // Receptacles and slots.
@@ -239,16 +176,10 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
         let f = |name: &str| format!("receptacles[{j}] ({}).{name}", r.id);
         cx.id(&format!("receptacles[{j}].id"), &r.id)?;
         if rec_index.insert(r.id.as_str(), j).is_some() {
-            return Err(cx.err(
-                format!("receptacles[{j}].id"),
-                format!("duplicate receptacle id '{}'", r.id),
-            ));
+            return Err(cx.err(format!("receptacles[{j}].id"), format!("duplicate receptacle id '{}'", r.id)));
         }
         if obj_index.contains_key(r.id.as_str()) {
-            return Err(cx.err(
-                format!("receptacles[{j}].id"),
-                format!("'{}' is already an object id", r.id),
-            ));
+            return Err(cx.err(format!("receptacles[{j}].id"), format!("'{}' is already an object id", r.id)));
         }
         if r.surfaces.is_empty() {
             return Err(cx.err(f("surfaces"), "expected at least one placement surface"));
@@ -271,10 +202,7 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
             let grid = match sf.slots {
                 Some([nx, ny]) => {
                     if !(1..=64).contains(&nx) || !(1..=64).contains(&ny) {
-                        return Err(cx.err(
-                            g("slots"),
-                            format!("expected [nx, ny] with each in 1..=64, got [{nx}, {ny}]"),
-                        ));
+                        return Err(cx.err(g("slots"), format!("expected [nx, ny] with each in 1..=64, got [{nx}, {ny}]")));
                     }
                     [nx, ny]
                 }
@@ -282,46 +210,21 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
             };
             let center = Vector3::from(c);
             for (position, cell) in geometry::cells(center, sf.extent, grid) {
-                slots.push(Slot {
-                    receptacle: j,
-                    surface: s,
-                    position,
-                    cell,
-                });
+                slots.push(Slot { receptacle: j, surface: s, position, cell });
             }
             if slots.len() > MAX_SLOTS {
-                return Err(cx.err(
-                    g("slots"),
-                    format!("the scene has more than {MAX_SLOTS} placement slots"),
-                ));
+                return Err(cx.err(g("slots"), format!("the scene has more than {MAX_SLOTS} placement slots")));
             }
-            surfaces.push(Surface {
-                name: sf.name.as_deref().map(clean_name),
-                center,
-                extent: sf.extent,
-                clearance: sf.clearance,
-                grid,
-            });
+            surfaces.push(Surface { name: sf.name.as_deref().map(clean_name), center, extent: sf.extent, clearance: sf.clearance, grid });
         }
         let (accessibility, accessibility_source) = match r.accessibility {
-            Some(a) => (
-                cx.range(&f("accessibility"), a, 0.0, 1.0)?,
-                AccessibilitySource::Given,
-            ),
+            Some(a) => (cx.range(&f("accessibility"), a, 0.0, 1.0)?, AccessibilitySource::Given),
             None => {
                 let heights: Vec<f64> = surfaces.iter().map(|s| s.center.z).collect();
-                (
-                    geometry::reach_accessibility(&reach, access, &heights),
-                    AccessibilitySource::Derived,
-                )
+                (geometry::reach_accessibility(&reach, access, &heights), AccessibilitySource::Derived)
             }
         };
-        let name = r
-            .name
-            .as_deref()
-            .map(clean_name)
-            .filter(|s| !s.is_empty())
-            .unwrap_or_else(|| name_from_id(&r.id));
+        let name = r.name.as_deref().map(clean_name).filter(|s| !s.is_empty()).unwrap_or_else(|| name_from_id(&r.id));
         receptacles.push(Receptacle {
             id: r.id.clone(),
             name,
@@ -339,28 +242,15 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
     let mut seen_pairs = HashMap::new();
     for (k, a) in file.affinities.iter().enumerate() {
         let f = |name: &str| format!("affinities[{k}].{name}");
-        let i = *obj_index
-            .get(a.a.as_str())
-            .ok_or_else(|| cx.err(f("a"), format!("unknown object id '{}'", a.a)))?;
-        let j = *obj_index
-            .get(a.b.as_str())
-            .ok_or_else(|| cx.err(f("b"), format!("unknown object id '{}'", a.b)))?;
+        let i = *obj_index.get(a.a.as_str()).ok_or_else(|| cx.err(f("a"), format!("unknown object id '{}'", a.a)))?;
+        let j = *obj_index.get(a.b.as_str()).ok_or_else(|| cx.err(f("b"), format!("unknown object id '{}'", a.b)))?;
         if i == j {
-            return Err(cx.err(
-                f("b"),
-                format!("an object has no affinity with itself ('{}')", a.a),
-            ));
+            return Err(cx.err(f("b"), format!("an object has no affinity with itself ('{}')", a.a)));
         }
         let v = cx.range(&f("value"), a.value, -1.0, 1.0)?;
         let key = (i.min(j), i.max(j));
         if let Some(prev) = seen_pairs.insert(key, k) {
-            return Err(cx.err(
-                f("a"),
-                format!(
-                    "duplicate affinity for ('{}', '{}'), first given at affinities[{prev}]",
-                    a.a, a.b
-                ),
-            ));
+            return Err(cx.err(f("a"), format!("duplicate affinity for ('{}', '{}'), first given at affinities[{prev}]", a.a, a.b)));
         }
         affinity[i * n + j] = v;
         affinity[j * n + i] = v;
@@ -374,24 +264,13 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
     let mut commonsense_notes = BTreeMap::new();
     for (k, c) in file.commonsense.iter().enumerate() {
         let f = |name: &str| format!("commonsense[{k}].{name}");
-        let i = *obj_index
-            .get(c.object.as_str())
-            .ok_or_else(|| cx.err(f("object"), format!("unknown object id '{}'", c.object)))?;
-        let j = *rec_index.get(c.receptacle.as_str()).ok_or_else(|| {
-            cx.err(
-                f("receptacle"),
-                format!("unknown receptacle id '{}'", c.receptacle),
-            )
-        })?;
+        let i = *obj_index.get(c.object.as_str()).ok_or_else(|| cx.err(f("object"), format!("unknown object id '{}'", c.object)))?;
+        let j = *rec_index
+            .get(c.receptacle.as_str())
+            .ok_or_else(|| cx.err(f("receptacle"), format!("unknown receptacle id '{}'", c.receptacle)))?;
         let v = cx.range(&f("score"), c.score, 0.0, 1.0)?;
         if !commonsense[i * m + j].is_nan() {
-            return Err(cx.err(
-                f("object"),
-                format!(
-                    "duplicate commonsense score for ('{}', '{}')",
-                    c.object, c.receptacle
-                ),
-            ));
+            return Err(cx.err(f("object"), format!("duplicate commonsense score for ('{}', '{}')", c.object, c.receptacle)));
         }
         commonsense[i * m + j] = v;
         if let Some(note) = &c.note {
@@ -422,13 +301,7 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
             slots
                 .iter()
                 .enumerate()
-                .filter(|(_, s)| {
-                    geometry::fits(
-                        o.size,
-                        s.cell,
-                        receptacles[s.receptacle].surfaces[s.surface].clearance,
-                    )
-                })
+                .filter(|(_, s)| geometry::fits(o.size, s.cell, receptacles[s.receptacle].surfaces[s.surface].clearance))
                 .map(|(k, _)| k)
                 .collect()
         })
@@ -446,19 +319,13 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
         }
     }
     if slots.len() < n {
-        return Err(cx.err(
-            "receptacles",
-            format!("more objects ({n}) than placement slots ({})", slots.len()),
-        ));
+        return Err(cx.err("receptacles", format!("more objects ({n}) than placement slots ({})", slots.len())));
     }
     if let Err(unmatched) = perfect_matching(&fits, slots.len()) {
         let ids: Vec<&str> = unmatched.iter().map(|&i| objects[i].id.as_str()).collect();
         return Err(cx.err(
             "receptacles",
-            format!(
-                "more objects than space: no arrangement gives every object a slot; left over: {}",
-                ids.join(", ")
-            ),
+            format!("more objects than space: no arrangement gives every object a slot; left over: {}", ids.join(", ")),
         ));
     }
 
@@ -468,46 +335,21 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
         Some(map) => {
             let mut init = vec![usize::MAX; n];
             for (oid, rid) in map {
-                let i = *obj_index.get(oid.as_str()).ok_or_else(|| {
-                    cx.err(
-                        format!("initial.{oid}"),
-                        format!("unknown object id '{oid}'"),
-                    )
-                })?;
-                let j = *rec_index.get(rid.as_str()).ok_or_else(|| {
-                    cx.err(
-                        format!("initial.{oid}"),
-                        format!("unknown receptacle id '{rid}'"),
-                    )
-                })?;
+                let i = *obj_index.get(oid.as_str()).ok_or_else(|| cx.err(format!("initial.{oid}"), format!("unknown object id '{oid}'")))?;
+                let j = *rec_index
+                    .get(rid.as_str())
+                    .ok_or_else(|| cx.err(format!("initial.{oid}"), format!("unknown receptacle id '{rid}'")))?;
                 init[i] = j;
             }
             if let Some(i) = init.iter().position(|&j| j == usize::MAX) {
-                return Err(cx.err(
-                    "initial",
-                    format!(
-                        "object '{}' has no initial receptacle (give all or none)",
-                        objects[i].id
-                    ),
-                ));
+                return Err(cx.err("initial", format!("object '{}' has no initial receptacle (give all or none)", objects[i].id)));
             }
-            let cands: Vec<Vec<usize>> = (0..n)
-                .map(|i| {
-                    fits[i]
-                        .iter()
-                        .copied()
-                        .filter(|&s| slots[s].receptacle == init[i])
-                        .collect()
-                })
-                .collect();
+            let cands: Vec<Vec<usize>> = (0..n).map(|i| fits[i].iter().copied().filter(|&s| slots[s].receptacle == init[i]).collect()).collect();
             if let Err(un) = perfect_matching(&cands, slots.len()) {
                 let i = un[0];
                 return Err(cx.err(
                     format!("initial.{}", objects[i].id),
-                    format!(
-                        "'{}' does not fit in '{}' (with the other initial objects there)",
-                        objects[i].id, receptacles[init[i]].id
-                    ),
+                    format!("'{}' does not fit in '{}' (with the other initial objects there)", objects[i].id, receptacles[init[i]].id),
                 ));
             }
             Some(init)
@@ -516,12 +358,7 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
 
     Ok(Scene {
         id: file.id.clone(),
-        name: file
-            .name
-            .as_deref()
-            .map(clean_name)
-            .filter(|s| !s.is_empty())
-            .unwrap_or_else(|| name_from_id(&file.id)),
+        name: file.name.as_deref().map(clean_name).filter(|s| !s.is_empty()).unwrap_or_else(|| name_from_id(&file.id)),
         description: file.description.as_deref().map(clean_name),
         source: source.to_string(),
         objects,
