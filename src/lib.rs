@@ -8,6 +8,7 @@ pub mod chat;
 pub mod constructs;
 pub mod dialogue;
 pub mod explain;
+pub mod llm;
 pub mod planner;
 pub mod profiles;
 pub mod questionnaire;

@@ -84,6 +84,24 @@ impl Session {
         self.priors_source = source.to_string();
     }
 
+    /// Apply commonsense priors derived by an LLM (or read from the cache), telling the
+    /// person when the LLM could not be used and what was used instead.
+    pub fn apply_priors(&mut self, outcome: &crate::llm::PriorsOutcome) {
+        self.set_commonsense(&outcome.scores, outcome.source.as_str());
+        for w in &outcome.warnings {
+            self.notices.push(format!("priors: {w}"));
+        }
+        if let Some(e) = &outcome.error {
+            let used = match outcome.source {
+                crate::llm::PriorSource::Cache => "the cached LLM priors",
+                _ => "the scene's curated priors",
+            };
+            self.notices.push(format!(
+                "the LLM could not be used ({e}); planning with {used}"
+            ));
+        }
+    }
+
     /// Apply per-object usage overrides (object index → uses per week); objects not listed
     /// get their prior usage back.
     pub fn set_usage(

@@ -17,9 +17,11 @@ pub struct ChatArgs {
     pub weights: WeightArgs,
     #[command(flatten)]
     pub planner: PlannerArgs,
+    #[command(flatten)]
+    pub llm: whereto::llm::LlmArgs,
 }
 
-pub fn run(args: &ChatArgs, db: &Path, llm: Option<Box<dyn IntentModel>>) -> Result<()> {
+pub fn run(args: &ChatArgs, db: &Path) -> Result<()> {
     if args.weights.user.is_none()
         && args.weights.weights.is_none()
         && args.weights.profile.is_none()
@@ -30,6 +32,11 @@ pub fn run(args: &ChatArgs, db: &Path, llm: Option<Box<dyn IntentModel>>) -> Res
     }
     let mut session = session_for(&args.scene, &args.weights, db, true)?;
     session.config = args.planner.config()?;
+    let llm: Option<Box<dyn IntentModel>> = super::common::apply_llm(&mut session, &args.llm, db)?
+        .map(|b| Box::new(whereto::llm::LlmIntent::new(b)) as Box<dyn IntentModel>);
+    for n in &session.notices {
+        eprintln!("note: {n}");
+    }
     let store = match &args.weights.user {
         Some(_) => Some(open_store(db)?),
         None => None,

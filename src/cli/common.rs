@@ -111,3 +111,28 @@ pub fn session_for(scene_arg: &str, w: &WeightArgs, db: &Path, require: bool) ->
     };
     Ok(Session::new(scene, weights))
 }
+
+/// Resolve `--llm`: with a model configured, derive the scene's commonsense priors
+/// (through the store's cache) into the session, and return the backend for intents.
+pub fn apply_llm(
+    session: &mut Session,
+    llm: &whereto::llm::LlmArgs,
+    db: &Path,
+) -> Result<Option<Box<dyn whereto::llm::ChatBackend>>> {
+    let resolved = llm.resolve()?;
+    for w in &resolved.warnings {
+        session.notices.push(w.clone());
+    }
+    let Some(backend) = whereto::llm::build_backend(&resolved)? else {
+        return Ok(None);
+    };
+    let store = open_store(db)?;
+    let opts = whereto::llm::PriorsOptions {
+        refresh: false,
+        arrangement: None,
+    };
+    let outcome =
+        whereto::llm::derive_priors(&session.priors_scene, Some(backend.as_ref()), &store, &opts);
+    session.apply_priors(&outcome);
+    Ok(Some(backend))
+}

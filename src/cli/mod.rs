@@ -6,6 +6,7 @@ pub mod common;
 pub mod eval;
 pub mod explain;
 pub mod plan;
+pub mod priors;
 pub mod profile;
 pub mod questionnaire;
 pub mod scene;
@@ -43,6 +44,8 @@ pub enum Command {
     Explain(explain::ExplainArgs),
     /// Talk it over: re-weight, state facts, pin, ban, ask why, undo.
     Chat(chat::ChatArgs),
+    /// Derive a scene's commonsense priors (f4) with an LLM; cached in the store.
+    Priors(priors::PriorsArgs),
     /// Planner quality and speed (reference and synthetic scenes).
     Bench(bench::BenchArgs),
 }
@@ -53,7 +56,7 @@ pub fn main() -> ExitCode {
     match run(&cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", whereto::llm::sanitize(&format!("{e:#}")));
             ExitCode::FAILURE
         }
     }
@@ -72,6 +75,7 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
         Command::Eval(a) => eval::run(a, &db),
         Command::Bench(a) => bench::run(a),
         Command::Explain(a) => explain::run(a, &db),
-        Command::Chat(a) => chat::run(a, &db, None),
+        Command::Chat(a) => chat::run(a, &db),
+        Command::Priors(a) => priors::run(a, &common::open_store(&db)?),
     }
 }

@@ -17,6 +17,8 @@ pub struct PlanArgs {
     pub weights: WeightArgs,
     #[command(flatten)]
     pub planner: PlannerArgs,
+    #[command(flatten)]
+    pub llm: whereto::llm::LlmArgs,
     /// Print the plan as JSON (the documented contract).
     #[arg(long)]
     pub json: bool,
@@ -25,6 +27,10 @@ pub struct PlanArgs {
 pub fn run(args: &PlanArgs, db: &Path) -> Result<()> {
     let mut session = session_for(&args.scene, &args.weights, db, false)?;
     session.config = args.planner.config()?;
+    super::common::apply_llm(&mut session, &args.llm, db)?;
+    for n in &session.notices {
+        eprintln!("note: {n}");
+    }
     let outcome = plan_with_progress(&session)?;
     if args.json {
         println!(
@@ -63,10 +69,10 @@ pub fn plan_with_progress(session: &Session) -> Result<PlanOutcome> {
 pub fn print_plan(session: &Session, outcome: &PlanOutcome, source: &str) {
     let scene = &session.scene;
     let plan = &outcome.plan;
-    println!("{} — weights {} ({source})", scene.name, session.weights);
-    for n in &session.notices {
-        println!("note: {n}");
-    }
+    println!(
+        "{} — weights {} ({source}); commonsense priors: {}",
+        scene.name, session.weights, session.priors_source
+    );
     let width = scene
         .objects
         .iter()

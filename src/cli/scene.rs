@@ -16,6 +16,15 @@ pub struct SceneArgs {
 pub enum SceneCommand {
     /// The reference scenes shipped with whereto.
     List,
+    /// Write a seeded synthetic scene file (for benchmarks and experiments) to stdout.
+    Synthetic {
+        #[arg(long, default_value_t = 20)]
+        objects: usize,
+        #[arg(long, default_value_t = 10)]
+        receptacles: usize,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
     /// The scene as the planner uses it, every prior included.
     Show {
         /// A reference scene id or the path of a scene file.
@@ -41,6 +50,26 @@ pub fn run(args: &SceneArgs, db: &Path) -> Result<()> {
                     s.name
                 );
             }
+            Ok(())
+        }
+        SceneCommand::Synthetic {
+            objects,
+            receptacles,
+            seed,
+        } => {
+            if !(1..=whereto::scene::MAX_OBJECTS).contains(objects)
+                || !(1..=whereto::scene::MAX_RECEPTACLES).contains(receptacles)
+            {
+                anyhow::bail!(
+                    "--objects must be 1..={} and --receptacles 1..={}",
+                    whereto::scene::MAX_OBJECTS,
+                    whereto::scene::MAX_RECEPTACLES
+                );
+            }
+            let file = whereto::scene::synthetic::synthetic(*objects, *receptacles, *seed);
+            // Validate before printing: what we write always loads.
+            whereto::scene::from_scene_file(file.clone(), "synthetic")?;
+            println!("{}", serde_json::to_string_pretty(&file)?);
             Ok(())
         }
         SceneCommand::Show { scene, user, json } => {

@@ -6,6 +6,7 @@
 //! partial arrangement is a slot-per-object array plus an occupancy array, and R is
 //! accumulated incrementally from [`crate::constructs::Evaluator::gain`].
 
+use super::polish::Level;
 use super::{Budget, Plan, PlanStats, PlannerKind, Problem, Progress};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -93,6 +94,11 @@ struct Search<'p, 'a> {
     preferred: Vec<usize>,
     best: f64,
     best_arrangement: Vec<usize>,
+    /// End of the time budget, if any (incumbent polishing stops there too).
+    deadline: Option<Instant>,
+    polish_level: Level,
+    /// Polish the best rollout of every root branch (small problems) or only new global bests.
+    branch_polish: bool,
     /// Best raw rollout reward seen below each root edge.
     branch_best: Vec<f64>,
     scratch: Vec<usize>,
@@ -126,6 +132,9 @@ pub fn mcts(p: &Problem, cfg: &MctsConfig, mut progress: Option<&mut dyn FnMut(P
             .collect(),
         best: f64::NEG_INFINITY,
         best_arrangement: Vec::new(),
+        deadline: cfg.budget.time.map(|t| start + t),
+        polish_level: Level::affordable(p),
+        branch_polish: Level::affordable(p) == Level::Medium,
         branch_best: Vec::new(),
         scratch: Vec::new(),
         rmin: f64::INFINITY,
@@ -144,7 +153,7 @@ pub fn mcts(p: &Problem, cfg: &MctsConfig, mut progress: Option<&mut dyn FnMut(P
     while iterations < max_iter {
         s.iterate();
         iterations += 1;
-        if iterations % 128 == 0 {
+        if iterations % 16 == 0 {
             let elapsed = start.elapsed();
             if max_time.is_some_and(|t| elapsed >= t) {
                 break;
@@ -180,9 +189,16 @@ pub fn mcts(p: &Problem, cfg: &MctsConfig, mut progress: Option<&mut dyn FnMut(P
         } else {
             (walked, "mean-reward")
         };
+    // The final polish gets what is left of a time budget (at least a tenth of it).
+    let final_deadline = max_time.map(|t| (start + t).max(Instant::now() + t / 10));
+    let final_level = if Level::affordable(p) == Level::Medium {
+        Level::Full
+    } else {
+        Level::Medium
+    };
     let polished = cfg
         .polish
-        .then(|| super::polish::polish(p, &mut arrangement));
+        .then(|| super::polish::polish_with(p, &mut arrangement, final_level, final_deadline));
     let stats = PlanStats {
         planner: PlannerKind::Mcts,
         seed: Some(cfg.seed),
@@ -403,16 +419,36 @@ impl Search<'_, '_> {
             Some(r) => {
                 // Incumbents are kept per first decision (root edge), so every basin the
                 // tree explores gets its best rollout polished — not only the global best.
-                let root_edge = self.path.first().map_or(0, |&(_, e)| e as usize);
+                // On large problems (where a polish costs more than many iterations) only
+                // the global best is polished: all rollouts share one "branch".
+                let root_edge = if self.branch_polish {
+                    self.path.first().map_or(0, |&(_, e)| e as usize)
+                } else {
+                    0
+                };
+                let threshold = if self.branch_polish {
+                    self.branch_best
+                        .get(root_edge)
+                        .copied()
+                        .unwrap_or(f64::NEG_INFINITY)
+                } else {
+                    self.best
+                };
                 if self.branch_best.len() <= root_edge {
                     self.branch_best.resize(root_edge + 1, f64::NEG_INFINITY);
                 }
-                if r > self.branch_best[root_edge] + 1e-12 {
+                if r > threshold + 1e-12 {
                     self.branch_best[root_edge] = r;
                     self.scratch.clone_from(&self.slot_of);
                     let mut value = r;
                     if self.cfg.polish {
-                        value += super::polish::polish_with(self.p, &mut self.scratch, false).gain;
+                        value += super::polish::polish_with(
+                            self.p,
+                            &mut self.scratch,
+                            self.polish_level,
+                            self.deadline,
+                        )
+                        .gain;
                     }
                     if value > self.best + 1e-12 {
                         self.best = value;

@@ -16,7 +16,7 @@ pub mod trajectory;
 pub use exact::solve_exact;
 pub use greedy::greedy;
 pub use mcts::{MctsConfig, mcts};
-pub use polish::{PolishStats, polish};
+pub use polish::{Level as PolishLevel, PolishStats, polish, polish_with};
 pub use problem::{Constraints, PlanError, Problem};
 pub use trajectory::{Step, trajectory};
 

@@ -6,6 +6,7 @@
 //! visible.
 
 use super::Problem;
+use std::time::Instant;
 
 const UNPLACED: usize = usize::MAX;
 const EPS: f64 = 1e-12;
@@ -19,85 +20,113 @@ pub struct PolishStats {
 
 /// Polish `arrangement` in place; returns how many moves/swaps were applied and the gain.
 pub fn polish(p: &Problem, arrangement: &mut [usize]) -> PolishStats {
-    polish_with(p, arrangement, true)
+    polish_with(p, arrangement, Level::Full, None)
 }
 
-/// Polish; `compound` enables the (costlier) relocate-and-reseat neighbourhood.
-pub fn polish_with(p: &Problem, arrangement: &mut [usize], compound: bool) -> PolishStats {
-    let n = p.n();
+/// Which neighbourhoods a polish uses (each level adds to the previous one).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Level {
+    /// Single moves and swaps: O(N·S + N²) per sweep.
+    Light,
+    /// + pair moves, ejections (O(N²·S)) and exact re-seating within receptacles.
+    Medium,
+    /// + relocate-and-reseat compound moves.
+    Full,
+}
+
+impl Level {
+    /// The level a problem of this size can afford for frequent polishing: the quadratic
+    /// neighbourhoods only while N·S is small (the reference scenes are ~400).
+    pub fn affordable(p: &Problem) -> Level {
+        if p.n() * p.eval.n_slots <= 2_000 {
+            Level::Medium
+        } else {
+            Level::Light
+        }
+    }
+}
+
+/// Polish with the neighbourhoods of `level`. Stops early (keeping every improvement
+/// made so far) at `deadline`.
+pub fn polish_with(
+    p: &Problem,
+    arrangement: &mut [usize],
+    level: Level,
+    deadline: Option<Instant>,
+) -> PolishStats {
+    let past = || deadline.is_some_and(|d| Instant::now() >= d);
     let mut occupied = vec![false; p.eval.n_slots];
     for &s in arrangement.iter() {
         occupied[s] = true;
     }
     let before = p.eval.reward(arrangement);
     let mut moves = 0u32;
-    for _pass in 0..200 {
-        let mut best: (f64, Option<Change>) = (EPS, None);
-        for i in 0..n {
-            let s = arrangement[i];
-            arrangement[i] = UNPLACED;
-            let here = p.eval.gain(i, s, arrangement);
-            for &t in &p.candidates[i] {
-                if !occupied[t] {
-                    let d = p.eval.gain(i, t, arrangement) - here;
-                    if d > best.0 {
-                        best = (d, Some(Change::Move(i, t)));
+    // Neighbourhoods from cheap to costly; each sweep applies every improving change as it
+    // finds it, and a costlier one runs only when the cheaper ones found nothing.
+    while !past() && moves < 100_000 {
+        if sweep(p, arrangement, &mut occupied, &past, &mut moves, best_move) {
+            continue;
+        }
+        if sweep(
+            p,
+            arrangement,
+            &mut occupied,
+            &past,
+            &mut moves,
+            |p, arr, _occ, i, best| {
+                for j in i + 1..arr.len() {
+                    let (si, sj) = (arr[i], arr[j]);
+                    if p.allowed(i, sj) && p.allowed(j, si) {
+                        let d = swap_delta(p, arr, i, j);
+                        if d > best.0 {
+                            *best = (d, Some(Change::Swap(i, j)));
+                        }
                     }
                 }
-            }
-            arrangement[i] = s;
+            },
+        ) {
+            continue;
         }
-        for i in 0..n {
-            for j in i + 1..n {
-                let (si, sj) = (arrangement[i], arrangement[j]);
-                if !p.candidates[i].contains(&sj) || !p.candidates[j].contains(&si) {
-                    continue;
+        if level == Level::Light {
+            break;
+        }
+        if sweep(
+            p,
+            arrangement,
+            &mut occupied,
+            &past,
+            &mut moves,
+            |p, arr, occ, i, best| {
+                for &j in &p.eval.partners[i] {
+                    if j > i {
+                        pair_moves(p, arr, occ, i, j, best);
+                    }
                 }
-                let d = swap_delta(p, arrangement, i, j);
-                if d > best.0 {
-                    best = (d, Some(Change::Swap(i, j)));
-                }
+            },
+        ) {
+            continue;
+        }
+        if sweep(p, arrangement, &mut occupied, &past, &mut moves, ejections) {
+            continue;
+        }
+        // Re-seat the objects of each receptacle exactly.
+        let mut gained = false;
+        for r in 0..p.scene.n_receptacles() {
+            if past() {
+                break;
+            }
+            if reseat_receptacle(p, arrangement, &mut occupied, r) {
+                gained = true;
             }
         }
-        for i in 0..n {
-            for &j in &p.eval.partners[i] {
-                if j > i {
-                    pair_moves(p, arrangement, &occupied, i, j, &mut best);
-                }
-            }
-            ejections(p, arrangement, &occupied, i, &mut best);
+        if gained
+            || (level == Level::Full
+                && relocate_and_reseat(p, arrangement, &mut occupied, deadline))
+        {
+            moves += 1;
+            continue;
         }
-        if best.1.is_none() {
-            // No single/pair change helps: re-seat the objects of each receptacle exactly.
-            let mut gained = false;
-            for r in 0..p.scene.n_receptacles() {
-                if reseat_receptacle(p, arrangement, &mut occupied, r) {
-                    gained = true;
-                }
-            }
-            if gained || (compound && relocate_and_reseat(p, arrangement, &mut occupied)) {
-                moves += 1;
-                continue;
-            }
-        }
-        match best.1 {
-            None => break,
-            Some(Change::Move(i, t)) => {
-                occupied[arrangement[i]] = false;
-                occupied[t] = true;
-                arrangement[i] = t;
-            }
-            Some(Change::Swap(i, j)) => arrangement.swap(i, j),
-            Some(Change::Pair(i, ti, j, tj)) | Some(Change::Eject(i, ti, j, tj)) => {
-                occupied[arrangement[i]] = false;
-                occupied[arrangement[j]] = false;
-                occupied[ti] = true;
-                occupied[tj] = true;
-                arrangement[i] = ti;
-                arrangement[j] = tj;
-            }
-        }
-        moves += 1;
+        break;
     }
     PolishStats {
         moves,
@@ -167,7 +196,7 @@ fn ejections(
             continue;
         }
         let sj = arr[j];
-        if !p.candidates[i].contains(&sj) {
+        if !p.allowed(i, sj) {
             continue;
         }
         arr[i] = UNPLACED;
@@ -287,7 +316,7 @@ fn seat(
     }
     let i = objs[k];
     for &s in slots {
-        if occupied[s] || !p.candidates[i].contains(&s) {
+        if occupied[s] || !p.allowed(i, s) {
             continue;
         }
         let g = p.eval.gain(i, s, arr);
@@ -313,11 +342,19 @@ fn seat(
 
 /// Compound move: one object to another receptacle, then both receptacles re-seated
 /// exactly. Applies the first change that improves R; returns whether one did.
-fn relocate_and_reseat(p: &Problem, arr: &mut [usize], occupied: &mut [bool]) -> bool {
+fn relocate_and_reseat(
+    p: &Problem,
+    arr: &mut [usize],
+    occupied: &mut [bool],
+    deadline: Option<Instant>,
+) -> bool {
     let n = arr.len();
     let base = p.eval.reward(arr);
     let snapshot = arr.to_vec();
     for i in 0..n {
+        if deadline.is_some_and(|d| Instant::now() >= d) {
+            return false;
+        }
         let from = p.eval.slot_receptacle[arr[i]];
         for r in 0..p.scene.n_receptacles() {
             if r == from {
@@ -351,4 +388,66 @@ fn relocate_and_reseat(p: &Problem, arr: &mut [usize], occupied: &mut [bool]) ->
         }
     }
     false
+}
+
+type Best = (f64, Option<Change>);
+
+/// For each object, find its best change in one neighbourhood and apply it at once if it
+/// improves R. Returns whether anything improved.
+fn sweep(
+    p: &Problem,
+    arr: &mut [usize],
+    occupied: &mut [bool],
+    past: &dyn Fn() -> bool,
+    moves: &mut u32,
+    find: impl Fn(&Problem, &mut [usize], &[bool], usize, &mut Best),
+) -> bool {
+    let mut improved = false;
+    for i in 0..arr.len() {
+        if past() {
+            break;
+        }
+        let mut best: Best = (EPS, None);
+        find(p, arr, occupied, i, &mut best);
+        if let Some(change) = best.1 {
+            apply(arr, occupied, change);
+            *moves += 1;
+            improved = true;
+        }
+    }
+    improved
+}
+
+fn best_move(p: &Problem, arr: &mut [usize], occupied: &[bool], i: usize, best: &mut Best) {
+    let s = arr[i];
+    arr[i] = UNPLACED;
+    let here = p.eval.gain(i, s, arr);
+    for &t in &p.candidates[i] {
+        if !occupied[t] {
+            let d = p.eval.gain(i, t, arr) - here;
+            if d > best.0 {
+                *best = (d, Some(Change::Move(i, t)));
+            }
+        }
+    }
+    arr[i] = s;
+}
+
+fn apply(arr: &mut [usize], occupied: &mut [bool], change: Change) {
+    match change {
+        Change::Move(i, t) => {
+            occupied[arr[i]] = false;
+            occupied[t] = true;
+            arr[i] = t;
+        }
+        Change::Swap(i, j) => arr.swap(i, j),
+        Change::Pair(i, ti, j, tj) | Change::Eject(i, ti, j, tj) => {
+            occupied[arr[i]] = false;
+            occupied[arr[j]] = false;
+            occupied[ti] = true;
+            occupied[tj] = true;
+            arr[i] = ti;
+            arr[j] = tj;
+        }
+    }
 }

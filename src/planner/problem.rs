@@ -56,8 +56,10 @@ pub struct Problem<'a> {
     pub eval: Evaluator,
     /// Allowed slots per object (fits ∧ constraints), ascending.
     pub candidates: Vec<Vec<usize>>,
-    /// Canonical placement order (object indices): fewest candidates first, then by id.
+    /// Canonical placement order (object indices): see `placement_order`.
     pub order: Vec<usize>,
+    /// `allowed[i * n_slots + s]`: object i may use slot s (the same facts as `candidates`).
+    allowed: Vec<bool>,
 }
 
 impl<'a> Problem<'a> {
@@ -102,7 +104,6 @@ impl<'a> Problem<'a> {
             });
         }
         if let Err(unmatched) = perfect_matching(&candidates, scene.slots.len()) {
-            // Name the pinned objects competing for room first: they are the usual cause.
             let names: Vec<&str> = unmatched
                 .iter()
                 .map(|&i| scene.objects[i].name.as_str())
@@ -113,6 +114,12 @@ impl<'a> Problem<'a> {
         }
         let eval = Evaluator::new(scene, &weights);
         let order = placement_order(scene, &eval, &candidates);
+        let mut allowed = vec![false; n * scene.slots.len()];
+        for (i, c) in candidates.iter().enumerate() {
+            for &s in c {
+                allowed[i * scene.slots.len() + s] = true;
+            }
+        }
         Ok(Problem {
             scene,
             weights,
@@ -120,11 +127,18 @@ impl<'a> Problem<'a> {
             eval,
             candidates,
             order,
+            allowed,
         })
     }
 
     pub fn n(&self) -> usize {
         self.order.len()
+    }
+
+    /// May object `i` use slot `s`? (O(1) form of `candidates[i].contains(&s)`.)
+    #[inline]
+    pub fn allowed(&self, i: usize, s: usize) -> bool {
+        self.allowed[i * self.eval.n_slots + s]
     }
 
     /// Can the objects not yet placed still all be given free allowed slots?

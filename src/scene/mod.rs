@@ -15,7 +15,9 @@ mod validate;
 
 pub use geometry::{Slot, reach_accessibility};
 pub use model::{Access, SceneFile};
-pub use validate::{SceneError, from_file, from_json_str, from_scene_file};
+pub use validate::{
+    MAX_OBJECTS, MAX_RECEPTACLES, SceneError, from_file, from_json_str, from_scene_file,
+};
 
 use nalgebra::Vector3;
 use std::collections::BTreeMap;
