@@ -5,6 +5,8 @@
 
 pub mod bench;
 pub mod constructs;
+pub mod dialogue;
+pub mod explain;
 pub mod planner;
 pub mod profiles;
 pub mod questionnaire;
