@@ -7,8 +7,9 @@ pub mod plan;
 pub mod profile;
 pub mod questionnaire;
 pub mod scene;
+pub mod tui;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use whereto::store::Store;
@@ -20,8 +21,9 @@ pub struct Cli {
     /// The database file [default: $XDG_DATA_HOME/whereto/whereto.db].
     #[arg(long, global = true, env = "WHERETO_DB", value_name = "PATH")]
     pub db: Option<PathBuf>,
+    /// Without a subcommand: the full-screen interface on a terminal, else this help.
     #[command(subcommand)]
-    pub command: Command,
+    pub command: Option<Command>,
 }
 
 /// The subcommands.
@@ -39,6 +41,8 @@ pub enum Command {
     Eval(eval::EvalArgs),
     /// Planner quality and speed (reference and synthetic scenes).
     Bench(bench::BenchArgs),
+    /// The full-screen interface: person, questionnaire, profile, room, plan and chat.
+    Tui(tui::TuiArgs),
 }
 
 /// Parse the command line, run it, and report errors on stderr.
@@ -58,12 +62,20 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
         Some(p) => p.clone(),
         None => Store::default_path()?,
     };
-    match &cli.command {
+    let Some(command) = &cli.command else {
+        if tui::on_terminal() {
+            return tui::run(&tui::TuiArgs::default(), &db);
+        }
+        Cli::command().print_help()?;
+        return Ok(());
+    };
+    match command {
         Command::Questionnaire(a) => questionnaire::run(a, &db),
         Command::Profile(a) => profile::run(a, &db),
         Command::Plan(a) => plan::run(a, &db),
         Command::Scene(a) => scene::run(a, &db),
         Command::Eval(a) => eval::run(a, &db),
         Command::Bench(a) => bench::run(a),
+        Command::Tui(a) => tui::run(a, &db),
     }
 }

@@ -1,0 +1,98 @@
+//! `whereto tui`: the full-screen interface (also what `whereto` alone opens on a terminal).
+
+use super::common::PlannerArgs;
+use anyhow::{Context, Result, bail};
+use std::io::IsTerminal;
+use std::path::Path;
+use whereto::scene::REFERENCE_SCENES;
+use whereto::tui::{self, App, AppOptions, LoopEvent, Runtime, RuntimeOptions, SceneChoice};
+
+/// Arguments of `whereto tui`.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct TuiArgs {
+    /// The person (created if new); skips the person screen.
+    #[arg(long, value_name = "NAME")]
+    pub user: Option<String>,
+    /// A reference scene (kitchen, living_room) or a scene file; skips the room screen.
+    #[arg(long, value_name = "ID|FILE")]
+    pub scene: Option<String>,
+    /// Scene files to offer on the room screen, besides the reference scenes.
+    #[arg(value_name = "SCENE_FILE")]
+    pub scene_files: Vec<String>,
+    #[command(flatten)]
+    pub planner: PlannerArgs,
+}
+
+impl Default for PlannerArgs {
+    fn default() -> Self {
+        PlannerArgs {
+            seed: 7,
+            iterations: None,
+            time_ms: None,
+            planner: "mcts".into(),
+        }
+    }
+}
+
+/// Whether stdin and stdout are both a terminal.
+pub fn on_terminal() -> bool {
+    std::io::stdin().is_terminal() && std::io::stdout().is_terminal()
+}
+
+/// The scenes offered: the reference scenes, then the files given.
+fn scene_choices(files: &[String]) -> Vec<SceneChoice> {
+    let label = |arg: &str| match whereto::scene::load(arg) {
+        Ok(s) => format!(
+            "{} — {} objects, {} receptacles{}",
+            s.name,
+            s.n_objects(),
+            s.n_receptacles(),
+            if s.source.starts_with("embedded:") {
+                String::new()
+            } else {
+                format!("  ({arg})")
+            }
+        ),
+        Err(e) => format!("{arg} (cannot be loaded: {e})"),
+    };
+    REFERENCE_SCENES
+        .iter()
+        .map(|(id, _)| id.to_string())
+        .chain(files.iter().cloned())
+        .map(|arg| SceneChoice {
+            label: tui::sanitize_line(&label(&arg)),
+            arg,
+        })
+        .collect()
+}
+
+pub fn run(args: &TuiArgs, db: &Path) -> Result<()> {
+    if !on_terminal() {
+        bail!("whereto tui needs a terminal (use `whereto plan` or `whereto chat` in scripts)");
+    }
+    let config = args.planner.config()?;
+    if let Some(s) = &args.scene {
+        // Fail before the screen is taken over.
+        whereto::scene::load(s).with_context(|| format!("--scene {s}"))?;
+    }
+    let log_path = tui::log::path_for_db(db);
+    if let Err(e) = tui::log::init(&log_path) {
+        eprintln!("note: no log file ({}: {e})", log_path.display());
+    }
+    tui::log::line("start");
+    let (tx, rx) = std::sync::mpsc::channel::<LoopEvent>();
+    let mut opts = RuntimeOptions::new(db.to_path_buf());
+    opts.config = config;
+    let mut runtime = Runtime::new(opts, tx.clone())
+        .with_context(|| format!("opening the whereto database {}", db.display()))?;
+    let mut app = App::new(AppOptions {
+        users: runtime.users()?,
+        user: args.user.clone(),
+        scene: args.scene.clone(),
+        scenes: scene_choices(&args.scene_files),
+        color: std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()),
+    });
+    tui::term::run_terminal(&mut app, &mut runtime, tx, &rx)?;
+    tui::log::line("end");
+    Ok(())
+}

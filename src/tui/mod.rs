@@ -1,0 +1,310 @@
+//! The full-screen terminal interface (`whereto tui`): choose a person, answer the
+//! questionnaire, see the profile, choose a scene, and look at / talk about the plan.
+//!
+//! Structure:
+//! - [`app::App`] is a pure state machine: [`app::App::on_key`] returns
+//!   [`app::AppCommand`]s, results come back through `on_*` methods. No IO.
+//! - [`Runtime`] carries the commands out: the [`Store`] on this thread, planning and the
+//!   conversation on the [`worker`] thread (so replanning never blocks drawing).
+//! - [`run`] is the loop, generic over the ratatui [`Backend`] so tests draw into a
+//!   `TestBackend` and feed key events through the same channel the terminal uses.
+//! - [`ui::draw`] draws a frame; [`term`] sets the terminal up and restores it.
+//!
+//! Everything the planner, the explanations and the conversation do is the library's
+//! own ([`crate::session::Session`], [`crate::explain`], [`crate::dialogue`]).
+
+pub mod app;
+pub mod log;
+pub mod screens;
+pub mod term;
+pub mod ui;
+pub mod worker;
+
+pub use app::{App, AppCommand, AppOptions, SceneChoice};
+pub use worker::{ChatBackend, ChatOutput, PlanView, WorkerMsg};
+
+use crate::session::{Facts, PlannerConfig, Session};
+use crate::store::Store;
+use crossterm::event::KeyEvent;
+use ratatui::Terminal;
+use ratatui::backend::Backend;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender};
+use std::time::Duration;
+
+/// Errors of the terminal interface.
+#[derive(Debug, thiserror::Error)]
+pub enum TuiError {
+    #[error("drawing to the terminal failed: {0}")]
+    Draw(String),
+    #[error("terminal: {0}")]
+    Io(#[from] std::io::Error),
+    #[error(transparent)]
+    Store(#[from] crate::store::StoreError),
+    #[error("the planning thread stopped unexpectedly: {0}")]
+    Worker(String),
+}
+
+/// Everything the loop reacts to, from one channel: keys and resizes from the terminal's
+/// input thread (or a test), and messages from the worker thread.
+#[derive(Debug)]
+pub enum LoopEvent {
+    Key(KeyEvent),
+    Resize(u16, u16),
+    Worker(WorkerMsg),
+}
+
+/// Remove control characters and terminal escape sequences (CSI, OSC, DCS and two-byte
+/// ESC sequences, C1 controls, bidirectional overrides) from text that came from a scene
+/// file, the store or a language model, before it is drawn. Tabs become spaces; newlines
+/// are kept when `keep_newlines`.
+pub fn sanitize_text(s: &str, keep_newlines: bool) -> String {
+    let mut out = String::with_capacity(s.len());
+    let mut chars = s.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '\u{1b}' => match chars.next() {
+                // CSI: parameters and intermediates, then one final byte 0x40..=0x7e.
+                Some('[') => {
+                    for d in chars.by_ref() {
+                        if ('\u{40}'..='\u{7e}').contains(&d) {
+                            break;
+                        }
+                    }
+                }
+                // OSC / DCS / SOS / PM / APC: up to BEL or ST (ESC \).
+                Some(']' | 'P' | 'X' | '^' | '_') => {
+                    while let Some(d) = chars.next() {
+                        if d == '\u{7}' || d == '\u{9c}' {
+                            break;
+                        }
+                        if d == '\u{1b}' {
+                            if chars.peek() == Some(&'\\') {
+                                chars.next();
+                            }
+                            break;
+                        }
+                    }
+                }
+                // Two-byte escape (ESC c, ESC 7, …): drop both.
+                _ => {}
+            },
+            '\n' if keep_newlines => out.push('\n'),
+            '\t' => out.push(' '),
+            '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}' => {}
+            c if c.is_control() => {}
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// [`sanitize_text`] for one line (newlines become spaces).
+pub fn sanitize_line(s: &str) -> String {
+    sanitize_text(&s.replace('\n', " "), false)
+}
+
+/// How sessions and chat back-ends are made for the worker.
+pub type BackendFactory =
+    Box<dyn Fn(Session, &Path) -> Result<Box<dyn ChatBackend>, String> + Send + 'static>;
+
+/// Settings of a [`Runtime`].
+pub struct RuntimeOptions {
+    /// The database file.
+    pub db: PathBuf,
+    /// Planner settings for every plan of this run.
+    pub config: PlannerConfig,
+    /// Where `s` saves plans (the file name is chosen there).
+    pub save_dir: PathBuf,
+    /// Makes the conversation back-end for a session ([`worker::default_backend`]).
+    pub backend: BackendFactory,
+}
+
+impl RuntimeOptions {
+    pub fn new(db: PathBuf) -> RuntimeOptions {
+        RuntimeOptions {
+            db,
+            config: PlannerConfig::default(),
+            save_dir: PathBuf::from("."),
+            backend: Box::new(worker::default_backend),
+        }
+    }
+}
+
+/// Carries out [`AppCommand`]s: store access here, planning on the worker thread.
+pub struct Runtime {
+    store: Store,
+    db: PathBuf,
+    config: PlannerConfig,
+    worker: worker::Worker,
+}
+
+impl Runtime {
+    /// Open the store and start the worker; worker messages arrive on `events`.
+    pub fn new(opts: RuntimeOptions, events: Sender<LoopEvent>) -> Result<Runtime, TuiError> {
+        let store = Store::open(&opts.db)?;
+        let worker = worker::Worker::spawn(events, opts.backend, opts.db.clone(), opts.save_dir);
+        Ok(Runtime {
+            store,
+            db: opts.db,
+            config: opts.config,
+            worker,
+        })
+    }
+
+    /// The people in the store, for the first screen.
+    pub fn users(&self) -> Result<Vec<String>, TuiError> {
+        Ok(self.store.users()?)
+    }
+
+    /// Carry out commands, reporting results to `app` (which may produce more).
+    pub fn execute(&mut self, app: &mut App, cmds: Vec<AppCommand>) {
+        let mut queue = std::collections::VecDeque::from(cmds);
+        while let Some(cmd) = queue.pop_front() {
+            log::line(&format!("command: {}", cmd.describe()));
+            let more = match self.execute_one(app, cmd) {
+                Ok(more) => more,
+                Err(e) => {
+                    log::line(&format!("error: {e}"));
+                    app.on_error(&e);
+                    Vec::new()
+                }
+            };
+            queue.extend(more);
+        }
+    }
+
+    fn execute_one(&mut self, app: &mut App, cmd: AppCommand) -> Result<Vec<AppCommand>, String> {
+        match cmd {
+            AppCommand::OpenUser(name) => {
+                let name = crate::store::validate_user_name(&name)
+                    .map_err(|why| format!("that name {why}"))?;
+                self.store.ensure_user(&name).map_err(|e| e.to_string())?;
+                let st = self.store.state(&name, None).map_err(|e| e.to_string())?;
+                Ok(app.on_user_loaded(&name, *st.own_answers(), st.weights))
+            }
+            AppCommand::RecordAnswer { user, item, value } => {
+                let ev = crate::store::NewEvent::new(
+                    crate::store::Change::Answer { item, value },
+                    crate::store::Source::Questionnaire,
+                )
+                .scoped(None);
+                self.store.record(&user, ev).map_err(|e| e.to_string())?;
+                let st = self.store.state(&user, None).map_err(|e| e.to_string())?;
+                app.on_answer_saved(st.weights);
+                Ok(Vec::new())
+            }
+            AppCommand::Plan { user, scene } => {
+                let session = self.session_for(user.as_deref(), &scene)?;
+                self.worker
+                    .send(worker::WorkerCmd::Start(Box::new(session)))?;
+                Ok(Vec::new())
+            }
+            AppCommand::Chat(line) => {
+                self.worker.send(worker::WorkerCmd::Chat(line))?;
+                Ok(Vec::new())
+            }
+            AppCommand::Save(path) => {
+                self.worker.send(worker::WorkerCmd::Save(path))?;
+                Ok(Vec::new())
+            }
+        }
+    }
+
+    /// The session for a stored person (their weights for the scene, usage, pins and
+    /// bans), as `whereto plan --user` builds it.
+    fn session_for(&self, user: Option<&str>, scene_arg: &str) -> Result<Session, String> {
+        let scene = crate::scene::load(scene_arg).map_err(|e| e.to_string())?;
+        let mut session = match user {
+            Some(user) => {
+                let st = self
+                    .store
+                    .state(user, Some(&scene.id))
+                    .map_err(|e| e.to_string())?;
+                let weights = self
+                    .store
+                    .weights_for(user, Some(&scene.id))
+                    .map_err(|e| e.to_string())?;
+                let mut session = Session::new(scene, weights);
+                session.user = Some(user.to_string());
+                let facts = Facts {
+                    usage: st.usage.clone(),
+                    pins: st.pins.clone(),
+                    bans: st.bans.iter().cloned().collect(),
+                };
+                session.apply_facts(&facts).map_err(|e| e.to_string())?;
+                session
+            }
+            None => Session::new(scene, crate::constructs::Weights::uniform()),
+        };
+        session.config = self.config;
+        Ok(session)
+    }
+
+    /// The database file.
+    pub fn db(&self) -> &Path {
+        &self.db
+    }
+
+    /// React to one loop event (what [`run`] does per event; tests call it directly).
+    pub fn handle(&mut self, app: &mut App, ev: LoopEvent) {
+        let cmds = match ev {
+            LoopEvent::Key(k) => app.on_key(k),
+            LoopEvent::Resize(..) => Vec::new(),
+            LoopEvent::Worker(m) => app.on_worker(m),
+        };
+        self.execute(app, cmds);
+    }
+}
+
+/// The loop: draw, wait for an event (keys, resizes, worker messages), update, until the
+/// app quits. Generic over the backend so tests can use ratatui's `TestBackend`.
+pub fn run<B: Backend>(
+    terminal: &mut Terminal<B>,
+    app: &mut App,
+    runtime: &mut Runtime,
+    events: &Receiver<LoopEvent>,
+) -> Result<(), TuiError> {
+    let cmds = app.start();
+    runtime.execute(app, cmds);
+    loop {
+        terminal
+            .draw(|f| ui::draw(f, app))
+            .map_err(|e| TuiError::Draw(e.to_string()))?;
+        if app.quit {
+            return Ok(());
+        }
+        if let Some(why) = app.fatal.take() {
+            return Err(TuiError::Worker(why));
+        }
+        // A timeout redraws (the elapsed time of a running plan keeps moving).
+        let ev = match events.recv_timeout(Duration::from_millis(250)) {
+            Ok(ev) => ev,
+            Err(RecvTimeoutError::Timeout) => continue,
+            Err(RecvTimeoutError::Disconnected) => return Ok(()),
+        };
+        runtime.handle(app, ev);
+        // Take whatever else is already queued before drawing again.
+        while !app.quit {
+            match events.try_recv() {
+                Ok(ev) => runtime.handle(app, ev),
+                Err(_) => break,
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sanitize_removes_escape_sequences() {
+        assert_eq!(sanitize_text("a\u{1b}[31mred\u{1b}[0m", false), "ared");
+        assert_eq!(sanitize_text("x\u{1b}]0;title\u{7}y", false), "xy");
+        assert_eq!(sanitize_text("x\u{1b}]8;;http://e\u{1b}\\y", false), "xy");
+        assert_eq!(sanitize_text("a\u{1b}cb\u{9b}c", false), "abc");
+        assert_eq!(sanitize_text("a\tb\nc\u{7}\u{202e}d", true), "a b\ncd");
+        assert_eq!(sanitize_line("a\nb"), "a b");
+    }
+}
