@@ -3,6 +3,7 @@
 //! planner settings. Planning, trajectories and reports are computed here once.
 
 use crate::constructs::Weights;
+use crate::explain::{Explanation, explain_all};
 use crate::planner::{
     self, Budget, Constraints, Plan, PlanError, PlanOptions, PlannerKind, Problem, Progress, Step,
 };
@@ -32,6 +33,8 @@ impl Default for PlannerConfig {
 pub struct PlanOutcome {
     pub plan: Plan,
     pub trajectory: Vec<Step>,
+    /// One explanation per object, computed from the score decomposition.
+    pub explanations: Vec<Explanation>,
 }
 
 /// Facts stated by the person, by id (as stored), applied to a scene.
@@ -40,6 +43,15 @@ pub struct Facts {
     pub usage: BTreeMap<String, f64>,
     pub pins: BTreeMap<String, String>,
     pub bans: Vec<(String, String)>,
+}
+
+/// Why a stored person's session could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum SessionError {
+    #[error(transparent)]
+    Store(#[from] crate::store::StoreError),
+    #[error(transparent)]
+    Scene(#[from] crate::scene::SceneError),
 }
 
 #[derive(Debug, Clone)]
@@ -70,6 +82,26 @@ impl Session {
             priors_source: "curated".into(),
             notices: Vec::new(),
         }
+    }
+
+    /// The session of a stored person for `scene`: their weights for it, usage facts,
+    /// pins and bans (what `plan --user`, `chat --user` and the TUI plan with).
+    pub fn for_user(
+        scene: Scene,
+        store: &crate::store::Store,
+        user: &str,
+    ) -> Result<Session, SessionError> {
+        let state = store.state(user, Some(&scene.id))?;
+        let weights = store.weights_for(user, Some(&scene.id))?;
+        let mut session = Session::new(scene, weights);
+        session.user = Some(user.to_string());
+        let facts = Facts {
+            usage: state.usage.clone(),
+            pins: state.pins.clone(),
+            bans: state.bans.iter().cloned().collect(),
+        };
+        session.apply_facts(&facts)?;
+        Ok(session)
     }
 
     /// Replace the commonsense priors (e.g. with LLM-derived scores).
@@ -167,6 +199,16 @@ impl Session {
             },
         );
         let trajectory = planner::trajectory(&self.scene, &plan);
-        Ok(PlanOutcome { plan, trajectory })
+        let explanations = explain_all(
+            &self.scene,
+            &self.weights,
+            &plan.arrangement,
+            &self.constraints,
+        );
+        Ok(PlanOutcome {
+            plan,
+            trajectory,
+            explanations,
+        })
     }
 }

@@ -23,7 +23,7 @@ pub mod worker;
 pub use app::{App, AppCommand, AppOptions, SceneChoice};
 pub use worker::{ChatBackend, ChatOutput, PlanView, WorkerMsg};
 
-use crate::session::{Facts, PlannerConfig, Session};
+use crate::session::{PlannerConfig, Session};
 use crate::store::Store;
 use crossterm::event::KeyEvent;
 use ratatui::Terminal;
@@ -105,8 +105,11 @@ pub fn sanitize_line(s: &str) -> String {
 }
 
 /// How sessions and chat back-ends are made for the worker.
-pub type BackendFactory =
-    Box<dyn Fn(Session, &Path) -> Result<Box<dyn ChatBackend>, String> + Send + 'static>;
+pub type BackendFactory = Box<
+    dyn Fn(Session, &Path, worker::ProgressSink) -> Result<Box<dyn ChatBackend>, String>
+        + Send
+        + 'static,
+>;
 
 /// Settings of a [`Runtime`].
 pub struct RuntimeOptions {
@@ -216,25 +219,7 @@ impl Runtime {
     fn session_for(&self, user: Option<&str>, scene_arg: &str) -> Result<Session, String> {
         let scene = crate::scene::load(scene_arg).map_err(|e| e.to_string())?;
         let mut session = match user {
-            Some(user) => {
-                let st = self
-                    .store
-                    .state(user, Some(&scene.id))
-                    .map_err(|e| e.to_string())?;
-                let weights = self
-                    .store
-                    .weights_for(user, Some(&scene.id))
-                    .map_err(|e| e.to_string())?;
-                let mut session = Session::new(scene, weights);
-                session.user = Some(user.to_string());
-                let facts = Facts {
-                    usage: st.usage.clone(),
-                    pins: st.pins.clone(),
-                    bans: st.bans.iter().cloned().collect(),
-                };
-                session.apply_facts(&facts).map_err(|e| e.to_string())?;
-                session
-            }
+            Some(user) => Session::for_user(scene, &self.store, user).map_err(|e| e.to_string())?,
             None => Session::new(scene, crate::constructs::Weights::uniform()),
         };
         session.config = self.config;

@@ -2,181 +2,66 @@
 //! never wait for the planner. Commands arrive over a channel ([`WorkerCmd`]); results,
 //! progress and chat text go back as [`WorkerMsg`]s on the loop's event channel.
 //!
-//! The conversation is reached through [`ChatBackend`], so the TUI does not depend on
-//! which driver executes the conversation's effects. [`LocalChat`] drives
-//! [`crate::dialogue::Conversation`] over a [`Session`] directly.
+//! The conversation is the shared [`ChatDriver`] (the same as `whereto chat`), reached
+//! through the small [`ChatBackend`] trait so tests can put something else behind it.
 
 use super::{LoopEvent, log, sanitize_line, sanitize_text};
+use crate::chat::ChatDriver;
+pub use crate::chat::ChatOutput;
 use crate::constructs::Weights;
-use crate::dialogue::{self, Conversation, Effect, Event};
 use crate::explain::{self, Explanation};
 use crate::planner::Progress;
 use crate::session::{PlanOutcome, Session};
-use std::collections::{BTreeMap, VecDeque};
+use crate::store::Store;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::sync::mpsc::{self, Sender};
 
-/// What a conversation turn produced.
-#[derive(Debug, Clone)]
-#[allow(clippy::large_enum_variant)] // mirrors the chat driver's output; rarely many at once
-pub enum ChatOutput {
-    Text(String),
-    /// A new plan: `moved` are the objects whose receptacle changed.
-    Planned {
-        outcome: PlanOutcome,
-        moved: Vec<usize>,
-        weights_before: Weights,
-        weights_after: Weights,
-    },
-    Quit,
-}
+/// Where planner progress goes.
+pub type ProgressSink = Box<dyn FnMut(Progress) + Send>;
 
-/// A conversation driver: owns the session, executes the conversation's effects
-/// (replan, persist, ask a language model) and reports what happened.
+/// What the plan view needs of a conversation driver: it owns the session, executes the
+/// conversation's effects (replan, persist, ask a language model) and reports what
+/// happened. [`ChatDriver`] is the one implementation `whereto tui` uses.
 pub trait ChatBackend: Send {
     /// The greeting and the first plan.
-    fn start(&mut self, progress: &mut dyn FnMut(Progress)) -> Vec<ChatOutput>;
+    fn start(&mut self) -> Vec<ChatOutput>;
     /// One line the person typed.
-    fn send(&mut self, line: &str, progress: &mut dyn FnMut(Progress)) -> Vec<ChatOutput>;
+    fn send(&mut self, line: &str) -> Vec<ChatOutput>;
     /// The session as it is now (weights, facts, scene).
     fn session(&self) -> &Session;
     /// The current plan, once there is one.
     fn outcome(&self) -> Option<&PlanOutcome>;
 }
 
-/// Objects whose receptacle differs between two plans of the same scene.
-pub fn moved_objects(
-    session: &Session,
-    before: Option<&PlanOutcome>,
-    after: &PlanOutcome,
-) -> Vec<usize> {
-    let Some(before) = before else {
-        return Vec::new();
-    };
-    let slots = &session.scene.slots;
-    let rec = |s: usize| slots.get(s).map(|sl| sl.receptacle);
-    before
-        .plan
-        .arrangement
-        .iter()
-        .zip(&after.plan.arrangement)
-        .enumerate()
-        .filter(|(_, (a, b))| rec(**a) != rec(**b))
-        .map(|(i, _)| i)
-        .collect()
-}
-
-/// [`Conversation`] over a [`Session`]: replans with the session's planner, answers
-/// without a language model (the built-in rules). Changes are not stored.
-pub struct LocalChat {
-    session: Session,
-    conversation: Conversation,
-    outcome: Option<PlanOutcome>,
-}
-
-impl LocalChat {
-    pub fn new(session: Session) -> Result<LocalChat, String> {
-        let base = Arc::new(session.priors_scene.clone());
-        let usage: BTreeMap<usize, f64> = session
-            .scene
-            .objects
-            .iter()
-            .zip(&session.priors_scene.objects)
-            .enumerate()
-            .filter(|(_, (a, b))| a.usage != b.usage)
-            .map(|(i, (a, _))| (i, a.usage))
-            .collect();
-        let facts = dialogue::Facts {
-            weights: session.weights,
-            usage,
-            pins: session.constraints.pins.clone(),
-            bans: session.constraints.bans.clone(),
-        };
-        let conversation = Conversation::restore(base, Some(session.weights), facts, false)?;
-        Ok(LocalChat {
-            session,
-            conversation,
-            outcome: None,
-        })
+impl ChatBackend for ChatDriver {
+    fn start(&mut self) -> Vec<ChatOutput> {
+        ChatDriver::start(self)
     }
-
-    fn run(&mut self, effects: Vec<Effect>, progress: &mut dyn FnMut(Progress)) -> Vec<ChatOutput> {
-        let mut queue = VecDeque::from(effects);
-        let mut out = Vec::new();
-        while let Some(effect) = queue.pop_front() {
-            match effect {
-                Effect::Print(s) => out.push(ChatOutput::Text(s)),
-                Effect::AskLlm { .. } => queue.extend(
-                    self.conversation
-                        .handle(Event::IntentFromLlm(Err("no language model".into()))),
-                ),
-                Effect::Replan {
-                    weights,
-                    constraints,
-                    usage,
-                } => {
-                    let before = self.session.weights;
-                    self.session.weights = weights;
-                    self.session.constraints = constraints;
-                    let planned = self
-                        .session
-                        .set_usage(&usage)
-                        .map_err(|e| e.to_string())
-                        .and_then(|()| {
-                            self.session.plan(Some(progress)).map_err(|e| e.to_string())
-                        });
-                    match planned {
-                        Ok(outcome) => {
-                            let moved =
-                                moved_objects(&self.session, self.outcome.as_ref(), &outcome);
-                            let ev = Event::Planned {
-                                arrangement: outcome.plan.arrangement.clone(),
-                                reward: outcome.plan.reward,
-                            };
-                            self.outcome = Some(outcome.clone());
-                            out.push(ChatOutput::Planned {
-                                outcome,
-                                moved,
-                                weights_before: before,
-                                weights_after: weights,
-                            });
-                            queue.extend(self.conversation.handle(ev));
-                        }
-                        Err(e) => queue.extend(self.conversation.handle(Event::PlanFailed(e))),
-                    }
-                }
-                Effect::Persist(change) => log::line(&format!(
-                    "not stored (local conversation): {}",
-                    dialogue::machine::describe(self.conversation.scene(), &change)
-                )),
-                Effect::Quit => out.push(ChatOutput::Quit),
-            }
-        }
-        out
-    }
-}
-
-impl ChatBackend for LocalChat {
-    fn start(&mut self, progress: &mut dyn FnMut(Progress)) -> Vec<ChatOutput> {
-        let effects = self.conversation.start();
-        self.run(effects, progress)
-    }
-    fn send(&mut self, line: &str, progress: &mut dyn FnMut(Progress)) -> Vec<ChatOutput> {
-        let effects = self.conversation.handle(Event::Line(line.to_string()));
-        self.run(effects, progress)
+    fn send(&mut self, line: &str) -> Vec<ChatOutput> {
+        self.handle_line(line)
     }
     fn session(&self) -> &Session {
-        &self.session
+        ChatDriver::session(self)
     }
     fn outcome(&self) -> Option<&PlanOutcome> {
-        self.outcome.as_ref()
+        ChatDriver::outcome(self)
     }
 }
 
-/// The back-end `whereto tui` uses.
-pub fn default_backend(session: Session, _db: &Path) -> Result<Box<dyn ChatBackend>, String> {
-    Ok(Box::new(LocalChat::new(session)?))
+/// The back-end `whereto tui` uses: the shared [`ChatDriver`], storing every change of a
+/// stored person in the database at `db` (no language model: the built-in rules).
+pub fn default_backend(
+    session: Session,
+    db: &Path,
+    progress: ProgressSink,
+) -> Result<Box<dyn ChatBackend>, String> {
+    let store = match &session.user {
+        Some(_) => Some(Store::open(db).map_err(|e| e.to_string())?),
+        None => None,
+    };
+    let mut driver = ChatDriver::new(session, store, None).map_err(|e| e.to_string())?;
+    driver.set_progress(Some(progress));
+    Ok(Box::new(driver))
 }
 
 /// A plan as the plan view shows it: names already sanitized, explanations computed.
@@ -339,19 +224,24 @@ impl Worker {
                     let _ = events.send(LoopEvent::Worker(m));
                 };
                 for cmd in rx {
-                    let mut progress = |p: Progress| send(WorkerMsg::Progress(p));
                     match cmd {
-                        WorkerCmd::Start(session) => match factory(*session, &db) {
-                            Ok(mut b) => {
-                                let outs = b.start(&mut progress);
-                                forward(&*b, outs, &send);
-                                backend = Some(b);
+                        WorkerCmd::Start(session) => {
+                            let sink = events.clone();
+                            let progress: ProgressSink = Box::new(move |p| {
+                                let _ = sink.send(LoopEvent::Worker(WorkerMsg::Progress(p)));
+                            });
+                            match factory(*session, &db, progress) {
+                                Ok(mut b) => {
+                                    let outs = b.start();
+                                    forward(&*b, outs, &send);
+                                    backend = Some(b);
+                                }
+                                Err(e) => send(WorkerMsg::Failed(e)),
                             }
-                            Err(e) => send(WorkerMsg::Failed(e)),
-                        },
+                        }
                         WorkerCmd::Chat(line) => match backend.as_mut() {
                             Some(b) => {
-                                let outs = b.send(&line, &mut progress);
+                                let outs = b.send(&line);
                                 forward(&**b, outs, &send);
                             }
                             None => send(WorkerMsg::Failed(
