@@ -573,7 +573,6 @@ impl App {
                 ("↑↓", "choose"),
                 ("Enter", "continue"),
                 ("q", "quit (empty name)"),
-                ("Ctrl-C", "quit"),
             ],
             Screen::Questionnaire => vec![
                 ("1–5", "answer"),

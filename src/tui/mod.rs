@@ -165,11 +165,21 @@ impl Runtime {
         let mut queue = std::collections::VecDeque::from(cmds);
         while let Some(cmd) = queue.pop_front() {
             log::line(&format!("command: {}", cmd.describe()));
+            let for_worker = matches!(
+                cmd,
+                AppCommand::Plan { .. } | AppCommand::Chat(_) | AppCommand::Save(_)
+            );
             let more = match self.execute_one(app, cmd) {
                 Ok(more) => more,
                 Err(e) => {
                     log::line(&format!("error: {e}"));
-                    app.on_error(&e);
+                    if for_worker {
+                        // It never reached the worker: finish it here.
+                        app.on_worker(WorkerMsg::Failed(e));
+                        app.on_worker(WorkerMsg::Done);
+                    } else {
+                        app.on_error(&e);
+                    }
                     Vec::new()
                 }
             };

@@ -151,12 +151,7 @@ impl PlanView {
             scores: outcome.plan.scores.0,
             reward: outcome.plan.reward,
             notices: session.notices.iter().map(|n| sanitize_line(n)).collect(),
-            planner: format!(
-                "{}, {} iterations, {:.0} ms",
-                st.planner.name(),
-                st.iterations,
-                st.elapsed.as_secs_f64() * 1000.0
-            ),
+            planner: format!("{}, {} iterations", st.planner.name(), st.iterations),
         }
     }
 }

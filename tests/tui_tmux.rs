@@ -1,0 +1,117 @@
+//! Smoke test in a real terminal: `whereto tui` inside a detached 80×24 tmux session,
+//! driven with `send-keys` and read with `capture-pane`. Skipped when tmux is missing.
+
+use std::path::Path;
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+fn tmux(args: &[&str]) -> Option<String> {
+    let out = Command::new("tmux").args(args).output().ok()?;
+    out.status
+        .success()
+        .then(|| String::from_utf8_lossy(&out.stdout).into_owned())
+}
+
+fn capture(session: &str) -> String {
+    tmux(&["capture-pane", "-p", "-t", session]).unwrap_or_default()
+}
+
+/// Wait until the pane satisfies `ok`, or fail with what it shows.
+fn wait_for(session: &str, what: &str, ok: impl Fn(&str) -> bool) -> String {
+    let start = Instant::now();
+    loop {
+        let screen = capture(session);
+        if ok(&screen) {
+            return screen;
+        }
+        if start.elapsed() > Duration::from_secs(60) {
+            let _ = tmux(&["kill-session", "-t", session]);
+            panic!("timed out waiting for {what}; the screen:\n{screen}");
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+struct Session(String);
+
+impl Drop for Session {
+    fn drop(&mut self) {
+        let _ = tmux(&["kill-session", "-t", &self.0]);
+    }
+}
+
+fn wait_for_file(path: &Path) -> String {
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_secs(20) {
+        if let Ok(s) = std::fs::read_to_string(path)
+            && s.contains('\n')
+        {
+            return s;
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    panic!("{} was not written", path.display());
+}
+
+#[test]
+fn tmux_new_user_twelve_keys_to_a_plan_and_q_exits_0() {
+    if tmux(&["-V"]).is_none() {
+        println!("skipped: tmux is not installed");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("whereto.db");
+    let status = dir.path().join("status");
+    let name = format!("whereto-tui-test-{}", std::process::id());
+    let cmd = format!(
+        "cd '{}' && '{}' tui --user NEW --scene kitchen --db '{}'; echo EXIT=$? > '{}'",
+        dir.path().display(),
+        env!("CARGO_BIN_EXE_whereto"),
+        db.display(),
+        status.display()
+    );
+    tmux(&[
+        "new-session",
+        "-d",
+        "-s",
+        &name,
+        "-x",
+        "80",
+        "-y",
+        "24",
+        &cmd,
+    ])
+    .expect("tmux starts a session");
+    let _guard = Session(name.clone());
+
+    let first = wait_for(&name, "a questionnaire item", |s| {
+        s.contains("Statement 1 / 12")
+    });
+    assert!(first.contains("Strongly agree"), "{first}");
+
+    for k in 0..12 {
+        let key = ["4", "2", "5", "3"][k % 4];
+        tmux(&["send-keys", "-t", &name, key]).unwrap();
+        let want = format!("{} answered", k + 1);
+        if k < 11 {
+            wait_for(&name, &want, |s| s.contains(&want));
+        }
+    }
+    let profile = wait_for(&name, "the profile", |s| s.contains("What matters to NEW"));
+    assert!(profile.contains("first"), "{profile}");
+    tmux(&["send-keys", "-t", &name, "Enter"]).unwrap();
+    let plan = wait_for(&name, "the plan", |s| {
+        s.contains("Placements") && s.contains("Why the")
+    });
+    for receptacle in ["countertop", "drawers"] {
+        assert!(plan.contains(receptacle), "no {receptacle} in\n{plan}");
+    }
+    assert!(
+        ["spatial", "habitual", "semantic", "commonsense"]
+            .iter()
+            .any(|c| plan.contains(c)),
+        "no construct named in\n{plan}"
+    );
+    tmux(&["send-keys", "-t", &name, "q"]).unwrap();
+    assert_eq!(wait_for_file(&status).trim(), "EXIT=0");
+}
