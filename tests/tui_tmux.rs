@@ -100,18 +100,15 @@ fn tmux_new_user_twelve_keys_to_a_plan_and_q_exits_0() {
     let profile = wait_for(&name, "the profile", |s| s.contains("What matters to NEW"));
     assert!(profile.contains("first"), "{profile}");
     tmux(&["send-keys", "-t", &name, "Enter"]).unwrap();
-    let plan = wait_for(&name, "the plan", |s| {
-        s.contains("Placements") && s.contains("Why the")
+    // The whole frame (a capture can fall between two partial writes: wait for all).
+    wait_for(&name, "a plan naming receptacles and constructs", |s| {
+        s.contains("Placements")
+            && s.contains("Why the")
+            && ["countertop", "drawers"].iter().all(|r| s.contains(r))
+            && ["spatial", "habitual", "semantic", "commonsense"]
+                .iter()
+                .any(|c| s.contains(c))
     });
-    for receptacle in ["countertop", "drawers"] {
-        assert!(plan.contains(receptacle), "no {receptacle} in\n{plan}");
-    }
-    assert!(
-        ["spatial", "habitual", "semantic", "commonsense"]
-            .iter()
-            .any(|c| plan.contains(c)),
-        "no construct named in\n{plan}"
-    );
     tmux(&["send-keys", "-t", &name, "q"]).unwrap();
     assert_eq!(wait_for_file(&status).trim(), "EXIT=0");
 }
