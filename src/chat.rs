@@ -55,6 +55,8 @@ pub struct ChatDriver {
     base: Arc<Scene>,
     /// Weights before the change being processed (for the before → after display).
     weights_before: Weights,
+    /// Where planner progress goes (the TUI's gauge).
+    progress: Option<Box<dyn FnMut(crate::planner::Progress) + Send>>,
 }
 
 impl ChatDriver {
@@ -75,7 +77,13 @@ impl ChatDriver {
             outcome: None,
             base,
             weights_before,
+            progress: None,
         })
+    }
+
+    /// Report planner progress of every replan to `sink` (about every 50 ms).
+    pub fn set_progress(&mut self, sink: Option<Box<dyn FnMut(crate::planner::Progress) + Send>>) {
+        self.progress = sink;
     }
 
     pub fn session(&self) -> &Session {
@@ -160,7 +168,11 @@ impl ChatDriver {
         if let Err(e) = self.session.set_usage(usage) {
             return self.conversation.handle(Event::PlanFailed(e.to_string()));
         }
-        match self.session.plan(None) {
+        let planned = match self.progress.as_mut() {
+            Some(sink) => self.session.plan(Some(&mut **sink)),
+            None => self.session.plan(None),
+        };
+        match planned {
             Ok(outcome) => {
                 let before = self
                     .outcome

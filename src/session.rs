@@ -45,6 +45,15 @@ pub struct Facts {
     pub bans: Vec<(String, String)>,
 }
 
+/// Why a stored person's session could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum SessionError {
+    #[error(transparent)]
+    Store(#[from] crate::store::StoreError),
+    #[error(transparent)]
+    Scene(#[from] crate::scene::SceneError),
+}
+
 #[derive(Debug, Clone)]
 pub struct Session {
     /// The scene with the priors in force (curated, or LLM-derived), before personal usage.
@@ -73,6 +82,26 @@ impl Session {
             priors_source: "curated".into(),
             notices: Vec::new(),
         }
+    }
+
+    /// The session of a stored person for `scene`: their weights for it, usage facts,
+    /// pins and bans (what `plan --user`, `chat --user` and the TUI plan with).
+    pub fn for_user(
+        scene: Scene,
+        store: &crate::store::Store,
+        user: &str,
+    ) -> Result<Session, SessionError> {
+        let state = store.state(user, Some(&scene.id))?;
+        let weights = store.weights_for(user, Some(&scene.id))?;
+        let mut session = Session::new(scene, weights);
+        session.user = Some(user.to_string());
+        let facts = Facts {
+            usage: state.usage.clone(),
+            pins: state.pins.clone(),
+            bans: state.bans.iter().cloned().collect(),
+        };
+        session.apply_facts(&facts)?;
+        Ok(session)
     }
 
     /// Replace the commonsense priors (e.g. with LLM-derived scores).

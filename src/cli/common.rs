@@ -5,7 +5,7 @@ use clap::Args;
 use std::path::Path;
 use whereto::constructs::Weights;
 use whereto::planner::{Budget, PlannerKind};
-use whereto::session::{Facts, PlannerConfig, Session};
+use whereto::session::{PlannerConfig, Session};
 use whereto::store::Store;
 
 /// Where the weights come from (exactly one).
@@ -88,17 +88,7 @@ pub fn session_for(scene_arg: &str, w: &WeightArgs, db: &Path, require: bool) ->
     let scene = whereto::scene::load(scene_arg)?;
     if let Some(user) = &w.user {
         let store = open_store(db)?;
-        let state = store.state(user, Some(&scene.id))?;
-        let weights = store.weights_for(user, Some(&scene.id))?;
-        let mut session = Session::new(scene, weights);
-        session.user = Some(user.clone());
-        let facts = Facts {
-            usage: state.usage.clone(),
-            pins: state.pins.clone(),
-            bans: state.bans.iter().cloned().collect(),
-        };
-        session.apply_facts(&facts)?;
-        return Ok(session);
+        return Ok(Session::for_user(scene, &store, user)?);
     }
     let weights = if let Some(text) = &w.weights {
         Weights::parse_csv(text).with_context(|| format!("--weights '{text}'"))?

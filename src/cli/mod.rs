@@ -10,8 +10,9 @@ pub mod priors;
 pub mod profile;
 pub mod questionnaire;
 pub mod scene;
+pub mod tui;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use whereto::store::Store;
@@ -23,8 +24,9 @@ pub struct Cli {
     /// The database file [default: $XDG_DATA_HOME/whereto/whereto.db].
     #[arg(long, global = true, env = "WHERETO_DB", value_name = "PATH")]
     pub db: Option<PathBuf>,
+    /// Without a subcommand: the full-screen interface on a terminal, else this help.
     #[command(subcommand)]
-    pub command: Command,
+    pub command: Option<Command>,
 }
 
 /// The subcommands.
@@ -48,6 +50,8 @@ pub enum Command {
     Priors(priors::PriorsArgs),
     /// Planner quality and speed (reference and synthetic scenes).
     Bench(bench::BenchArgs),
+    /// The full-screen interface: person, questionnaire, profile, room, plan and chat.
+    Tui(tui::TuiArgs),
 }
 
 /// Parse the command line, run it, and report errors on stderr.
@@ -67,7 +71,14 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
         Some(p) => p.clone(),
         None => Store::default_path()?,
     };
-    match &cli.command {
+    let Some(command) = &cli.command else {
+        if tui::on_terminal() {
+            return tui::run(&tui::TuiArgs::default(), &db);
+        }
+        Cli::command().print_help()?;
+        return Ok(());
+    };
+    match command {
         Command::Questionnaire(a) => questionnaire::run(a, &db),
         Command::Profile(a) => profile::run(a, &db),
         Command::Plan(a) => plan::run(a, &db),
@@ -77,5 +88,6 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
         Command::Explain(a) => explain::run(a, &db),
         Command::Chat(a) => chat::run(a, &db),
         Command::Priors(a) => priors::run(a, &common::open_store(&db)?),
+        Command::Tui(a) => tui::run(a, &db),
     }
 }
