@@ -370,7 +370,7 @@ impl Conversation {
             Intent::ResetWeights => match self.questionnaire {
                 Some(q) => self.change_weights(Ok(q), &words),
                 None => vec![print(
-                    "There are no questionnaire weights to go back to (whereto survey sets them).",
+                    "There are no questionnaire weights to go back to (whereto questionnaire sets them).",
                 )],
             },
             Intent::Usage {
