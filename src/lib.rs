@@ -16,4 +16,5 @@ pub mod report;
 pub mod scene;
 pub mod session;
 pub mod store;
+pub mod text;
 pub mod tui;

@@ -48,6 +48,9 @@ pub fn trajectory_json(scene: &Scene, steps: &[Step]) -> Value {
                 if s.temporary {
                     v["temporary"] = json!(true);
                 }
+                if s.held {
+                    v["held"] = json!(true);
+                }
                 v
             })
             .collect(),

@@ -1,7 +1,7 @@
 //! `whereto chat`: a line-based conversation (terminal or pipe) driving the shared
 //! [`ChatDriver`].
 
-use super::common::{PlannerArgs, WeightArgs, open_store, session_for};
+use super::common::{Target, open_store};
 use anyhow::{Result, bail};
 use clap::Args;
 use std::io::{BufRead, IsTerminal, Write};
@@ -10,34 +10,28 @@ use whereto::chat::{ChatDriver, ChatOutput, IntentModel};
 
 #[derive(Args, Debug)]
 pub struct ChatArgs {
-    /// A reference scene (kitchen, living_room) or the path of a scene file.
-    #[arg(long)]
-    pub scene: String,
     #[command(flatten)]
-    pub weights: WeightArgs,
-    #[command(flatten)]
-    pub planner: PlannerArgs,
+    pub target: Target,
     #[command(flatten)]
     pub llm: whereto::llm::LlmArgs,
 }
 
 pub fn run(args: &ChatArgs, db: &Path) -> Result<()> {
-    if args.weights.user.is_none()
-        && args.weights.weights.is_none()
-        && args.weights.profile.is_none()
+    if args.target.weights.user.is_none()
+        && args.target.weights.weights.is_none()
+        && args.target.weights.profile.is_none()
     {
         bail!(
             "say who is talking: --user NAME (changes are remembered), or --weights / --profile for a chat that is not saved"
         );
     }
-    let mut session = session_for(&args.scene, &args.weights, db, true)?;
-    session.config = args.planner.config()?;
+    let mut session = args.target.session(db, true)?;
     let llm: Option<Box<dyn IntentModel>> = super::common::apply_llm(&mut session, &args.llm, db)?
         .map(|b| Box::new(whereto::llm::LlmIntent::new(b)) as Box<dyn IntentModel>);
     for n in &session.notices {
         eprintln!("note: {n}");
     }
-    let store = match &args.weights.user {
+    let store = match &args.target.weights.user {
         Some(_) => Some(open_store(db)?),
         None => None,
     };

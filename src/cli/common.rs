@@ -64,6 +64,27 @@ impl PlannerArgs {
     }
 }
 
+/// What most subcommands plan: a scene, whose preferences, and the planner settings.
+#[derive(Args, Debug)]
+pub struct Target {
+    /// A reference scene (kitchen, living_room) or the path of a scene file.
+    #[arg(long)]
+    pub scene: String,
+    #[command(flatten)]
+    pub weights: WeightArgs,
+    #[command(flatten)]
+    pub planner: PlannerArgs,
+}
+
+impl Target {
+    /// The session to plan with (see [`session_for`]).
+    pub fn session(&self, db: &Path, require: bool) -> Result<Session> {
+        let mut session = session_for(&self.scene, &self.weights, db, require)?;
+        session.config = self.planner.config()?;
+        Ok(session)
+    }
+}
+
 /// What the weights were resolved from, for display.
 pub fn describe_source(w: &WeightArgs) -> String {
     if let Some(u) = &w.user {

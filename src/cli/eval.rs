@@ -1,18 +1,14 @@
 //! `whereto eval`: object accuracy and Jaccard similarity against a ground truth.
 
-use super::common::{PlannerArgs, WeightArgs, session_for};
+use super::common::Target;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
 pub struct EvalArgs {
-    #[arg(long)]
-    pub scene: String,
     #[command(flatten)]
-    pub weights: WeightArgs,
-    #[command(flatten)]
-    pub planner: PlannerArgs,
+    pub target: Target,
     /// Ground truth: a JSON object {"object_id": "receptacle_id", ...}.
     #[arg(long)]
     pub truth: PathBuf,
@@ -21,8 +17,7 @@ pub struct EvalArgs {
 }
 
 pub fn run(args: &EvalArgs, db: &Path) -> Result<()> {
-    let mut session = session_for(&args.scene, &args.weights, db, true)?;
-    session.config = args.planner.config()?;
+    let session = args.target.session(db, true)?;
     let shown = args.truth.display().to_string();
     let text = std::fs::read_to_string(&args.truth)
         .with_context(|| format!("{shown}: cannot read the ground truth"))?;

@@ -1,6 +1,6 @@
 //! `whereto explain`: "why here?" and, with `--versus`, "why not there?".
 
-use super::common::{PlannerArgs, WeightArgs, session_for};
+use super::common::Target;
 use anyhow::{Result, anyhow};
 use clap::Args;
 use std::path::Path;
@@ -8,12 +8,8 @@ use whereto::dialogue::names::{resolve_object, resolve_receptacle};
 
 #[derive(Args, Debug)]
 pub struct ExplainArgs {
-    #[arg(long)]
-    pub scene: String,
     #[command(flatten)]
-    pub weights: WeightArgs,
-    #[command(flatten)]
-    pub planner: PlannerArgs,
+    pub target: Target,
     /// The object to explain (id or name).
     #[arg(long)]
     pub object: String,
@@ -25,8 +21,7 @@ pub struct ExplainArgs {
 }
 
 pub fn run(args: &ExplainArgs, db: &Path) -> Result<()> {
-    let mut session = session_for(&args.scene, &args.weights, db, true)?;
-    session.config = args.planner.config()?;
+    let session = args.target.session(db, true)?;
     let scene = &session.scene;
     let object = resolve_object(scene, &args.object)
         .map_err(|e| anyhow!("--object '{}': {e}", args.object))?;

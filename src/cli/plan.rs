@@ -1,6 +1,6 @@
 //! `whereto plan`: plan an arrangement and print it (table or `--json`).
 
-use super::common::{PlannerArgs, WeightArgs, describe_source, session_for};
+use super::common::{Target, describe_source};
 use anyhow::Result;
 use clap::Args;
 use std::io::IsTerminal;
@@ -10,13 +10,8 @@ use whereto::session::{PlanOutcome, Session};
 
 #[derive(Args, Debug)]
 pub struct PlanArgs {
-    /// A reference scene (kitchen, living_room) or the path of a scene file.
-    #[arg(long)]
-    pub scene: String,
     #[command(flatten)]
-    pub weights: WeightArgs,
-    #[command(flatten)]
-    pub planner: PlannerArgs,
+    pub target: Target,
     #[command(flatten)]
     pub llm: whereto::llm::LlmArgs,
     /// Print the plan as JSON (the documented contract).
@@ -25,8 +20,7 @@ pub struct PlanArgs {
 }
 
 pub fn run(args: &PlanArgs, db: &Path) -> Result<()> {
-    let mut session = session_for(&args.scene, &args.weights, db, false)?;
-    session.config = args.planner.config()?;
+    let mut session = args.target.session(db, false)?;
     super::common::apply_llm(&mut session, &args.llm, db)?;
     for n in &session.notices {
         eprintln!("note: {n}");
@@ -38,7 +32,7 @@ pub fn run(args: &PlanArgs, db: &Path) -> Result<()> {
             serde_json::to_string_pretty(&whereto::report::plan_json(&session, &outcome))?
         );
     } else {
-        print_plan(&session, &outcome, &describe_source(&args.weights));
+        print_plan(&session, &outcome, &describe_source(&args.target.weights));
     }
     Ok(())
 }

@@ -16,17 +16,13 @@ pub use intent::{
 pub use machine::{Change, Conversation, Effect, Event, Facts};
 pub use parse::{NotUnderstood, parse};
 
-/// Remove control characters (keeping newlines) from text shown to the person.
-pub fn sanitize(s: &str) -> String {
-    s.chars()
-        .filter(|&c| c == '\n' || !c.is_control())
-        .collect()
-}
+/// Strip control characters and escape sequences (the crate's one sanitiser).
+pub use crate::text::sanitize;
 
 #[cfg(test)]
 mod tests {
     #[test]
     fn sanitize_strips_escapes_but_keeps_newlines() {
-        assert_eq!(super::sanitize("a\u{1b}[31mb\nc\u{7}"), "a[31mb\nc");
+        assert_eq!(super::sanitize("a\u{1b}[31mb\nc\u{7}"), "ab\nc");
     }
 }

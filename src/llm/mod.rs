@@ -19,8 +19,8 @@ pub mod json;
 pub mod priors;
 pub mod prompt;
 pub mod replay;
-mod sanitize;
 
+pub use crate::text::{sanitize, sanitize_snippet};
 pub use cache::{MemoryCache, PriorCache, cache_key};
 pub use client::{
     ChatBackend, ChatMessage, ChatReply, ChatRequest, HttpBackend, build_backend, request_hash,
@@ -31,4 +31,3 @@ pub use intent::LlmIntent;
 pub use json::{FormatMode, JsonMeta, extract_json, json_request};
 pub use priors::{PriorSource, PriorsOptions, PriorsOutcome, derive_priors, scene_graph};
 pub use replay::{RecordingBackend, ReplayBackend};
-pub use sanitize::{sanitize, sanitize_snippet};

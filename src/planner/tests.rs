@@ -215,3 +215,32 @@ fn trajectory_moves_only_what_changes_and_ends_in_the_plan() {
         }
     }
 }
+
+#[test]
+fn a_full_room_swap_is_done_by_holding_one_object() {
+    // Two objects, two one-slot receptacles, each object starts in the other's best place.
+    let text = r#"{"id": "swap",
+        "objects": [
+          {"id": "a", "size": [0.1, 0.1, 0.1], "usage": 1, "spatial_prior": [0, 0, 1]},
+          {"id": "b", "size": [0.1, 0.1, 0.1], "usage": 1, "spatial_prior": [3, 0, 1]}],
+        "receptacles": [
+          {"id": "left", "accessibility": 1, "surfaces": [{"center": [0, 0, 1], "extent": [0.3, 0.3]}]},
+          {"id": "right", "accessibility": 1, "surfaces": [{"center": [3, 0, 1], "extent": [0.3, 0.3]}]}],
+        "commonsense": [
+          {"object": "a", "receptacle": "left", "score": 1}, {"object": "a", "receptacle": "right", "score": 0},
+          {"object": "b", "receptacle": "left", "score": 0}, {"object": "b", "receptacle": "right", "score": 1}],
+        "initial": {"a": "right", "b": "left"}}"#;
+    let scene = crate::scene::from_json_str(text, "swap.json").unwrap();
+    let p = Problem::new(&scene, Weights::uniform(), Constraints::default()).unwrap();
+    let plan = solve_exact(&p, None, None);
+    assert_eq!(plan.receptacles(&scene), vec![0, 1]);
+    let steps = trajectory(&scene, &plan);
+    assert_eq!(steps.len(), 2);
+    // One object moves into the slot the held one freed; the held one is put down last.
+    assert!(!steps[0].held && steps[1].held);
+    let mut at: Vec<usize> = trajectory::initial_slots(&scene, &plan).unwrap();
+    for s in &steps {
+        at[s.object] = s.to_slot;
+    }
+    assert_eq!(at, plan.arrangement);
+}

@@ -16,6 +16,8 @@ pub struct Step {
     pub to_slot: usize,
     /// A parking move that breaks a cycle; the object moves again later.
     pub temporary: bool,
+    /// The object was picked up earlier and held while the others moved (a full room).
+    pub held: bool,
 }
 
 /// Initial slot per object: objects staying in their receptacle keep their planned slot
@@ -63,17 +65,20 @@ pub fn initial_slots(scene: &Scene, plan: &Plan) -> Option<Vec<usize>> {
 
 /// Compute π* for a plan.
 pub fn trajectory(scene: &Scene, plan: &Plan) -> Vec<Step> {
+    let target = |i: usize| plan.arrangement[i];
+    let step = |i: usize, from: Option<usize>, to_slot: usize, temporary: bool, held: bool| Step {
+        object: i,
+        from,
+        to: scene.slots[to_slot].receptacle,
+        to_slot,
+        temporary,
+        held,
+    };
     let Some(start) = initial_slots(scene, plan) else {
         return plan
             .order
             .iter()
-            .map(|&i| Step {
-                object: i,
-                from: None,
-                to: scene.slots[plan.arrangement[i]].receptacle,
-                to_slot: plan.arrangement[i],
-                temporary: false,
-            })
+            .map(|&i| step(i, None, target(i), false, false))
             .collect();
     };
     let mut at = start;
@@ -85,67 +90,58 @@ pub fn trajectory(scene: &Scene, plan: &Plan) -> Vec<Step> {
         .order
         .iter()
         .copied()
-        .filter(|&i| at[i] != plan.arrangement[i])
+        .filter(|&i| at[i] != target(i))
         .collect();
     let mut steps = Vec::new();
+    let mut in_hand: Vec<usize> = Vec::new();
     while !pending.is_empty() {
-        let ready = pending
+        if let Some(k) = pending.iter().position(|&i| owner[target(i)].is_none()) {
+            let i = pending.remove(k);
+            steps.push(step(
+                i,
+                Some(scene.slots[at[i]].receptacle),
+                target(i),
+                false,
+                false,
+            ));
+            owner[at[i]] = None;
+            owner[target(i)] = Some(i);
+            at[i] = target(i);
+            continue;
+        }
+        // Every pending target is occupied by another pending object: park one in a free
+        // slot (preferring one nobody needs), or, when the room is full, hold it.
+        let i = pending[0];
+        let free = |s: &usize| owner[*s].is_none();
+        let park = scene.fits[i]
             .iter()
-            .position(|&i| owner[plan.arrangement[i]].is_none());
-        match ready {
-            Some(k) => {
-                let i = pending.remove(k);
-                let to = plan.arrangement[i];
-                steps.push(Step {
-                    object: i,
-                    from: Some(scene.slots[at[i]].receptacle),
-                    to: scene.slots[to].receptacle,
-                    to_slot: to,
-                    temporary: false,
-                });
+            .copied()
+            .find(|s| free(s) && !pending.iter().any(|&j| target(j) == *s))
+            .or_else(|| scene.fits[i].iter().copied().find(free));
+        match park {
+            Some(s) => {
+                steps.push(step(i, Some(scene.slots[at[i]].receptacle), s, true, false));
                 owner[at[i]] = None;
-                owner[to] = Some(i);
-                at[i] = to;
+                owner[s] = Some(i);
+                at[i] = s;
             }
             None => {
-                // Every pending target is occupied by another pending object: park one.
-                let i = pending[0];
-                let park = scene.fits[i].iter().copied().find(|&s| {
-                    owner[s].is_none() && !pending.iter().any(|&j| plan.arrangement[j] == s)
-                });
-                let park =
-                    park.or_else(|| scene.fits[i].iter().copied().find(|&s| owner[s].is_none()));
-                match park {
-                    Some(s) => {
-                        steps.push(Step {
-                            object: i,
-                            from: Some(scene.slots[at[i]].receptacle),
-                            to: scene.slots[s].receptacle,
-                            to_slot: s,
-                            temporary: true,
-                        });
-                        owner[at[i]] = None;
-                        owner[s] = Some(i);
-                        at[i] = s;
-                    }
-                    None => {
-                        // No free slot anywhere: the robot holds it while the cycle resolves.
-                        let to = plan.arrangement[i];
-                        pending.remove(0);
-                        steps.push(Step {
-                            object: i,
-                            from: Some(scene.slots[at[i]].receptacle),
-                            to: scene.slots[to].receptacle,
-                            to_slot: to,
-                            temporary: false,
-                        });
-                        owner[at[i]] = None;
-                        at[i] = to;
-                        owner[to] = Some(i);
-                    }
-                }
+                // The robot picks it up and holds it: its slot frees the cycle, and it is
+                // put down once its own target is free (at the end).
+                pending.remove(0);
+                owner[at[i]] = None;
+                in_hand.push(i);
             }
         }
+    }
+    for i in in_hand {
+        steps.push(step(
+            i,
+            Some(scene.slots[at[i]].receptacle),
+            target(i),
+            false,
+            true,
+        ));
     }
     steps
 }

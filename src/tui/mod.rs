@@ -54,54 +54,20 @@ pub enum LoopEvent {
     Worker(WorkerMsg),
 }
 
-/// Remove control characters and terminal escape sequences (CSI, OSC, DCS and two-byte
-/// ESC sequences, C1 controls, bidirectional overrides) from text that came from a scene
-/// file, the store or a language model, before it is drawn. Tabs become spaces; newlines
-/// are kept when `keep_newlines`.
+/// Remove control characters and terminal escape sequences from text that came from a
+/// scene file, the store or a language model, before it is drawn (see
+/// [`crate::text::sanitize`]). Tabs become spaces; newlines are kept when `keep_newlines`.
 pub fn sanitize_text(s: &str, keep_newlines: bool) -> String {
-    let mut out = String::with_capacity(s.len());
-    let mut chars = s.chars().peekable();
-    while let Some(c) = chars.next() {
-        match c {
-            '\u{1b}' => match chars.next() {
-                // CSI: parameters and intermediates, then one final byte 0x40..=0x7e.
-                Some('[') => {
-                    for d in chars.by_ref() {
-                        if ('\u{40}'..='\u{7e}').contains(&d) {
-                            break;
-                        }
-                    }
-                }
-                // OSC / DCS / SOS / PM / APC: up to BEL or ST (ESC \).
-                Some(']' | 'P' | 'X' | '^' | '_') => {
-                    while let Some(d) = chars.next() {
-                        if d == '\u{7}' || d == '\u{9c}' {
-                            break;
-                        }
-                        if d == '\u{1b}' {
-                            if chars.peek() == Some(&'\\') {
-                                chars.next();
-                            }
-                            break;
-                        }
-                    }
-                }
-                // Two-byte escape (ESC c, ESC 7, …): drop both.
-                _ => {}
-            },
-            '\n' if keep_newlines => out.push('\n'),
-            '\t' => out.push(' '),
-            '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}' => {}
-            c if c.is_control() => {}
-            c => out.push(c),
-        }
+    if keep_newlines {
+        crate::text::sanitize(s).replace('\t', " ")
+    } else {
+        crate::text::sanitize_line(s)
     }
-    out
 }
 
 /// [`sanitize_text`] for one line (newlines become spaces).
 pub fn sanitize_line(s: &str) -> String {
-    sanitize_text(&s.replace('\n', " "), false)
+    crate::text::sanitize_line(s)
 }
 
 /// How sessions and chat back-ends are made for the worker.

@@ -1,5 +1,6 @@
 //! Terminal-safe text: strip escape sequences and control characters from untrusted
-//! strings (LLM replies, server error bodies) before they can reach a terminal.
+//! strings (scene files, LLM replies, server error bodies, the store) before they can
+//! reach a terminal. The one sanitiser the CLI, the conversation and the TUI share.
 
 /// Remove ANSI/VT escape sequences (CSI, OSC, DCS/PM/APC strings, two-byte escapes),
 /// C0 controls other than `\n` and `\t`, DEL, C1 controls (U+0080–U+009F, including the
@@ -71,6 +72,14 @@ pub fn sanitize_snippet(s: &str, max: usize) -> String {
     } else {
         clean.to_string()
     }
+}
+
+/// [`sanitize`] for one line of a screen: newlines and tabs become spaces.
+pub fn sanitize_line(s: &str) -> String {
+    sanitize(s)
+        .chars()
+        .map(|c| if c == '\n' || c == '\t' { ' ' } else { c })
+        .collect()
 }
 
 #[cfg(test)]
