@@ -264,7 +264,8 @@ mod tests {
         assert_eq!(sanitize_text("a\u{1b}[31mred\u{1b}[0m", false), "ared");
         assert_eq!(sanitize_text("x\u{1b}]0;title\u{7}y", false), "xy");
         assert_eq!(sanitize_text("x\u{1b}]8;;http://e\u{1b}\\y", false), "xy");
-        assert_eq!(sanitize_text("a\u{1b}cb\u{9b}c", false), "abc");
+        // ESC c is dropped; U+009B is the one-character CSI, so it swallows its final byte.
+        assert_eq!(sanitize_text("a\u{1b}cb\u{9b}c", false), "ab");
         assert_eq!(sanitize_text("a\tb\nc\u{7}\u{202e}d", true), "a b\ncd");
         assert_eq!(sanitize_line("a\nb"), "a b");
     }
