@@ -1,7 +1,10 @@
 //! Scripted conversations through the real `whereto chat` binary and a real SQLite file:
 //! weights, constraints, replans and answers; persistence and undo across processes.
 
+mod cli_common;
+
 use assert_cmd::cargo::cargo_bin_cmd;
+use cli_common::{new_user, transcript};
 use serde_json::Value;
 use std::path::Path;
 
@@ -18,30 +21,6 @@ fn whereto(db: &Path, args: &[&str], stdin: &str) -> (bool, String, String) {
         String::from_utf8_lossy(&out.stdout).into_owned(),
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
-}
-
-fn transcript(name: &str) -> String {
-    std::fs::read_to_string(Path::new("tests/transcripts").join(name))
-        .expect("transcript exists")
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .map(|l| format!("{l}\n"))
-        .collect()
-}
-
-fn new_user(db: &Path, user: &str) {
-    let (ok, _, err) = whereto(
-        db,
-        &[
-            "questionnaire",
-            "--user",
-            user,
-            "--answers",
-            "4,4,5,5,5,5,2,2,3,1,1,1",
-        ],
-        "",
-    );
-    assert!(ok, "{err}");
 }
 
 fn profile(db: &Path, user: &str, scene: &str) -> Value {

@@ -8,7 +8,10 @@
 //! recording no longer matches the requests whereto sends; regenerate with
 //! `WHERETO_REGEN_FIXTURES=1 cargo test --test chat_llm`.
 
+mod cli_common;
+
 use assert_cmd::cargo::cargo_bin_cmd;
+use cli_common::{new_user, transcript};
 use serde_json::{Value, json};
 use std::collections::BTreeSet;
 use std::path::Path;
@@ -16,15 +19,6 @@ use wiremock::{Mock, MockServer, Request, Respond, ResponseTemplate, matchers::m
 
 const FIXTURE: &str = "tests/fixtures/chat_kitchen.jsonl";
 const MODEL: &str = "fixture-intent-model";
-
-fn transcript() -> String {
-    std::fs::read_to_string("tests/transcripts/kitchen_llm.txt")
-        .expect("transcript")
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .map(|l| format!("{l}\n"))
-        .collect()
-}
 
 /// The intent the pretend model gives for an utterance.
 fn intent_for(user_message: &str) -> Value {
@@ -102,7 +96,7 @@ fn chat(db: &Path, llm: &str, extra: &[&str]) -> (bool, String, String) {
         .arg(db)
         .args(["chat", "--user", "ann", "--scene", "kitchen", "--llm", llm])
         .args(extra)
-        .write_stdin(transcript())
+        .write_stdin(transcript("kitchen_llm.txt"))
         .output()
         .expect("runs");
     (
@@ -110,24 +104,6 @@ fn chat(db: &Path, llm: &str, extra: &[&str]) -> (bool, String, String) {
         String::from_utf8_lossy(&out.stdout).into_owned(),
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
-}
-
-fn new_user(db: &Path) {
-    let ok = cargo_bin_cmd!("whereto")
-        .arg("--db")
-        .arg(db)
-        .args([
-            "questionnaire",
-            "--user",
-            "ann",
-            "--answers",
-            "4,4,5,5,5,5,2,2,3,1,1,1",
-        ])
-        .output()
-        .expect("runs")
-        .status
-        .success();
-    assert!(ok);
 }
 
 /// Record the transcript against the pretend model into `file`.
@@ -144,7 +120,7 @@ fn record(file: &Path) {
     );
     let dir = tempfile::tempdir().unwrap();
     let db = dir.path().join("w.db");
-    new_user(&db);
+    new_user(&db, "ann");
     let url = format!("{}/v1", server.uri());
     let (ok, out, err) = chat(
         &db,
@@ -182,7 +158,7 @@ fn the_recording_matches_what_whereto_asks_now() {
 fn a_recorded_llm_drives_the_conversation() {
     let dir = tempfile::tempdir().unwrap();
     let db = dir.path().join("w.db");
-    new_user(&db);
+    new_user(&db, "ann");
     let (ok, out, err) = chat(&db, &format!("replay:{FIXTURE}"), &[]);
     assert!(ok, "{err}\n{out}");
     // Priors came from the (recorded) model, and the plan says so.
