@@ -96,10 +96,18 @@ impl ChatDriver {
         &self.conversation
     }
 
-    /// Greet and make the first plan.
+    /// Greet (with anything the person must be told first, such as an LLM that could not
+    /// be used) and make the first plan.
     pub fn start(&mut self) -> Vec<ChatOutput> {
+        let mut out: Vec<ChatOutput> = self
+            .session
+            .notices
+            .iter()
+            .map(|n| ChatOutput::Text(format!("Note: {}", dialogue::sanitize(n))))
+            .collect();
         let effects = self.conversation.start();
-        self.run(effects)
+        out.extend(self.run(effects));
+        out
     }
 
     /// One line the person typed.

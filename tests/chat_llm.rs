@@ -161,8 +161,8 @@ fn a_recorded_llm_drives_the_conversation() {
     new_user(&db, "ann");
     let (ok, out, err) = chat(&db, &format!("replay:{FIXTURE}"), &[]);
     assert!(ok, "{err}\n{out}");
-    // Priors came from the (recorded) model, and the plan says so.
-    assert!(!err.contains("could not be used"), "{err}");
+    // Priors came from the (recorded) model: no fallback notice.
+    assert!(!out.contains("Note: the LLM could not be used"), "{out}");
     // "things I grab all the time ... easy reach": habitual, strongly.
     assert!(out.contains("habitual 0.39 → "), "{out}");
     // "the kettle belongs on the island": a pin.
@@ -190,4 +190,38 @@ fn a_recorded_llm_drives_the_conversation() {
     // The LLM priors were cached: a second chat replays no priors request (a miss would fail loudly).
     let (ok, _, err) = chat(&db, &format!("replay:{FIXTURE}"), &[]);
     assert!(ok, "{err}");
+}
+
+#[test]
+fn when_the_llm_fails_the_chat_says_so_and_plans_on_curated_priors() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    new_user(&db, "ann");
+    // A recording made for another scene: the priors request misses, loudly.
+    let out = cargo_bin_cmd!("whereto")
+        .env("XDG_CONFIG_HOME", dir.path())
+        .arg("--db")
+        .arg(&db)
+        .args([
+            "chat",
+            "--user",
+            "ann",
+            "--scene",
+            "kitchen",
+            "--llm",
+            "replay:tests/fixtures/kitchen_priors.jsonl",
+        ])
+        .write_stdin("quit\n")
+        .output()
+        .expect("runs");
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("Note: the LLM could not be used") && text.contains("has no recording"),
+        "{text}"
+    );
+    assert!(
+        text.contains("planning with the scene's curated priors") && text.contains("Plan (R"),
+        "{text}"
+    );
 }

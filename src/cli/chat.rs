@@ -28,9 +28,6 @@ pub fn run(args: &ChatArgs, db: &Path) -> Result<()> {
     let mut session = args.target.session(db, true)?;
     let llm: Option<Box<dyn IntentModel>> = super::common::apply_llm(&mut session, &args.llm, db)?
         .map(|b| Box::new(whereto::llm::LlmIntent::new(b)) as Box<dyn IntentModel>);
-    for n in &session.notices {
-        eprintln!("note: {n}");
-    }
     let store = match &args.target.weights.user {
         Some(_) => Some(open_store(db)?),
         None => None,
