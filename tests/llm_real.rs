@@ -47,7 +47,7 @@ fn priors_against_a_real_local_model() {
             "--llm-retries",
             "1",
             "--llm-max-tokens",
-            "3072",
+            "768",
             "--json",
         ])
         .timeout(Duration::from_secs(1500))
