@@ -231,3 +231,31 @@ fn json_form_has_the_fields_plan_json_needs() {
         .sum();
     assert!((sum - j["runner_up"]["margin"].as_f64().unwrap()).abs() < 1e-12);
 }
+
+#[test]
+fn receptacles_take_the_right_preposition() {
+    use whereto::explain::preposition;
+    let kitchen = whereto::scene::load("kitchen").expect("kitchen");
+    let prep =
+        |id: &str| preposition(&kitchen.receptacles[kitchen.receptacle_index(id).expect("id")]);
+    assert_eq!(prep("countertop"), "on");
+    assert_eq!(prep("oven_handle_bar"), "on");
+    assert_eq!(prep("drawers"), "in");
+    assert_eq!(prep("fridge_interior"), "in");
+    assert_eq!(prep("bowl_on_kitchen_island"), "in");
+    // And the wording uses it: no "in the countertop" in any explanation of a plan.
+    let w = whereto::constructs::Weights::new([0.37, 0.29, 0.17, 0.17]).unwrap();
+    let p = whereto::planner::Problem::new(&kitchen, w, Constraints::default()).unwrap();
+    let plan = whereto::planner::mcts(&p, &whereto::planner::MctsConfig::default(), None);
+    for e in whereto::explain::explain_all(&kitchen, &w, &plan.arrangement, &Constraints::default())
+    {
+        for open in [
+            "countertop",
+            "kitchen island",
+            "black metal rack",
+            "oven handle bar",
+        ] {
+            assert!(!e.text.contains(&format!("in the {open}")), "{}", e.text);
+        }
+    }
+}

@@ -42,6 +42,22 @@ impl Ctx<'_> {
             ("object", self.object_name().to_string()),
             ("receptacle", self.rec_name(self.here).to_string()),
             ("alternative", self.rec_name(self.alt).to_string()),
+            (
+                "in_receptacle",
+                format!(
+                    "{} the {}",
+                    preposition(&self.scene.receptacles[self.here]),
+                    self.rec_name(self.here)
+                ),
+            ),
+            (
+                "in_alternative",
+                format!(
+                    "{} the {}",
+                    preposition(&self.scene.receptacles[self.alt]),
+                    self.rec_name(self.alt)
+                ),
+            ),
         ]
     }
     fn fill(&self, key: &str, extra: &[(&'static str, String)]) -> String {
@@ -52,6 +68,21 @@ impl Ctx<'_> {
     }
     fn pos(&self, arrangement: &[usize], i: usize) -> nalgebra::Vector3<f64> {
         self.scene.slots[arrangement[i]].position
+    }
+}
+
+/// "in" for what closes or holds (drawers, cupboards, bowls), "on" for surfaces and rails:
+/// "in the drawers", "on the countertop", "in the fruit bowl".
+pub fn preposition(r: &crate::scene::Receptacle) -> &'static str {
+    use crate::scene::Access;
+    let holds = r
+        .tags
+        .iter()
+        .any(|t| matches!(t.as_str(), "bowl" | "container" | "basket" | "box"));
+    match r.access {
+        Access::Drawer | Access::Door => "in",
+        _ if holds => "in",
+        _ => "on",
     }
 }
 

@@ -145,7 +145,7 @@ impl Bnb<'_, '_> {
             return;
         }
         self.nodes += 1;
-        if self.nodes % 1024 == 0 && self.deadline.is_some_and(|t| Instant::now() >= t) {
+        if self.nodes.is_multiple_of(1024) && self.deadline.is_some_and(|t| Instant::now() >= t) {
             self.timed_out = true;
             return;
         }

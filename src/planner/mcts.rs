@@ -153,7 +153,7 @@ pub fn mcts(p: &Problem, cfg: &MctsConfig, mut progress: Option<&mut dyn FnMut(P
     while iterations < max_iter {
         s.iterate();
         iterations += 1;
-        if iterations % 16 == 0 {
+        if iterations.is_multiple_of(16) {
             let elapsed = start.elapsed();
             if max_time.is_some_and(|t| elapsed >= t) {
                 break;

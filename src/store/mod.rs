@@ -443,10 +443,10 @@ fn insert_event(
     e: &NewEvent,
     undoes: Option<EventId>,
 ) -> Result<EventId> {
-    if let Some(s) = &e.scope {
-        if s.trim().is_empty() {
-            return Err(StoreError::InvalidScope(s.clone()));
-        }
+    if let Some(s) = &e.scope
+        && s.trim().is_empty()
+    {
+        return Err(StoreError::InvalidScope(s.clone()));
     }
     conn.execute(
         "INSERT INTO events (user_id, at, kind, scope, source, words, payload, undoes) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",

@@ -202,10 +202,10 @@ fn parse_events(v: &Value) -> Result<Vec<Event>, FieldError> {
     for (k, e) in arr.iter().enumerate() {
         let path = format!("events[{k}]");
         let ev = parse_event(e, &path, k as EventId + 1, &file_ids, &out)?;
-        if let Some(fid) = e.get("id").and_then(Value::as_i64) {
-            if file_ids.insert(fid, ev.id).is_some() {
-                return err(format!("{path}.id"), format!("duplicate event id {fid}"));
-            }
+        if let Some(fid) = e.get("id").and_then(Value::as_i64)
+            && file_ids.insert(fid, ev.id).is_some()
+        {
+            return err(format!("{path}.id"), format!("duplicate event id {fid}"));
         }
         out.push(ev);
     }
