@@ -143,7 +143,7 @@ fn no_free_alternative() {
 fn neighbours_with_their_reason() {
     let t = text([0.05, 0.05, 0.85, 0.05], BANANAS, &Constraints::default());
     assert!(
-        t.starts_with("Bananas → bowl on the kitchen island, mainly for semantic coherence: it is next to the apples (fruit goes together)."),
+        t.starts_with("Bananas → bowl on the kitchen island, mainly for semantic coherence: they are next to the apples (fruit goes together)."),
         "{t}"
     );
 }
@@ -258,4 +258,28 @@ fn receptacles_take_the_right_preposition() {
             assert!(!e.text.contains(&format!("in the {open}")), "{}", e.text);
         }
     }
+}
+
+#[test]
+fn plural_objects_read_as_plurals() {
+    use whereto::explain::is_plural;
+    let kitchen = whereto::scene::load("kitchen").expect("kitchen");
+    let living = whereto::scene::load("living_room").expect("living room");
+    let plural = |s: &whereto::scene::Scene, id: &str| {
+        is_plural(&s.objects[s.object_index(id).expect("id")])
+    };
+    for id in ["apples", "bananas", "reusable_shopping_bags"] {
+        assert!(plural(&kitchen, id), "{id}");
+    }
+    for id in [
+        "bag_of_potatoes",
+        "cutlery",
+        "electric_kettle",
+        "spice_jar",
+        "tea_towel",
+    ] {
+        assert!(!plural(&kitchen, id), "{id}");
+    }
+    assert!(plural(&living, "headphones") && plural(&living, "legos"));
+    assert!(!plural(&living, "glasses_case") && !plural(&living, "puzzle_box"));
 }

@@ -37,7 +37,23 @@ impl Ctx<'_> {
     }
     /// The variables every template may use.
     fn base(&self) -> Vec<(&'static str, String)> {
+        let many = is_plural(&self.scene.objects[self.object]);
+        let pick = |one: &str, more: &str| {
+            if many {
+                more.to_string()
+            } else {
+                one.to_string()
+            }
+        };
         vec![
+            ("it", pick("it", "they")),
+            ("It", pick("It", "They")),
+            ("it_obj", pick("it", "them")),
+            ("it_is", pick("it is", "they are")),
+            ("its", pick("its", "their")),
+            ("is", pick("is", "are")),
+            ("fits", pick("fits", "fit")),
+            ("keeps", pick("keeps", "keep")),
             ("Object", capitalise(self.object_name())),
             ("object", self.object_name().to_string()),
             ("receptacle", self.rec_name(self.here).to_string()),
@@ -84,6 +100,23 @@ pub fn preposition(r: &crate::scene::Receptacle) -> &'static str {
         _ if holds => "in",
         _ => "on",
     }
+}
+
+/// Does the object's name read as a plural ("apples", "reusable shopping bags") rather
+/// than a singular ("bag of potatoes", "glasses case", "cutlery")? A `plural` or
+/// `singular` tag in the scene decides; otherwise the head noun (before "of") is plural
+/// when it ends in -s but not -ss, -us or -is.
+pub fn is_plural(o: &crate::scene::Object) -> bool {
+    if o.tags.iter().any(|t| t == "plural") {
+        return true;
+    }
+    if o.tags.iter().any(|t| t == "singular") {
+        return false;
+    }
+    let name = o.name.to_lowercase();
+    let head = name.split(" of ").next().unwrap_or(&name);
+    let last = head.split_whitespace().last().unwrap_or("");
+    last.ends_with('s') && !(last.ends_with("ss") || last.ends_with("us") || last.ends_with("is"))
 }
 
 /// "Surface cleaner bottle" from "surface cleaner bottle".

@@ -14,7 +14,7 @@
 //! the scene's priors in [`evidence`]. Nothing here does IO.
 
 mod evidence;
-pub use evidence::{NEXT_TO_DISTANCE, capitalise, preposition, usage_words};
+pub use evidence::{NEXT_TO_DISTANCE, capitalise, is_plural, preposition, usage_words};
 pub mod templates;
 
 use crate::constructs::{Construct, Weights, pair_penalty, scores};
