@@ -17,7 +17,7 @@ fn reference(c: &mut Criterion) {
             b.iter(|| black_box(mcts(&p, &MctsConfig::default(), None).reward))
         });
         c.bench_function(&format!("{id}/exact"), |b| {
-            b.iter(|| black_box(solve_exact(&p, None, None).reward))
+            b.iter(|| black_box(solve_exact(&p, None).reward))
         });
         c.bench_function(&format!("{id}/greedy"), |b| {
             b.iter(|| black_box(greedy(&p).reward))

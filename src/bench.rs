@@ -34,7 +34,7 @@ fn reference_row(scene: &Scene, profile: &str, w: [f64; 4], seeds: u64) -> Value
     let p = Problem::new(scene, weights, Constraints::default())
         .expect("reference scenes are satisfiable");
     let t = Instant::now();
-    let exact = solve_exact(&p, Some(Duration::from_secs(120)), None);
+    let exact = solve_exact(&p, Some(Duration::from_secs(120)));
     let exact_ms = ms(t.elapsed());
     let mut hits = 0;
     let mut worst_gap: f64 = 0.0;
@@ -125,7 +125,7 @@ fn synthetic_row(n: usize, m: usize, opts: BenchOptions) -> Value {
         3_000
     });
     let t = Instant::now();
-    let exact = solve_exact(&p, Some(exact_limit), None);
+    let exact = solve_exact(&p, Some(exact_limit));
     let exact_ms = ms(t.elapsed());
     best_known = best_known.max(exact.reward);
     if !opts.quick {

@@ -167,33 +167,37 @@ impl Session {
             }
         }
         self.set_usage(&usage)?;
-        let mut c = Constraints::default();
-        for (oid, rid) in &facts.pins {
-            match (
-                self.scene.object_index(oid),
-                self.scene.receptacle_index(rid),
-            ) {
-                (Some(o), Some(r)) => c.pins.push((o, r)),
-                _ => self.notices.push(format!(
-                    "ignored a stored pin '{oid}' → '{rid}': unknown id in {}",
-                    self.scene.id
-                )),
-            }
-        }
-        for (oid, rid) in &facts.bans {
-            match (
-                self.scene.object_index(oid),
-                self.scene.receptacle_index(rid),
-            ) {
-                (Some(o), Some(r)) => c.bans.push((o, r)),
-                _ => self.notices.push(format!(
-                    "ignored a stored ban '{oid}' ✗ '{rid}': unknown id in {}",
-                    self.scene.id
-                )),
-            }
-        }
+        let pins = facts.pins.iter().map(|(o, r)| (o.as_str(), r.as_str()));
+        let bans = facts.bans.iter().map(|(o, r)| (o.as_str(), r.as_str()));
+        let c = Constraints {
+            pins: self.resolve_pairs(pins, "pin", "→"),
+            bans: self.resolve_pairs(bans, "ban", "✗"),
+        };
         self.constraints = c;
         Ok(())
+    }
+
+    /// (object id, receptacle id) facts as indices; unknown ids are skipped with a notice.
+    fn resolve_pairs<'a>(
+        &mut self,
+        pairs: impl Iterator<Item = (&'a str, &'a str)>,
+        what: &str,
+        arrow: &str,
+    ) -> Vec<(usize, usize)> {
+        let mut out = Vec::new();
+        for (oid, rid) in pairs {
+            match (
+                self.scene.object_index(oid),
+                self.scene.receptacle_index(rid),
+            ) {
+                (Some(o), Some(r)) => out.push((o, r)),
+                _ => self.notices.push(format!(
+                    "ignored a stored {what} '{oid}' {arrow} '{rid}': unknown id in {}",
+                    self.scene.id
+                )),
+            }
+        }
+        out
     }
 
     /// The planning problem for the current state.

@@ -154,7 +154,7 @@ fn explanations_match_the_decomposition_on_reference_plans() {
         for profile in PROFILES {
             let w = Weights::new(profile).unwrap();
             let problem = Problem::new(&scene, w, Constraints::default()).unwrap();
-            let exact = solve_exact(&problem, Some(Duration::from_secs(30)), None);
+            let exact = solve_exact(&problem, Some(Duration::from_secs(30)));
             let certified = exact.stats.certified == Some(true);
             let mcts = plan(
                 &problem,

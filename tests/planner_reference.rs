@@ -25,7 +25,7 @@ fn mcts_default_budget_finds_the_certified_optimum() {
                 Constraints::default(),
             )
             .expect("satisfiable");
-            let exact = solve_exact(&p, None, None);
+            let exact = solve_exact(&p, None);
             assert_eq!(
                 exact.stats.certified,
                 Some(true),

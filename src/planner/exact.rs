@@ -29,12 +29,11 @@ struct Bnb<'p, 'a> {
     scratch: Vec<Vec<(f64, usize)>>,
 }
 
-/// Solve exactly (within an optional time limit). `hint` is an optional known-good
-/// arrangement used as the first incumbent.
-pub fn solve_exact(p: &Problem, time_limit: Option<Duration>, hint: Option<&[usize]>) -> Plan {
+/// Solve exactly (within an optional time limit).
+pub fn solve_exact(p: &Problem, time_limit: Option<Duration>) -> Plan {
     let start = Instant::now();
     let n = p.n();
-    // Incumbent: the better of greedy, a short MCTS run and the hint.
+    // Incumbent: the better of greedy and a short MCTS run.
     let g = greedy(p);
     let m = mcts(
         p,
@@ -44,19 +43,12 @@ pub fn solve_exact(p: &Problem, time_limit: Option<Duration>, hint: Option<&[usi
         },
         None,
     );
-    let mut best_arrangement = if m.reward > g.reward {
+    let best_arrangement = if m.reward > g.reward {
         m.arrangement
     } else {
         g.arrangement
     };
-    let mut best = p.eval.reward(&best_arrangement);
-    if let Some(h) = hint
-        && h.len() == n
-        && p.eval.reward(h) > best
-    {
-        best = p.eval.reward(h);
-        best_arrangement = h.to_vec();
-    }
+    let best = p.eval.reward(&best_arrangement);
     let mut b = Bnb {
         p,
         slot_of: vec![UNPLACED; n],

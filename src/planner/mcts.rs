@@ -31,9 +31,9 @@ pub struct MctsConfig {
     /// UCB exploration constant (the paper: 1/√2).
     pub c: f64,
     pub rollout: Rollout,
-    /// Rescale Q to [0,1] with the min/max reward seen so far before applying UCB.
+    /// Rescale Q to [0,1] over the node's children (their mean rewards) before applying UCB.
     pub normalise_q: bool,
-    /// Hill-climb the extracted arrangement with single moves and swaps.
+    /// Hill-climb the best rollouts and the extracted arrangement (see `polish`).
     pub polish: bool,
     /// Tree actions: one edge per free slot, or one per receptacle (its best free slot).
     pub actions: Actions,
@@ -102,8 +102,6 @@ struct Search<'p, 'a> {
     /// Best raw rollout reward seen below each root edge.
     branch_best: Vec<f64>,
     scratch: Vec<usize>,
-    rmin: f64,
-    rmax: f64,
 }
 
 /// Run MCTS. Always returns a complete feasible arrangement.
@@ -137,8 +135,6 @@ pub fn mcts(p: &Problem, cfg: &MctsConfig, mut progress: Option<&mut dyn FnMut(P
         branch_polish: Level::affordable(p) == Level::Medium,
         branch_best: Vec::new(),
         scratch: Vec::new(),
-        rmin: f64::INFINITY,
-        rmax: f64::NEG_INFINITY,
     };
     s.nodes.push(Node {
         first: NONE,
@@ -455,8 +451,6 @@ impl Search<'_, '_> {
                         std::mem::swap(&mut self.best_arrangement, &mut self.scratch);
                     }
                 }
-                self.rmin = self.rmin.min(r);
-                self.rmax = self.rmax.max(r);
                 r
             }
             None => 0.0,

@@ -160,7 +160,7 @@ pub fn plan(problem: &Problem, opts: PlanOptions<'_>) -> Plan {
             };
             mcts(problem, &cfg, opts.progress)
         }
-        PlannerKind::Exact => solve_exact(problem, opts.budget.time, None),
+        PlannerKind::Exact => solve_exact(problem, opts.budget.time),
         PlannerKind::Greedy => greedy(problem),
     }
 }

@@ -53,7 +53,7 @@ fn exact_matches_brute_force_on_small_scenes() {
         let scene = small_scene(5, 3, seed);
         for w in [[0.25; 4], [0.37, 0.29, 0.17, 0.17], [0.1, 0.1, 0.7, 0.1]] {
             let p = Problem::new(&scene, Weights::new(w).unwrap(), Constraints::default()).unwrap();
-            let exact = solve_exact(&p, None, None);
+            let exact = solve_exact(&p, None);
             assert_eq!(exact.stats.certified, Some(true));
             assert_feasible(&p, &exact);
             let bf = brute_force(&p);
@@ -95,7 +95,7 @@ fn mcts_reaches_optimum_on_small_scenes() {
     for seed in 0..4 {
         let scene = small_scene(6, 4, seed);
         let p = Problem::new(&scene, Weights::uniform(), Constraints::default()).unwrap();
-        let exact = solve_exact(&p, None, None);
+        let exact = solve_exact(&p, None);
         let m = mcts(&p, &MctsConfig::default(), None);
         assert!(
             (m.reward - exact.reward).abs() < 1e-9,
@@ -110,7 +110,7 @@ fn mcts_reaches_optimum_on_small_scenes() {
 fn pins_and_bans_are_hard_constraints() {
     let scene = small_scene(8, 4, 5);
     let plain = Problem::new(&scene, Weights::uniform(), Constraints::default()).unwrap();
-    let best = solve_exact(&plain, None, None);
+    let best = solve_exact(&plain, None);
     let r0 = scene.slots[best.arrangement[0]].receptacle;
     let other = (0..scene.n_receptacles())
         .find(|&r| {
@@ -131,7 +131,7 @@ fn pins_and_bans_are_hard_constraints() {
     .unwrap();
     for plan in [
         mcts(&pinned, &MctsConfig::default(), None),
-        solve_exact(&pinned, None, None),
+        solve_exact(&pinned, None),
         greedy(&pinned),
     ] {
         assert_eq!(scene.slots[plan.arrangement[0]].receptacle, other);
@@ -147,7 +147,7 @@ fn pins_and_bans_are_hard_constraints() {
     .unwrap();
     for plan in [
         mcts(&banned, &MctsConfig::default(), None),
-        solve_exact(&banned, None, None),
+        solve_exact(&banned, None),
         greedy(&banned),
     ] {
         assert_ne!(scene.slots[plan.arrangement[0]].receptacle, r0);
@@ -192,7 +192,7 @@ fn trajectory_moves_only_what_changes_and_ends_in_the_plan() {
     file.initial = Some(init);
     let scene = from_scene_file(file, "synthetic").unwrap();
     let p = Problem::new(&scene, Weights::uniform(), Constraints::default()).unwrap();
-    let plan = solve_exact(&p, None, None);
+    let plan = solve_exact(&p, None);
     let steps = trajectory(&scene, &plan);
     let start = trajectory::initial_slots(&scene, &plan).unwrap();
     let mut at = start.clone();
@@ -232,7 +232,7 @@ fn a_full_room_swap_is_done_by_holding_one_object() {
         "initial": {"a": "right", "b": "left"}}"#;
     let scene = crate::scene::from_json_str(text, "swap.json").unwrap();
     let p = Problem::new(&scene, Weights::uniform(), Constraints::default()).unwrap();
-    let plan = solve_exact(&p, None, None);
+    let plan = solve_exact(&p, None);
     assert_eq!(plan.receptacles(&scene), vec![0, 1]);
     let steps = trajectory(&scene, &plan);
     assert_eq!(steps.len(), 2);
