@@ -4,9 +4,10 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use whereto::constructs::Weights;
+use whereto::input::load_scene as load;
 use whereto::planner::mcts::{Actions, Rollout};
 use whereto::planner::{Budget, Constraints, MctsConfig, Problem, greedy, mcts, solve_exact};
-use whereto::scene::{from_scene_file, load, synthetic::synthetic};
+use whereto::scene::{from_scene_file, synthetic::synthetic};
 
 fn reference(c: &mut Criterion) {
     for id in ["kitchen", "living_room"] {

@@ -154,14 +154,14 @@ fn synthetic_row(n: usize, m: usize, opts: BenchOptions) -> Value {
 pub fn run(opts: BenchOptions) -> Value {
     let mut reference = Vec::new();
     for (id, _) in scene::REFERENCE_SCENES {
-        let s = scene::load(id).expect("reference scenes load");
+        let s = crate::input::load_scene(id).expect("reference scenes load");
         for (name, w) in PROFILES {
             reference.push(reference_row(&s, name, w, opts.seeds));
         }
     }
     let ten = scene::from_scene_file(synthetic(10, 9, 1), "synthetic").expect("valid");
     let p10 = Problem::new(&ten, Weights::uniform(), Constraints::default()).expect("satisfiable");
-    let kitchen = scene::load("kitchen").expect("loads");
+    let kitchen = crate::input::load_scene("kitchen").expect("loads");
     let pk =
         Problem::new(&kitchen, Weights::uniform(), Constraints::default()).expect("satisfiable");
     let iters = if opts.quick { 20_000 } else { 200_000 };

@@ -1,20 +1,20 @@
 //! whereto — tell your household robot where things go, and why.
 //!
-//! Pure core: [`scene`], [`constructs`], [`planner`]. Shells (store, llm, cli, tui) live
-//! around it and never leak IO into the core.
+//! The shells around the pure core ([`whereto_core`], re-exported here under the same
+//! module names): [`input`] (bounded reads of untrusted files), [`store`] (SQLite),
+//! [`llm`] (OpenAI-compatible chat), [`session`] and [`chat`] (what the CLI and the TUI
+//! both drive), [`report`] (JSON), [`bench`] and [`tui`].
+
+pub use whereto_core::{
+    constructs, dialogue, explain, planner, profile, profiles, questionnaire, scene, text,
+};
 
 pub mod bench;
 pub mod chat;
-pub mod constructs;
-pub mod dialogue;
-pub mod explain;
+pub mod http;
+pub mod input;
 pub mod llm;
-pub mod planner;
-pub mod profiles;
-pub mod questionnaire;
 pub mod report;
-pub mod scene;
 pub mod session;
 pub mod store;
-pub mod text;
 pub mod tui;

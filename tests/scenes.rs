@@ -61,7 +61,7 @@ const PROVENANCE_KEYS: &[&str] = &[
 ];
 
 fn load(id: &str) -> Scene {
-    match scene::load(id) {
+    match whereto::input::load_scene(id) {
         Ok(s) => s,
         Err(e) => panic!("reference scene {id} must load: {e}"),
     }

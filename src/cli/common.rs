@@ -106,7 +106,7 @@ pub fn open_store(db: &Path) -> Result<Store> {
 /// Build a session for `scene` with the weights chosen on the command line.
 /// `require` makes a missing weight source an error (instead of balanced weights).
 pub fn session_for(scene_arg: &str, w: &WeightArgs, db: &Path, require: bool) -> Result<Session> {
-    let scene = whereto::scene::load(scene_arg)?;
+    let scene = whereto::input::load_scene(scene_arg)?;
     if let Some(user) = &w.user {
         let store = open_store(db)?;
         return Ok(Session::for_user(scene, &store, user)?);
@@ -114,7 +114,7 @@ pub fn session_for(scene_arg: &str, w: &WeightArgs, db: &Path, require: bool) ->
     let weights = if let Some(text) = &w.weights {
         Weights::parse_csv(text).with_context(|| format!("--weights '{text}'"))?
     } else if let Some(p) = &w.profile {
-        whereto::profiles::load_weights(p)?.1
+        whereto::input::load_profile_weights(p)?.1
     } else if require {
         bail!("say whose preferences to use: --weights S,H,Se,C, --profile NAME or --user NAME");
     } else {

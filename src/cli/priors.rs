@@ -45,8 +45,8 @@ pub fn run_to(
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> anyhow::Result<()> {
-    let scene =
-        scene::load(&args.scene).with_context(|| format!("cannot load scene {:?}", args.scene))?;
+    let scene = whereto::input::load_scene(&args.scene)
+        .with_context(|| format!("cannot load scene {:?}", args.scene))?;
     let resolved = args.llm.resolve()?;
     for w in &resolved.warnings {
         writeln!(err, "warning: {w}")?;
@@ -251,7 +251,7 @@ pub fn write_scene(
     let text = serde_json::to_string_pretty(&file)?;
     std::fs::write(path, text + "\n")
         .with_context(|| format!("cannot write {}", path.display()))?;
-    scene::from_file(path)
+    whereto::input::scene_file(path)
         .with_context(|| format!("the written scene {} does not load", path.display()))?;
     Ok(())
 }

@@ -147,10 +147,9 @@ impl HttpBackend {
             model: config.model.clone(),
             problem: Problem::Transport { detail },
         };
-        let client = reqwest::Client::builder()
+        let client = crate::http::client_builder()
             .connect_timeout(config.connect_timeout)
             .read_timeout(config.read_timeout)
-            .user_agent(concat!("whereto/", env!("CARGO_PKG_VERSION")))
             .build()
             .map_err(|e| err(format!("cannot build the HTTP client: {e}")))?;
         let rt = tokio::runtime::Builder::new_multi_thread()

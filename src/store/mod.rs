@@ -6,52 +6,28 @@
 //! weights, answers and facts are derived from them ([`derive`]), which is what history
 //! and undo stand on. Schema: [`migrations`].
 
-mod derive;
+mod clock;
 mod error;
-mod event;
 pub mod migrations;
 mod open;
-pub mod profile_file;
-mod time;
 
-pub use derive::{ProfileState, WeightsSource, derive, undo_target, undone_ids};
+pub use clock::now_rfc3339;
 pub use error::{Result, StoreError};
-pub use event::{Change, ChangeError, Event, EventId, NewEvent, Source};
 pub use open::BUSY_TIMEOUT;
-pub use profile_file::{
-    FORMAT as PROFILE_FORMAT, FieldError, ProfileFile, VERSION as PROFILE_VERSION,
+use whereto_core::profile::file as profile_file;
+pub use whereto_core::profile::{
+    Change, ChangeError, Event, EventId, FieldError, MAX_USER_NAME, NewEvent, PROFILE_FORMAT,
+    PROFILE_VERSION, ProfileFile, ProfileState, Source, WeightsSource, derive, undo_target,
+    undone_ids, validate_user_name,
 };
-pub use time::now_rfc3339;
 
 use crate::constructs::Weights;
 use rusqlite::{Connection, OptionalExtension, params};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
-/// Longest user name, in characters.
-pub const MAX_USER_NAME: usize = 64;
-
 /// Row id of a user.
 pub type UserId = i64;
-
-/// Check a user name: 1–64 characters, no control characters, no blank at either end.
-/// Returns the name.
-pub fn validate_user_name(name: &str) -> Result<String, &'static str> {
-    let n = name.chars().count();
-    if n == 0 {
-        return Err("must not be empty");
-    }
-    if n > MAX_USER_NAME {
-        return Err("must be at most 64 characters");
-    }
-    if name.chars().any(char::is_control) {
-        return Err("must not contain control characters");
-    }
-    if name.trim() != name {
-        return Err("must not start or end with a blank");
-    }
-    Ok(name.to_string())
-}
 
 /// A cached LLM reply.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -17,7 +17,7 @@ pub const MAX_INPUT: usize = 500;
 /// A scene the person can choose.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneChoice {
-    /// What [`crate::scene::load`] is given (a reference id or a path).
+    /// What [`crate::input::load_scene`] is given (a reference id or a path).
     pub arg: String,
     /// How it is shown (sanitized).
     pub label: String,

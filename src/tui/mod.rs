@@ -193,7 +193,7 @@ impl Runtime {
     /// The session for a stored person (their weights for the scene, usage, pins and
     /// bans), as `whereto plan --user` builds it.
     fn session_for(&self, user: Option<&str>, scene_arg: &str) -> Result<Session, String> {
-        let scene = crate::scene::load(scene_arg).map_err(|e| e.to_string())?;
+        let scene = crate::input::load_scene(scene_arg).map_err(|e| e.to_string())?;
         let mut session = match user {
             Some(user) => Session::for_user(scene, &self.store, user).map_err(|e| e.to_string())?,
             None => Session::new(scene, crate::constructs::Weights::uniform()),

@@ -51,7 +51,7 @@ pub fn completion(content: &str) -> Value {
 }
 
 pub fn kitchen() -> Scene {
-    whereto::scene::load("kitchen").unwrap()
+    whereto::input::load_scene("kitchen").unwrap()
 }
 
 /// All candidate pairs of a scene as (object id, receptacle id).

@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::sync::OnceLock;
 
 /// The embedded template file.
-pub const EXPLAIN_TEMPLATES: &str = include_str!("../../prompts/explain.md");
+pub const EXPLAIN_TEMPLATES: &str = include_str!("../../../../prompts/explain.md");
 
 /// Parsed templates: `## key` → text.
 #[derive(Debug, Clone, Default)]

@@ -7,7 +7,7 @@ use crate::scene::Scene;
 use serde_json::{Value, json};
 
 /// The embedded LLM prompt for turning an utterance into an intent.
-pub const INTENT_PROMPT: &str = include_str!("../../prompts/intent.md");
+pub const INTENT_PROMPT: &str = include_str!("../../../../prompts/intent.md");
 
 /// Largest usage frequency accepted, in uses per week (100 a day).
 pub const MAX_PER_WEEK: f64 = 700.0;

@@ -1,14 +1,5 @@
-//! RFC 3339 UTC timestamps without a date crate.
-
-use std::time::{SystemTime, UNIX_EPOCH};
-
-/// Now, as `YYYY-MM-DDTHH:MM:SS.mmmZ`.
-pub fn now_rfc3339() -> String {
-    let d = SystemTime::now()
-        .duration_since(UNIX_EPOCH)
-        .unwrap_or_default();
-    format_rfc3339(d.as_secs() as i64, d.subsec_millis())
-}
+//! RFC 3339 UTC timestamps without a date crate (formatting and checking; reading the
+//! clock is the store's job).
 
 /// `secs` since the Unix epoch (+ milliseconds) as `YYYY-MM-DDTHH:MM:SS.mmmZ`.
 pub fn format_rfc3339(secs: i64, millis: u32) -> String {
@@ -88,7 +79,7 @@ mod tests {
             format_rfc3339(1_735_689_599, 999),
             "2024-12-31T23:59:59.999Z"
         );
-        assert!(is_rfc3339(&now_rfc3339()));
+        assert!(is_rfc3339(&format_rfc3339(1_765_843_200, 12)));
     }
 
     #[test]

@@ -297,8 +297,8 @@ fn finish(
         primary: cmp.primary,
         secondary: cmp.secondary,
         against: cmp.against,
-        evidence: crate::dialogue::sanitize(&words.evidence),
-        text: crate::dialogue::sanitize(&words.text),
+        evidence: crate::text::sanitize(&words.evidence),
+        text: crate::text::sanitize(&words.text),
         pinned,
     }
 }

@@ -6,7 +6,6 @@ use super::model::*;
 use super::{AccessibilitySource, Object, Receptacle, Scene, Surface};
 use nalgebra::Vector3;
 use std::collections::{BTreeMap, HashMap};
-use std::path::Path;
 
 /// Upper bounds that keep every later table (slots², objects²) small enough.
 pub const MAX_OBJECTS: usize = 1000;
@@ -30,30 +29,18 @@ pub enum SceneError {
     },
 }
 
-pub fn from_file(path: &Path) -> Result<Scene, SceneError> {
-    let shown = path.display().to_string();
-    let meta = std::fs::metadata(path).map_err(|error| SceneError::Io {
-        path: shown.clone(),
-        error,
+/// Parse and validate a scene file's bytes (a UTF-8 byte-order mark is allowed);
+/// `source_name` is what errors call the file.
+pub fn from_json_bytes(bytes: &[u8], source_name: &str) -> Result<Scene, SceneError> {
+    let text = std::str::from_utf8(bytes).map_err(|e| SceneError::Parse {
+        source_name: source_name.to_string(),
+        error: format!("not UTF-8 text ({e})"),
     })?;
-    if meta.len() > MAX_FILE_BYTES {
-        return Err(SceneError::Invalid {
-            source_name: shown,
-            field: "(file)".into(),
-            problem: format!(
-                "file is {} bytes; scene files are limited to {MAX_FILE_BYTES}",
-                meta.len()
-            ),
-        });
-    }
-    let text = std::fs::read_to_string(path).map_err(|error| SceneError::Io {
-        path: shown.clone(),
-        error,
-    })?;
-    from_json_str(&text, &shown)
+    from_json_str(text, source_name)
 }
 
 pub fn from_json_str(text: &str, source_name: &str) -> Result<Scene, SceneError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let file: SceneFile = serde_json::from_str(text).map_err(|e| SceneError::Parse {
         source_name: source_name.to_string(),
         error: e.to_string(),

@@ -16,7 +16,8 @@ mod validate;
 pub use geometry::{Slot, reach_accessibility};
 pub use model::{Access, SceneFile};
 pub use validate::{
-    MAX_OBJECTS, MAX_RECEPTACLES, SceneError, from_file, from_json_str, from_scene_file,
+    MAX_FILE_BYTES, MAX_OBJECTS, MAX_RECEPTACLES, SceneError, from_json_bytes, from_json_str,
+    from_scene_file,
 };
 
 use nalgebra::Vector3;
@@ -137,24 +138,28 @@ impl Scene {
 
 /// The reference scenes shipped with whereto (embedded at compile time).
 pub const REFERENCE_SCENES: &[(&str, &str)] = &[
-    ("kitchen", include_str!("../../scenes/kitchen.json")),
-    ("living_room", include_str!("../../scenes/living_room.json")),
+    ("kitchen", include_str!("../../../../scenes/kitchen.json")),
+    (
+        "living_room",
+        include_str!("../../../../scenes/living_room.json"),
+    ),
 ];
 
-/// Load a reference scene by id, or a scene file by path.
-pub fn load(id_or_path: &str) -> Result<Scene, SceneError> {
-    if let Some((id, text)) = REFERENCE_SCENES.iter().find(|(id, _)| *id == id_or_path) {
-        return from_json_str(text, &format!("embedded:{id}"));
-    }
-    let path = std::path::Path::new(id_or_path);
-    if path.exists() {
-        return from_file(path);
-    }
-    Err(SceneError::NotFound {
-        name: id_or_path.to_string(),
+/// A reference scene by id (`kitchen`, `living_room`); `None` for any other name.
+pub fn reference(id: &str) -> Option<Result<Scene, SceneError>> {
+    REFERENCE_SCENES
+        .iter()
+        .find(|(known, _)| *known == id)
+        .map(|(id, text)| from_json_str(text, &format!("embedded:{id}")))
+}
+
+/// The error for a name that is neither a reference scene nor a file.
+pub fn not_found(name: &str) -> SceneError {
+    SceneError::NotFound {
+        name: name.to_string(),
         known: REFERENCE_SCENES
             .iter()
             .map(|(id, _)| id.to_string())
             .collect(),
-    })
+    }
 }

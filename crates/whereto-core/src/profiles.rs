@@ -2,23 +2,22 @@
 //! from `profiles/`), or any profile file (the export format, `profiles/README.md`).
 
 use crate::constructs::Weights;
-use crate::store::profile_file;
-use std::path::Path;
+use crate::profile::file as profile_file;
 
 /// The Table 3 profiles shipped with whereto.
 pub const BUILTIN: &[(&str, &str)] = &[
     (
         "spatial-dominant",
-        include_str!("../profiles/spatial-dominant.json"),
+        include_str!("../../../profiles/spatial-dominant.json"),
     ),
-    ("balanced", include_str!("../profiles/balanced.json")),
+    ("balanced", include_str!("../../../profiles/balanced.json")),
     (
         "habitual-dominant",
-        include_str!("../profiles/habitual-dominant.json"),
+        include_str!("../../../profiles/habitual-dominant.json"),
     ),
     (
         "semantic-dominant",
-        include_str!("../profiles/semantic-dominant.json"),
+        include_str!("../../../profiles/semantic-dominant.json"),
     ),
 ];
 
@@ -27,7 +26,7 @@ pub enum ProfileError {
     #[error("no profile named '{0}': use one of {known} or the path of a profile file", known = BUILTIN.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", "))]
     NotFound(String),
     #[error("{path}: cannot read profile: {error}")]
-    Io { path: String, error: std::io::Error },
+    Io { path: String, error: String },
     #[error("{path}: not a JSON profile file: {error}")]
     Json { path: String, error: String },
     #[error("{path}: {field}: {message}")]
@@ -40,28 +39,25 @@ pub enum ProfileError {
     NoWeights { path: String },
 }
 
-/// Load the weights of a built-in profile by name, or of a profile file by path.
-pub fn load_weights(name_or_path: &str) -> Result<(String, Weights), ProfileError> {
-    let (source, text) = match BUILTIN.iter().find(|(n, _)| *n == name_or_path) {
-        Some((n, t)) => (format!("embedded:{n}"), t.to_string()),
-        None => {
-            let p = Path::new(name_or_path);
-            if !p.exists() {
-                return Err(ProfileError::NotFound(name_or_path.to_string()));
-            }
-            let t = std::fs::read_to_string(p).map_err(|error| ProfileError::Io {
-                path: name_or_path.into(),
-                error,
-            })?;
-            (name_or_path.to_string(), t)
-        }
-    };
-    let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| ProfileError::Json {
-        path: source.clone(),
+/// The text of a built-in profile, by name.
+pub fn builtin(name: &str) -> Option<&'static str> {
+    BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
+
+/// The weights of a built-in profile by name (`None` for any other name).
+pub fn builtin_weights(name: &str) -> Option<Result<(String, Weights), ProfileError>> {
+    builtin(name).map(|text| weights_from_str(text, &format!("embedded:{name}")))
+}
+
+/// The user and weights of a profile file's text; `source` is what errors call it.
+pub fn weights_from_str(text: &str, source: &str) -> Result<(String, Weights), ProfileError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let value: serde_json::Value = serde_json::from_str(text).map_err(|e| ProfileError::Json {
+        path: source.to_string(),
         error: e.to_string(),
     })?;
     let file = profile_file::parse(&value).map_err(|e| ProfileError::Field {
-        path: source.clone(),
+        path: source.to_string(),
         field: e.field,
         message: e.message,
     })?;
@@ -71,7 +67,9 @@ pub fn load_weights(name_or_path: &str) -> Result<(String, Weights), ProfileErro
             .answers
             .get(&None)
             .and_then(|a| crate::questionnaire::weights_from_answers(a).ok())
-            .ok_or(ProfileError::NoWeights { path: source })?,
+            .ok_or(ProfileError::NoWeights {
+                path: source.to_string(),
+            })?,
     };
     Ok((file.user, weights))
 }
@@ -89,14 +87,13 @@ mod tests {
             ("semantic-dominant", [0.26, 0.21, 0.30, 0.23]),
         ];
         for (name, w) in expect {
-            let (_, got) = load_weights(name).expect("builtin profile loads");
+            let (_, got) = builtin_weights(name)
+                .expect("a builtin profile")
+                .expect("builtin profile loads");
             for (g, e) in got.as_array().iter().zip(w) {
                 assert!((g - e).abs() < 1e-9, "{name}");
             }
         }
-        assert!(matches!(
-            load_weights("nope"),
-            Err(ProfileError::NotFound(_))
-        ));
+        assert!(builtin_weights("nope").is_none());
     }
 }

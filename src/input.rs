@@ -1,0 +1,170 @@
+//! Reading untrusted input files (scenes, profiles, ground truths, recordings, config):
+//! regular files only, through a bounded reader, so `/dev/zero`, a FIFO or a symlink to
+//! a device is refused at once and a file that grows while it is read cannot exceed the
+//! cap, whatever `stat` said.
+
+use std::fmt;
+use std::io::Read;
+use std::path::Path;
+use whereto_core::constructs::Weights;
+use whereto_core::profiles::{self, ProfileError};
+use whereto_core::scene::{self, Scene, SceneError};
+
+/// Why a file could not be read.
+#[derive(Debug)]
+pub enum ReadError {
+    /// Opening or reading failed (missing, permissions, …).
+    Io(std::io::Error),
+    /// The path names something other than a regular file.
+    NotRegular(&'static str),
+    /// More than the cap.
+    TooLarge { limit: u64, size: Option<u64> },
+}
+
+impl fmt::Display for ReadError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ReadError::Io(e) => write!(f, "{e}"),
+            ReadError::NotRegular(kind) => write!(f, "not a regular file (it is {kind})"),
+            ReadError::TooLarge {
+                limit,
+                size: Some(n),
+            } => write!(f, "file is {n} bytes; the limit is {limit}"),
+            ReadError::TooLarge { limit, size: None } => {
+                write!(f, "file is larger than the limit of {limit} bytes")
+            }
+        }
+    }
+}
+
+impl std::error::Error for ReadError {}
+
+fn kind_of(ft: std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if ft.is_fifo() {
+            return "a FIFO";
+        }
+        if ft.is_char_device() {
+            return "a character device";
+        }
+        if ft.is_block_device() {
+            return "a block device";
+        }
+        if ft.is_socket() {
+            return "a socket";
+        }
+    }
+    if ft.is_dir() {
+        "a directory"
+    } else {
+        "not a file"
+    }
+}
+
+/// Read at most `limit` bytes of the regular file at `path` (symlinks are followed, but
+/// only to a regular file). A FIFO is never opened for blocking reads, and the cap holds
+/// even for a file that grows while it is read.
+pub fn read_bounded(path: &Path, limit: u64) -> Result<Vec<u8>, ReadError> {
+    let meta = std::fs::metadata(path).map_err(ReadError::Io)?;
+    if !meta.is_file() {
+        return Err(ReadError::NotRegular(kind_of(meta.file_type())));
+    }
+    if meta.len() > limit {
+        return Err(ReadError::TooLarge {
+            limit,
+            size: Some(meta.len()),
+        });
+    }
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        // Never block in open(2) on a FIFO swapped in after the check above.
+        options.custom_flags(libc::O_NONBLOCK);
+    }
+    let file = options.open(path).map_err(ReadError::Io)?;
+    // Check what was actually opened, not what the path named a moment ago.
+    let meta = file.metadata().map_err(ReadError::Io)?;
+    if !meta.is_file() {
+        return Err(ReadError::NotRegular(kind_of(meta.file_type())));
+    }
+    let mut bytes = Vec::with_capacity(meta.len().min(limit) as usize);
+    file.take(limit + 1)
+        .read_to_end(&mut bytes)
+        .map_err(ReadError::Io)?;
+    if bytes.len() as u64 > limit {
+        return Err(ReadError::TooLarge { limit, size: None });
+    }
+    Ok(bytes)
+}
+
+/// Read a text file (UTF-8, an optional byte-order mark removed) of at most `limit` bytes.
+pub fn read_text(path: &Path, limit: u64) -> Result<String, ReadError> {
+    let bytes = read_bounded(path, limit)?;
+    let bytes = bytes
+        .strip_prefix(b"\xEF\xBB\xBF")
+        .map(<[u8]>::to_vec)
+        .unwrap_or(bytes);
+    String::from_utf8(bytes).map_err(|e| {
+        ReadError::Io(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("not UTF-8 text ({})", e.utf8_error()),
+        ))
+    })
+}
+
+/// A reference scene by id, or a scene file by path.
+pub fn load_scene(id_or_path: &str) -> Result<Scene, SceneError> {
+    if let Some(scene) = scene::reference(id_or_path) {
+        return scene;
+    }
+    let path = Path::new(id_or_path);
+    if std::fs::symlink_metadata(path).is_err() {
+        return Err(scene::not_found(id_or_path));
+    }
+    scene_file(path)
+}
+
+/// A scene file by path.
+pub fn scene_file(path: &Path) -> Result<Scene, SceneError> {
+    let shown = path.display().to_string();
+    match read_bounded(path, scene::MAX_FILE_BYTES) {
+        Ok(bytes) => scene::from_json_bytes(&bytes, &shown),
+        Err(ReadError::Io(error)) => Err(SceneError::Io { path: shown, error }),
+        Err(ReadError::TooLarge { limit, size }) => Err(SceneError::Invalid {
+            source_name: shown,
+            field: "(file)".into(),
+            problem: match size {
+                Some(n) => format!("file is {n} bytes; scene files are limited to {limit}"),
+                None => format!("file is larger than the limit of {limit} bytes for scene files"),
+            },
+        }),
+        Err(e @ ReadError::NotRegular(_)) => Err(SceneError::Invalid {
+            source_name: shown,
+            field: "(file)".into(),
+            problem: format!("{e}; give a scene file"),
+        }),
+    }
+}
+
+/// Largest profile file read.
+pub const MAX_PROFILE_BYTES: u64 = 4 * 1024 * 1024;
+
+/// The user and weights of a built-in profile by name, or of a profile file by path.
+pub fn load_profile_weights(name_or_path: &str) -> Result<(String, Weights), ProfileError> {
+    if let Some(found) = profiles::builtin_weights(name_or_path) {
+        return found;
+    }
+    let path = Path::new(name_or_path);
+    if std::fs::symlink_metadata(path).is_err() {
+        return Err(ProfileError::NotFound(name_or_path.to_string()));
+    }
+    let text = read_text(path, MAX_PROFILE_BYTES).map_err(|e| ProfileError::Io {
+        path: name_or_path.into(),
+        error: e.to_string(),
+    })?;
+    profiles::weights_from_str(&text, name_or_path)
+}
