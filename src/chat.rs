@@ -1,27 +1,25 @@
 //! The conversation driver: runs the pure [`Conversation`] state machine against the
-//! real shells — the [`Session`] (planning), the [`Store`] (persistence, with the
-//! person's words) and an optional LLM for intents. `whereto chat` and the TUI both
-//! drive this one type, so every conversational feature exists once.
+//! real shells — the [`Session`] (the situation and planning), the [`Store`] (every
+//! change, with the person's words) and an optional LLM for intents. `whereto chat` and
+//! the TUI both drive this one type, so every conversational feature exists once.
 //!
 //! The store is the source of truth across processes: a chat starts from the stored
 //! weights and facts, every change is recorded as an event the moment it is made, and
-//! "undo" walks back the person's latest stored change (any kind), after which the
-//! conversation is rebuilt from the store.
+//! "undo" walks back the person's latest stored change (any kind) and continues from
+//! what the store then derives. A chat without a stored person keeps its events in an
+//! in-memory store, so undo works the same way there.
 
 use crate::constructs::Weights;
-use crate::dialogue::{self, Conversation, Effect, Event, Intent};
+use crate::dialogue::{Conversation, Effect, Event, IntentModel, Undone, describe_change};
+use crate::profile::{NewEvent, Preferences, Source};
 use crate::questionnaire::weights_from_answers;
-use crate::scene::Scene;
 use crate::session::{PlanOutcome, Session};
-use crate::store::{Change as StoreChange, NewEvent, Source, Store};
-use std::collections::{BTreeMap, VecDeque};
-use std::sync::Arc;
+use crate::store::Store;
+use crate::text::sanitize;
+use std::collections::VecDeque;
 
-/// Something that turns an utterance into an intent JSON (an LLM, a recording, a mock).
-pub trait IntentModel: Send {
-    /// The model's JSON for the utterance, or a one-line error.
-    fn intent(&mut self, scene: &Scene, utterance: &str) -> Result<serde_json::Value, String>;
-}
+/// The name events of a chat without a stored person are kept under (in memory only).
+const GUEST: &str = "guest";
 
 /// What the driver hands back to its front-end.
 #[derive(Debug, Clone)]
@@ -40,19 +38,24 @@ pub enum ChatOutput {
 
 #[derive(Debug, thiserror::Error)]
 pub enum ChatError {
-    #[error("cannot continue the stored conversation: {0}")]
-    Restore(String),
     #[error(transparent)]
     Store(#[from] crate::store::StoreError),
+}
+
+/// Where the chat's changes are kept.
+struct Keeper {
+    store: Store,
+    user: String,
+    /// The weights when the stored events give none (a guest's starting weights).
+    base_weights: Weights,
 }
 
 pub struct ChatDriver {
     session: Session,
     conversation: Conversation,
-    store: Option<Store>,
+    keeper: Keeper,
     llm: Option<Box<dyn IntentModel>>,
     outcome: Option<PlanOutcome>,
-    base: Arc<Scene>,
     /// Weights before the change being processed (for the before → after display).
     weights_before: Weights,
     /// Where planner progress goes (the TUI's gauge).
@@ -60,22 +63,39 @@ pub struct ChatDriver {
 }
 
 impl ChatDriver {
-    /// A driver for `session` (whose user, if any, must exist in `store`).
+    /// A driver for `session`, whose user (if any) must exist in `store`. Without a
+    /// stored user the chat keeps its changes in memory.
     pub fn new(
         session: Session,
         store: Option<Store>,
         llm: Option<Box<dyn IntentModel>>,
     ) -> Result<ChatDriver, ChatError> {
-        let base = Arc::new(session.priors_scene.clone());
-        let conversation = build_conversation(&session, store.as_ref(), &base, llm.is_some())?;
-        let weights_before = session.weights;
+        let keeper = match (store, &session.user) {
+            (Some(store), Some(user)) => {
+                store.require_user(user)?;
+                Keeper {
+                    store,
+                    user: user.clone(),
+                    base_weights: session.weights(),
+                }
+            }
+            _ => {
+                let store = Store::open_in_memory()?;
+                store.ensure_user(GUEST)?;
+                Keeper {
+                    store,
+                    user: GUEST.into(),
+                    base_weights: session.weights(),
+                }
+            }
+        };
+        let weights_before = session.weights();
         Ok(ChatDriver {
+            conversation: Conversation::new(llm.is_some()),
             session,
-            conversation,
-            store,
+            keeper,
             llm,
             outcome: None,
-            base,
             weights_before,
             progress: None,
         })
@@ -103,9 +123,9 @@ impl ChatDriver {
             .session
             .notices
             .iter()
-            .map(|n| ChatOutput::Text(format!("Note: {}", dialogue::sanitize(n))))
+            .map(|n| ChatOutput::Text(format!("Note: {}", sanitize(n))))
             .collect();
-        let effects = self.conversation.start();
+        let effects = self.conversation.start(&self.session.situation);
         out.extend(self.run(effects));
         out
     }
@@ -116,17 +136,12 @@ impl ChatDriver {
         if line.is_empty() {
             return Vec::new();
         }
-        self.weights_before = self.conversation.weights();
-        if self.store.is_some()
-            && self.session.user.is_some()
-            && matches!(
-                dialogue::parse(line, self.conversation.scene()),
-                Ok(Intent::Undo)
-            )
-        {
-            return self.undo_stored(line);
-        }
-        let effects = self.conversation.handle(Event::Line(line.to_string()));
+        self.weights_before = self.session.weights();
+        self.feed(Event::Line(line.to_string()))
+    }
+
+    fn feed(&mut self, event: Event) -> Vec<ChatOutput> {
+        let effects = self.conversation.handle(&mut self.session.situation, event);
         self.run(effects)
     }
 
@@ -134,240 +149,109 @@ impl ChatDriver {
         let mut out = Vec::new();
         let mut queue: VecDeque<Effect> = effects.into();
         while let Some(effect) = queue.pop_front() {
-            match effect {
-                Effect::Print(text) => out.push(ChatOutput::Text(dialogue::sanitize(&text))),
-                Effect::Quit => out.push(ChatOutput::Quit),
-                Effect::AskLlm { text } => {
-                    let reply = match self.llm.as_mut() {
-                        Some(m) => m.intent(self.conversation.scene(), &text),
-                        None => Err("no LLM is configured".into()),
-                    };
-                    queue.extend(self.conversation.handle(Event::IntentFromLlm(reply)));
+            let event = match effect {
+                Effect::Print(text) => {
+                    out.push(ChatOutput::Text(sanitize(&text)));
+                    continue;
                 }
-                Effect::Persist(change) => {
-                    if let Err(e) = self.persist(&change) {
+                Effect::Quit => {
+                    out.push(ChatOutput::Quit);
+                    continue;
+                }
+                Effect::Record(event) => {
+                    if let Err(e) = self.record(event) {
                         out.push(ChatOutput::Text(format!(
                             "warning: this change could not be saved: {e}"
                         )));
                     }
+                    continue;
                 }
-                Effect::Replan {
-                    weights,
-                    constraints,
-                    usage,
-                } => {
-                    let events = self.replan(weights, constraints, &usage, &mut out);
-                    queue.extend(events);
+                Effect::AskLlm { text } => {
+                    let reply = match self.llm.as_mut() {
+                        Some(m) => m.intent(self.session.scene(), &text),
+                        None => Err("no LLM is configured".into()),
+                    };
+                    Event::IntentFromLlm(reply)
                 }
-            }
+                Effect::Undo { words } => Event::Undone(self.undo(&words)),
+                Effect::Replan => self.replan(&mut out),
+            };
+            queue.extend(self.conversation.handle(&mut self.session.situation, event));
         }
         out
     }
 
-    fn replan(
-        &mut self,
-        weights: Weights,
-        constraints: crate::planner::Constraints,
-        usage: &BTreeMap<usize, f64>,
-        out: &mut Vec<ChatOutput>,
-    ) -> Vec<Effect> {
-        self.session.weights = weights;
-        self.session.constraints = constraints;
-        if let Err(e) = self.session.set_usage(usage) {
-            return self.conversation.handle(Event::PlanFailed(e.to_string()));
-        }
+    fn record(&self, event: NewEvent) -> Result<(), crate::store::StoreError> {
+        self.keeper.store.record(&self.keeper.user, event)?;
+        Ok(())
+    }
+
+    /// Walk back the latest stored change and derive the preferences that follow.
+    fn undo(&mut self, words: &str) -> Result<Option<Undone>, String> {
+        let k = &self.keeper;
+        let scope = self.session.priors_scene().id.clone();
+        let undone = k
+            .store
+            .undo_last(&k.user, Some(&scope), Source::Conversation, Some(words))
+            .map_err(|e| e.to_string())?;
+        let Some(event) = undone else {
+            return Ok(None);
+        };
+        let state = k
+            .store
+            .state(&k.user, Some(&scope))
+            .map_err(|e| e.to_string())?;
+        self.session
+            .situation
+            .set_questionnaire(weights_from_answers(state.answers().0).ok());
+        let preferences = Preferences {
+            weights: state.weights.unwrap_or(k.base_weights),
+            facts: state.facts,
+        };
+        Ok(Some(Undone {
+            what: describe_change(
+                self.session.priors_scene(),
+                &event.change,
+                event.words.as_deref(),
+            ),
+            preferences,
+        }))
+    }
+
+    /// Plan the situation as it is; the event for the conversation.
+    fn replan(&mut self, out: &mut Vec<ChatOutput>) -> Event {
         let planned = match self.progress.as_mut() {
             Some(sink) => self.session.plan(Some(&mut **sink)),
             None => self.session.plan(None),
         };
-        match planned {
-            Ok(outcome) => {
-                let before = self
-                    .outcome
-                    .as_ref()
-                    .map(|o| o.plan.receptacles(&self.session.scene));
-                let after = outcome.plan.receptacles(&self.session.scene);
-                let moved = match &before {
-                    Some(b) => (0..after.len()).filter(|&i| b[i] != after[i]).collect(),
-                    None => Vec::new(),
-                };
-                let (arrangement, reward) = (outcome.plan.arrangement.clone(), outcome.plan.reward);
-                out.push(ChatOutput::Planned {
-                    outcome: Box::new(outcome.clone()),
-                    moved,
-                    weights_before: self.weights_before,
-                    weights_after: weights,
-                });
-                self.outcome = Some(outcome);
-                self.weights_before = weights;
-                self.conversation.handle(Event::Planned {
-                    arrangement,
-                    reward,
-                })
+        let outcome = match planned {
+            Ok(o) => o,
+            Err(e) => return Event::PlanFailed(e.to_string()),
+        };
+        let scene = self.session.scene();
+        let after = outcome.plan.receptacles(scene);
+        let moved = match &self.outcome {
+            Some(b) => {
+                let before = b.plan.receptacles(scene);
+                (0..after.len())
+                    .filter(|&i| before[i] != after[i])
+                    .collect()
             }
-            Err(e) => self.conversation.handle(Event::PlanFailed(e.to_string())),
-        }
+            None => Vec::new(),
+        };
+        let weights = self.session.weights();
+        let event = Event::Planned {
+            arrangement: outcome.plan.arrangement.clone(),
+            reward: outcome.plan.reward,
+        };
+        out.push(ChatOutput::Planned {
+            outcome: Box::new(outcome.clone()),
+            moved,
+            weights_before: self.weights_before,
+            weights_after: weights,
+        });
+        self.outcome = Some(outcome);
+        self.weights_before = weights;
+        event
     }
-
-    fn persist(&self, change: &dialogue::Change) -> Result<(), crate::store::StoreError> {
-        let (Some(store), Some(user)) = (&self.store, &self.session.user) else {
-            return Ok(());
-        };
-        let scene = &self.base;
-        let scope = Some(scene.id.as_str());
-        let (c, scoped, words) = match change {
-            dialogue::Change::Weights { after, words, .. } => {
-                (StoreChange::WeightsSet { weights: *after }, false, words)
-            }
-            dialogue::Change::Usage {
-                object,
-                after,
-                words,
-                ..
-            } => (
-                StoreChange::UsageSet {
-                    object: scene.objects[*object].id.clone(),
-                    usage: *after,
-                },
-                true,
-                words,
-            ),
-            dialogue::Change::Pin {
-                object,
-                receptacle,
-                words,
-                ..
-            } => (
-                StoreChange::Pin {
-                    object: scene.objects[*object].id.clone(),
-                    receptacle: scene.receptacles[*receptacle].id.clone(),
-                },
-                true,
-                words,
-            ),
-            dialogue::Change::Unpin { object, words, .. } => (
-                StoreChange::Unpin {
-                    object: scene.objects[*object].id.clone(),
-                },
-                true,
-                words,
-            ),
-            dialogue::Change::Ban {
-                object,
-                receptacle,
-                words,
-            } => (
-                StoreChange::Ban {
-                    object: scene.objects[*object].id.clone(),
-                    receptacle: scene.receptacles[*receptacle].id.clone(),
-                },
-                true,
-                words,
-            ),
-            dialogue::Change::Unban {
-                object,
-                receptacle,
-                words,
-            } => (
-                StoreChange::Unban {
-                    object: scene.objects[*object].id.clone(),
-                    receptacle: scene.receptacles[*receptacle].id.clone(),
-                },
-                true,
-                words,
-            ),
-            dialogue::Change::Undo { words } => {
-                store.undo_last(user, scope, Source::Conversation, Some(words))?;
-                return Ok(());
-            }
-        };
-        let ev = NewEvent::new(c, Source::Conversation)
-            .scoped(if scoped { scope } else { None })
-            .with_words(Some(words));
-        store.record(user, ev)?;
-        Ok(())
-    }
-
-    /// "undo" with a store: walk back the latest stored change and rebuild from the store.
-    fn undo_stored(&mut self, words: &str) -> Vec<ChatOutput> {
-        let (Some(store), Some(user)) = (&self.store, &self.session.user) else {
-            return Vec::new();
-        };
-        let undone =
-            match store.undo_last(user, Some(&self.base.id), Source::Conversation, Some(words)) {
-                Ok(Some(ev)) => ev,
-                Ok(None) => return vec![ChatOutput::Text("There is nothing to undo.".into())],
-                Err(e) => return vec![ChatOutput::Text(format!("Undo failed: {e}"))],
-            };
-        let mut out = vec![ChatOutput::Text(format!(
-            "Undid: {}.",
-            undone.change.describe()
-        ))];
-        if let Err(e) = self.reload() {
-            out.push(ChatOutput::Text(format!("warning: {e}")));
-            return out;
-        }
-        let weights = self.conversation.weights();
-        let constraints = self.conversation.constraints().clone();
-        let usage = self.conversation.usage().clone();
-        let events = self.replan(weights, constraints, &usage, &mut out);
-        out.extend(self.run(events));
-        out
-    }
-
-    /// Rebuild the session facts and the conversation from the store.
-    fn reload(&mut self) -> Result<(), ChatError> {
-        let (Some(store), Some(user)) = (&self.store, &self.session.user) else {
-            return Ok(());
-        };
-        let state = store.state(user, Some(&self.base.id))?;
-        if let Some(w) = state.weights {
-            self.session.weights = w;
-        }
-        let facts = crate::session::Facts {
-            usage: state.usage.clone(),
-            pins: state.pins.clone(),
-            bans: state.bans.iter().cloned().collect(),
-        };
-        self.session
-            .apply_facts(&facts)
-            .map_err(|e| ChatError::Restore(e.to_string()))?;
-        let previous = self.conversation.plan().map(<[usize]>::to_vec);
-        self.conversation =
-            build_conversation(&self.session, Some(store), &self.base, self.llm.is_some())?;
-        if let (Some(arrangement), Some(o)) = (previous, &self.outcome) {
-            // Let the rebuilt conversation know the current plan, so it can show what moves.
-            let _ = self.conversation.handle(Event::Planned {
-                arrangement,
-                reward: o.plan.reward,
-            });
-        }
-        Ok(())
-    }
-}
-
-fn build_conversation(
-    session: &Session,
-    store: Option<&Store>,
-    base: &Arc<Scene>,
-    llm: bool,
-) -> Result<Conversation, ChatError> {
-    let questionnaire = match (store, &session.user) {
-        (Some(store), Some(user)) => {
-            let state = store.state(user, Some(&base.id))?;
-            weights_from_answers(state.answers().0).ok()
-        }
-        _ => None,
-    };
-    let usage: BTreeMap<usize, f64> = (0..base.n_objects())
-        .filter(|&i| session.scene.objects[i].usage != base.objects[i].usage)
-        .map(|i| (i, session.scene.objects[i].usage))
-        .collect();
-    let facts = dialogue::Facts {
-        weights: session.weights,
-        usage,
-        pins: session.constraints.pins.clone(),
-        bans: session.constraints.bans.clone(),
-    };
-    Conversation::restore(base.clone(), questionnaire, facts, llm).map_err(ChatError::Restore)
 }

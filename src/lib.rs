@@ -6,7 +6,8 @@
 //! both drive), [`report`] (JSON), [`bench`] and [`tui`].
 
 pub use whereto_core::{
-    constructs, dialogue, explain, planner, profile, profiles, questionnaire, scene, text,
+    constructs, dialogue, explain, planner, profile, profiles, questionnaire, scene, situation,
+    text,
 };
 
 pub mod bench;

@@ -59,7 +59,7 @@ pub fn trajectory_json(scene: &Scene, steps: &[Step]) -> Value {
 
 /// `plan --json` (the contract in issue 2, plus extras).
 pub fn plan_json(session: &Session, outcome: &PlanOutcome) -> Value {
-    let scene = &session.scene;
+    let scene = session.scene();
     let plan = &outcome.plan;
     let placements: Vec<Value> = plan
         .arrangement
@@ -91,11 +91,11 @@ pub fn plan_json(session: &Session, outcome: &PlanOutcome) -> Value {
             v
         })
         .collect();
-    let c = &session.constraints;
+    let c = session.constraints();
     json!({
         "scene": scene.id,
         "user": session.user,
-        "weights": session.weights.to_json(),
+        "weights": session.weights().to_json(),
         "placements": placements,
         "scores": plan.scores.to_json(),
         "reward": plan.reward,

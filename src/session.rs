@@ -1,14 +1,20 @@
-//! One `Session` that the CLI, the chat REPL and the TUI all drive: a scene (with the
-//! priors in force and the person's own usage), weights, hard constraints, and the
-//! planner settings. Planning, trajectories and reports are computed here once.
+//! One `Session` that the CLI, the chat REPL and the TUI all drive: the [`Situation`]
+//! (a room with the priors in force, and the person's preferences for it — the one owner
+//! of weights and facts), whose they are, the planner settings, and what the person must
+//! be told. Planning, trajectories and explanations are computed here once, and
+//! [`Session::open`] is the one way the CLI and the TUI build a session.
 
 use crate::constructs::Weights;
 use crate::explain::{Explanation, explain_all};
 use crate::planner::{
     self, Budget, Constraints, Plan, PlanError, PlanOptions, PlannerKind, Problem, Progress, Step,
 };
+use crate::profile::Preferences;
+use crate::questionnaire::weights_from_answers;
 use crate::scene::Scene;
-use std::collections::BTreeMap;
+use crate::situation::Situation;
+use crate::store::Store;
+use std::sync::Arc;
 
 /// Planner settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,15 +43,7 @@ pub struct PlanOutcome {
     pub explanations: Vec<Explanation>,
 }
 
-/// Facts stated by the person, by id (as stored), applied to a scene.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Facts {
-    pub usage: BTreeMap<String, f64>,
-    pub pins: BTreeMap<String, String>,
-    pub bans: Vec<(String, String)>,
-}
-
-/// Why a stored person's session could not be built.
+/// Why a session could not be built.
 #[derive(Debug, thiserror::Error)]
 pub enum SessionError {
     #[error(transparent)]
@@ -54,14 +52,21 @@ pub enum SessionError {
     Scene(#[from] crate::scene::SceneError),
 }
 
+/// Whose preferences a session plans with.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Whose {
+    /// A stored person: their weights for the scene, their usage, pins and bans.
+    User(String),
+    /// These weights, no facts (`--weights`, `--profile`).
+    Weights(Weights),
+    /// Nobody's: equal weights, and a notice saying so.
+    Default,
+}
+
 #[derive(Debug, Clone)]
 pub struct Session {
-    /// The scene with the priors in force (curated, or LLM-derived), before personal usage.
-    pub priors_scene: Scene,
-    /// `priors_scene` with the person's usage overrides applied: what the planner sees.
-    pub scene: Scene,
-    pub weights: Weights,
-    pub constraints: Constraints,
+    /// The room and the person's preferences for it.
+    pub situation: Situation,
     pub user: Option<String>,
     pub config: PlannerConfig,
     /// Where the commonsense priors came from (`curated`, `llm`, `cache`).
@@ -71,12 +76,10 @@ pub struct Session {
 }
 
 impl Session {
+    /// A session for `scene` with `weights` and no facts.
     pub fn new(scene: Scene, weights: Weights) -> Session {
         Session {
-            priors_scene: scene.clone(),
-            scene,
-            weights,
-            constraints: Constraints::default(),
+            situation: Situation::without_facts(Arc::new(scene), weights),
             user: None,
             config: PlannerConfig::default(),
             priors_source: "curated".into(),
@@ -84,39 +87,67 @@ impl Session {
         }
     }
 
-    /// The session of a stored person for `scene`: their weights for it, usage facts,
-    /// pins and bans (what `plan --user`, `chat --user` and the TUI plan with).
-    pub fn for_user(
-        scene: Scene,
-        store: &crate::store::Store,
-        user: &str,
-    ) -> Result<Session, SessionError> {
-        let state = store.state(user, Some(&scene.id))?;
-        let weights = store.weights_for(user, Some(&scene.id))?;
-        let mut session = Session::new(scene, weights);
-        session.user = Some(user.to_string());
-        let facts = Facts {
-            usage: state.usage.clone(),
-            pins: state.pins.clone(),
-            bans: state.bans.iter().cloned().collect(),
-        };
-        session.apply_facts(&facts)?;
-        Ok(session)
+    /// The session for `scene_arg` (a reference scene or a scene file) and `whose`
+    /// preferences: what `plan`, `explain`, `chat` and the TUI all build.
+    pub fn open(scene_arg: &str, whose: Whose, store: Option<&Store>) -> anyhow::Result<Session> {
+        let scene = crate::input::load_scene(scene_arg)?;
+        Ok(match (whose, store) {
+            (Whose::User(user), Some(store)) => Session::for_user(scene, store, &user)?,
+            (Whose::User(user), None) => {
+                anyhow::bail!("cannot use the preferences of '{user}' without a database")
+            }
+            (Whose::Weights(w), _) => Session::new(scene, w),
+            (Whose::Default, _) => {
+                let mut s = Session::new(scene, Weights::uniform());
+                s.notices.push(
+                    "no weights given: planning with balanced weights (0.25 each); choose with --weights, --profile or --user"
+                        .into(),
+                );
+                s
+            }
+        })
     }
 
-    /// Replace the commonsense priors (e.g. with LLM-derived scores).
-    pub fn set_commonsense(&mut self, scores: &[(usize, usize, f64)], source: &str) {
-        for &(o, r, s) in scores {
-            self.priors_scene.set_commonsense(o, r, s);
-            self.scene.set_commonsense(o, r, s);
-        }
-        self.priors_source = source.to_string();
+    /// The session of a stored person for `scene`: their weights for it, usage facts,
+    /// pins and bans (what `plan --user`, `chat --user` and the TUI plan with).
+    pub fn for_user(scene: Scene, store: &Store, user: &str) -> Result<Session, SessionError> {
+        let state = store.state(user, Some(&scene.id))?;
+        let weights = store.weights_for(user, Some(&scene.id))?;
+        let questionnaire = weights_from_answers(state.answers().0).ok();
+        let preferences = Preferences {
+            weights,
+            facts: state.facts,
+        };
+        let (situation, notices) = Situation::new(Arc::new(scene), preferences)?;
+        Ok(Session {
+            situation: situation.with_questionnaire(questionnaire),
+            user: Some(user.to_string()),
+            config: PlannerConfig::default(),
+            priors_source: "curated".into(),
+            notices,
+        })
+    }
+
+    /// The room as the planner sees it (the person's usage applied).
+    pub fn scene(&self) -> &Scene {
+        self.situation.scene()
+    }
+    /// The room with the priors in force, before the person's usage.
+    pub fn priors_scene(&self) -> &Scene {
+        self.situation.base()
+    }
+    pub fn weights(&self) -> Weights {
+        self.situation.weights()
+    }
+    pub fn constraints(&self) -> &Constraints {
+        self.situation.constraints()
     }
 
     /// Apply commonsense priors derived by an LLM (or read from the cache), telling the
     /// person when the LLM could not be used and what was used instead.
     pub fn apply_priors(&mut self, outcome: &crate::llm::PriorsOutcome) {
-        self.set_commonsense(&outcome.scores, outcome.source.as_str());
+        self.situation.set_commonsense(&outcome.scores);
+        self.priors_source = outcome.source.as_str().to_string();
         for w in &outcome.warnings {
             self.notices.push(format!("priors: {w}"));
         }
@@ -131,78 +162,9 @@ impl Session {
         }
     }
 
-    /// Apply per-object usage overrides (object index → uses per week); objects not listed
-    /// get their prior usage back.
-    pub fn set_usage(
-        &mut self,
-        usage: &BTreeMap<usize, f64>,
-    ) -> Result<(), crate::scene::SceneError> {
-        let mut scene = self.priors_scene.clone();
-        for (&o, &u) in usage {
-            scene.set_usage(o, u)?;
-        }
-        if scene.usage_max() <= 0.0 {
-            return Err(crate::scene::SceneError::Invalid {
-                source_name: scene.source.clone(),
-                field: "usage".into(),
-                problem: "at least one object must be used sometimes (all usage is 0)".into(),
-            });
-        }
-        self.scene = scene;
-        Ok(())
-    }
-
-    /// Apply stored facts (ids). Unknown ids are skipped with a notice, never guessed.
-    pub fn apply_facts(&mut self, facts: &Facts) -> Result<(), crate::scene::SceneError> {
-        let mut usage = BTreeMap::new();
-        for (oid, &u) in &facts.usage {
-            match self.priors_scene.object_index(oid) {
-                Some(o) => {
-                    usage.insert(o, u);
-                }
-                None => self.notices.push(format!(
-                    "ignored a stored usage for '{oid}': not an object of {}",
-                    self.priors_scene.id
-                )),
-            }
-        }
-        self.set_usage(&usage)?;
-        let pins = facts.pins.iter().map(|(o, r)| (o.as_str(), r.as_str()));
-        let bans = facts.bans.iter().map(|(o, r)| (o.as_str(), r.as_str()));
-        let c = Constraints {
-            pins: self.resolve_pairs(pins, "pin", "→"),
-            bans: self.resolve_pairs(bans, "ban", "✗"),
-        };
-        self.constraints = c;
-        Ok(())
-    }
-
-    /// (object id, receptacle id) facts as indices; unknown ids are skipped with a notice.
-    fn resolve_pairs<'a>(
-        &mut self,
-        pairs: impl Iterator<Item = (&'a str, &'a str)>,
-        what: &str,
-        arrow: &str,
-    ) -> Vec<(usize, usize)> {
-        let mut out = Vec::new();
-        for (oid, rid) in pairs {
-            match (
-                self.scene.object_index(oid),
-                self.scene.receptacle_index(rid),
-            ) {
-                (Some(o), Some(r)) => out.push((o, r)),
-                _ => self.notices.push(format!(
-                    "ignored a stored {what} '{oid}' {arrow} '{rid}': unknown id in {}",
-                    self.scene.id
-                )),
-            }
-        }
-        out
-    }
-
     /// The planning problem for the current state.
     pub fn problem(&self) -> Result<Problem<'_>, PlanError> {
-        Problem::new(&self.scene, self.weights, self.constraints.clone())
+        self.situation.problem()
     }
 
     /// Plan with the session's planner settings.
@@ -220,12 +182,13 @@ impl Session {
                 progress,
             },
         );
-        let trajectory = planner::trajectory(&self.scene, &plan);
+        let scene = self.scene();
+        let trajectory = planner::trajectory(scene, &plan);
         let explanations = explain_all(
-            &self.scene,
-            &self.weights,
+            scene,
+            &self.weights(),
             &plan.arrangement,
-            &self.constraints,
+            self.constraints(),
         );
         Ok(PlanOutcome {
             plan,

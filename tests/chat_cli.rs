@@ -1,27 +1,11 @@
 //! Scripted conversations through the real `whereto chat` binary and a real SQLite file:
 //! weights, constraints, replans and answers; persistence and undo across processes.
 
-mod cli_common;
+mod common;
 
-use assert_cmd::cargo::cargo_bin_cmd;
-use cli_common::{new_user, transcript};
+use common::{new_user, run as whereto, transcript};
 use serde_json::Value;
 use std::path::Path;
-
-fn whereto(db: &Path, args: &[&str], stdin: &str) -> (bool, String, String) {
-    let out = cargo_bin_cmd!("whereto")
-        .arg("--db")
-        .arg(db)
-        .args(args)
-        .write_stdin(stdin.to_string())
-        .output()
-        .expect("runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 fn profile(db: &Path, user: &str, scene: &str) -> Value {
     let (ok, out, err) = whereto(
@@ -58,11 +42,11 @@ fn scripted_rule_based_conversation() {
     );
     // The pin is a hard constraint and the diff names the move.
     assert!(
-        out.contains("Pinned: the electric kettle stays in the kitchen island"),
+        out.contains("Pinned: the electric kettle stays on the kitchen island"),
         "{out}"
     );
     assert!(
-        out.contains("electric_kettle countertop → kitchen_island (you pinned it)"),
+        out.contains("electric kettle: countertop → kitchen island (you pinned it)"),
         "{out}"
     );
     assert!(
@@ -154,12 +138,12 @@ fn a_change_persists_and_undo_works_across_processes() {
     );
     assert!(ok);
     assert!(
-        out.contains("Pinned: the electric kettle stays in the kitchen island"),
+        out.contains("Pinned: the electric kettle stays on the kitchen island"),
         "{out}"
     );
     // …and its undo walks back the change made by the previous one.
     assert!(
-        out.contains("Undid: pinned electric_kettle to kitchen_island"),
+        out.contains("Undid: the pin of the electric kettle to the kitchen island"),
         "{out}"
     );
     assert!(
@@ -174,7 +158,7 @@ fn a_change_persists_and_undo_works_across_processes() {
         "undo\nundo\nquit\n",
     );
     // The next undo walks back the questionnaire's last answer (any kind of change).
-    assert!(out.contains("Undid: answered"), "{out}");
+    assert!(out.contains("Undid: the answer"), "{out}");
 }
 
 #[test]

@@ -8,10 +8,10 @@
 //! recording no longer matches the requests whereto sends; regenerate with
 //! `WHERETO_REGEN_FIXTURES=1 cargo test --test chat_llm`.
 
-mod cli_common;
+mod common;
 
 use assert_cmd::cargo::cargo_bin_cmd;
-use cli_common::{new_user, transcript};
+use common::{new_user, transcript};
 use serde_json::{Value, json};
 use std::collections::BTreeSet;
 use std::path::Path;
@@ -165,9 +165,13 @@ fn a_recorded_llm_drives_the_conversation() {
     assert!(!out.contains("Note: the LLM could not be used"), "{out}");
     // "things I grab all the time ... easy reach": habitual, strongly.
     assert!(out.contains("habitual 0.39 → "), "{out}");
-    // "the kettle belongs on the island": a pin.
+    // "the kettle belongs on the island": a pin the model proposed, so it is confirmed first.
     assert!(
-        out.contains("Pinned: the electric kettle stays in the kitchen island"),
+        out.contains("Always keep the electric kettle on the kitchen island? (y/n)"),
+        "{out}"
+    );
+    assert!(
+        out.contains("Pinned: the electric kettle stays on the kitchen island"),
         "{out}"
     );
     assert!(out.contains("14 a week"), "{out}");

@@ -1,136 +1,141 @@
 //! Scripted conversations through `Conversation::handle`, with no IO: the test plays
-//! the driver (runs the planner for `Replan`, feeds `Planned` back).
+//! the driver — it runs the planner for `Replan` and feeds `Planned` back, keeps the
+//! recorded events in a list and answers `Undo` the way the store does (the core's
+//! `undo_target` and `derive`).
+
+mod common;
 
 use serde_json::json;
 use std::sync::Arc;
 use whereto::constructs::Weights;
-use whereto::dialogue::{Change, Conversation, Effect, Event};
-use whereto::planner::{Budget, PlanOptions, PlannerKind, Problem, plan};
-use whereto::scene::{Scene, from_json_str};
-
-const OBJECTS: &[&str] = &[
-    "apples",
-    "bag_of_potatoes",
-    "bananas",
-    "cracker_box",
-    "cutlery",
-    "electric_kettle",
-    "reusable_shopping_bags",
-    "spice_jar",
-    "surface_cleaner_bottle",
-    "tea_towel",
-];
-const RECEPTACLES: &[(&str, f64, f64)] = &[
-    // id, height z, accessibility
-    ("fridge_interior", 0.9, 0.7),
-    ("black_metal_rack", 0.5, 0.5),
-    ("kitchen_island", 0.9, 1.0),
-    ("drawers", 0.7, 0.8),
-    ("countertop", 0.9, 0.95),
-    ("upper_cupboards", 1.7, 0.4),
-    ("lower_cabinet", 0.3, 0.3),
-    ("bowl_on_kitchen_island", 0.95, 0.9),
-];
-
-/// A small kitchen: the oven handle bar has 5 cm of clearance, so nothing fits there.
-fn kitchen() -> Arc<Scene> {
-    let objects: Vec<String> = OBJECTS
-        .iter()
-        .enumerate()
-        .map(|(k, id)| {
-            format!(
-                r#"{{"id": "{id}", "size": [0.1,0.1,0.1], "usage": {}, "spatial_prior": [{},0,0.9]}}"#,
-                k + 1,
-                k as f64 * 0.7
-            )
-        })
-        .collect();
-    let mut receptacles: Vec<String> = RECEPTACLES
-        .iter()
-        .enumerate()
-        .map(|(k, (id, z, a))| {
-            format!(
-                r#"{{"id": "{id}", "accessibility": {a}, "surfaces": [{{"center": [{},0,{z}], "extent": [0.6,0.3]}}]}}"#,
-                k as f64 * 0.8
-            )
-        })
-        .collect();
-    receptacles.push(
-        r#"{"id": "oven_handle_bar", "surfaces": [{"center": [7,0,0.9], "extent": [0.6,0.3], "clearance": 0.05}]}"#.into(),
-    );
-    let mut cs = Vec::new();
-    for (i, o) in OBJECTS.iter().enumerate() {
-        for (j, r) in RECEPTACLES
-            .iter()
-            .map(|r| r.0)
-            .chain(["oven_handle_bar"])
-            .enumerate()
-        {
-            let score = ((i * 7 + j * 3) % 10) as f64 / 10.0;
-            cs.push(format!(
-                r#"{{"object": "{o}", "receptacle": "{r}", "score": {score}}}"#
-            ));
-        }
-    }
-    let json = format!(
-        r#"{{"id": "k", "name": "test kitchen", "objects": [{}], "receptacles": [{}],
-            "affinities": [{{"a": "apples", "b": "bananas", "value": 0.9, "reason": "fruit"}}],
-            "commonsense": [{}]}}"#,
-        objects.join(","),
-        receptacles.join(","),
-        cs.join(",")
-    );
-    Arc::new(from_json_str(&json, "test").expect("test kitchen is valid"))
-}
+use whereto::dialogue::{Conversation, Effect, Event, State, Undone, describe_change};
+use whereto::planner::{Budget, PlanOptions, PlannerKind, plan};
+use whereto::profile::{
+    Change, Event as StoredEvent, NewEvent, Preferences, Source, derive, undo_target,
+};
+use whereto::situation::Situation;
 
 const W0: [f64; 4] = [0.37, 0.29, 0.17, 0.17];
 
-fn new_chat(llm: bool) -> Conversation {
-    let w = Weights::new(W0).unwrap();
-    Conversation::new(kitchen(), Some(w), w, llm)
+/// A conversation, its situation, and the events a store would hold.
+struct Chat {
+    conv: Conversation,
+    s: Situation,
+    events: Vec<StoredEvent>,
+    base_weights: Weights,
 }
 
-/// Carry out effects like a driver: plan (exactly) for `Replan` and feed `Planned`
-/// back. Returns every effect seen, follow-ups included.
-fn drive(conv: &mut Conversation, effects: Vec<Effect>) -> Vec<Effect> {
-    let mut all = Vec::new();
-    let mut queue = effects;
-    while !queue.is_empty() {
-        let mut next = Vec::new();
-        for e in queue {
-            if let Effect::Replan {
-                weights,
-                constraints,
-                ..
-            } = &e
-            {
-                let scene = conv.scene().clone();
-                let problem = Problem::new(&scene, *weights, constraints.clone())
-                    .expect("machine checked the problem");
-                let p = plan(
-                    &problem,
-                    PlanOptions {
-                        kind: PlannerKind::Exact,
-                        seed: 1,
-                        budget: Budget::iterations(1),
-                        progress: None,
-                    },
-                );
-                next.extend(conv.handle(Event::Planned {
-                    arrangement: p.arrangement,
-                    reward: p.reward,
-                }));
-            }
-            all.push(e);
+impl Chat {
+    fn new(llm: bool, questionnaire: Option<Weights>) -> Chat {
+        let w = Weights::new(W0).unwrap();
+        let (s, notices) =
+            Situation::new(common::small_kitchen(), Preferences::new(w)).expect("applies");
+        assert!(notices.is_empty());
+        Chat {
+            conv: Conversation::new(llm),
+            s: s.with_questionnaire(questionnaire),
+            events: Vec::new(),
+            base_weights: w,
         }
-        queue = next;
     }
-    all
-}
 
-fn say(conv: &mut Conversation, line: &str) -> Vec<Effect> {
-    let effects = conv.handle(Event::Line(line.into()));
-    drive(conv, effects)
+    fn started(llm: bool) -> Chat {
+        let mut c = Chat::new(llm, Some(Weights::new(W0).unwrap()));
+        let fx = c.conv.start(&c.s);
+        let all = c.drive(fx);
+        assert!(printed(&all).contains("Plan (R"), "{}", printed(&all));
+        assert!(c.conv.plan().is_some());
+        c
+    }
+
+    fn store(&mut self, e: NewEvent, undoes: Option<i64>) {
+        let id = self.events.len() as i64 + 1;
+        self.events.push(StoredEvent {
+            id,
+            at: "2026-01-01T00:00:00Z".into(),
+            scope: e.scope,
+            source: e.source,
+            words: e.words,
+            change: e.change,
+            undoes,
+        });
+    }
+
+    /// Undo as the store does: revert the latest undoable event, derive what follows.
+    fn undo(&mut self, words: &str) -> Option<Undone> {
+        let target = undo_target(&self.events)?;
+        let undone = self.events.iter().find(|e| e.id == target)?.clone();
+        let e = NewEvent::new(Change::Undo, Source::Conversation).with_words(Some(words));
+        self.store(e, Some(target));
+        let state = derive(&self.events, Some("k"));
+        Some(Undone {
+            what: describe_change(self.s.base(), &undone.change, undone.words.as_deref()),
+            preferences: Preferences {
+                weights: state.weights.unwrap_or(self.base_weights),
+                facts: state.facts,
+            },
+        })
+    }
+
+    /// Carry out effects like a driver; returns every effect seen, follow-ups included.
+    fn drive(&mut self, effects: Vec<Effect>) -> Vec<Effect> {
+        let mut all = Vec::new();
+        let mut queue = effects;
+        while !queue.is_empty() {
+            let mut next = Vec::new();
+            for e in queue {
+                let event = match &e {
+                    Effect::Replan => {
+                        let problem = self.s.problem().expect("machine checked the problem");
+                        let p = plan(
+                            &problem,
+                            PlanOptions {
+                                kind: PlannerKind::Exact,
+                                seed: 1,
+                                budget: Budget::iterations(1),
+                                progress: None,
+                            },
+                        );
+                        Some(Event::Planned {
+                            arrangement: p.arrangement,
+                            reward: p.reward,
+                        })
+                    }
+                    Effect::Record(ev) => {
+                        self.store(ev.clone(), None);
+                        None
+                    }
+                    Effect::Undo { words } => Some(Event::Undone(Ok(self.undo(words)))),
+                    _ => None,
+                };
+                if let Some(ev) = event {
+                    next.extend(self.conv.handle(&mut self.s, ev));
+                }
+                all.push(e);
+            }
+            queue = next;
+        }
+        all
+    }
+
+    fn handle(&mut self, ev: Event) -> Vec<Effect> {
+        self.conv.handle(&mut self.s, ev)
+    }
+
+    fn say(&mut self, line: &str) -> Vec<Effect> {
+        let effects = self.handle(Event::Line(line.into()));
+        self.drive(effects)
+    }
+
+    fn idx(&self, id: &str) -> usize {
+        self.s.scene().object_index(id).unwrap()
+    }
+    fn ridx(&self, id: &str) -> usize {
+        self.s.scene().receptacle_index(id).unwrap()
+    }
+    fn weights(&self) -> Weights {
+        self.s.weights()
+    }
 }
 
 fn printed(effects: &[Effect]) -> String {
@@ -144,11 +149,11 @@ fn printed(effects: &[Effect]) -> String {
         .join("\n")
 }
 
-fn persisted(effects: &[Effect]) -> Vec<Change> {
+fn recorded(effects: &[Effect]) -> Vec<NewEvent> {
     effects
         .iter()
         .filter_map(|e| match e {
-            Effect::Persist(c) => Some(c.clone()),
+            Effect::Record(c) => Some(c.clone()),
             _ => None,
         })
         .collect()
@@ -157,29 +162,15 @@ fn persisted(effects: &[Effect]) -> Vec<Change> {
 fn replans(effects: &[Effect]) -> usize {
     effects
         .iter()
-        .filter(|e| matches!(e, Effect::Replan { .. }))
+        .filter(|e| matches!(e, Effect::Replan))
         .count()
 }
 
-fn started() -> Conversation {
-    let mut c = new_chat(false);
-    let fx = c.start();
-    let all = drive(&mut c, fx);
-    assert!(printed(&all).contains("Plan (R"), "{}", printed(&all));
-    assert!(c.plan().is_some());
-    c
-}
-
-fn idx(c: &Conversation, id: &str) -> usize {
-    c.scene().object_index(id).unwrap()
-}
-fn ridx(c: &Conversation, id: &str) -> usize {
-    c.scene().receptacle_index(id).unwrap()
-}
-
 #[test]
-fn reweight_persists_and_replans_with_the_new_weights() {
-    let mut c = started();
+fn reweight_records_and_replans_with_the_new_weights() {
+    let mut c = Chat::started(false);
+    let before = c.weights();
+    assert_eq!(before.as_array(), W0.map(|x| x / W0.iter().sum::<f64>()));
     let fx = c.handle(Event::Line("convenience matters more to me".into()));
     let expected = Weights::new([W0[0], W0[1] * 1.5, W0[2], W0[3]]).unwrap();
     assert!(
@@ -187,34 +178,20 @@ fn reweight_persists_and_replans_with_the_new_weights() {
         "{}",
         printed(&fx)
     );
-    match persisted(&fx).as_slice() {
-        [
-            Change::Weights {
-                before,
-                after,
-                words,
-            },
-        ] => {
-            assert_eq!(before.as_array(), W0.map(|x| x / W0.iter().sum::<f64>()));
-            assert_eq!(*after, expected);
-            assert_eq!(words, "convenience matters more to me");
+    match recorded(&fx).as_slice() {
+        [e] => {
+            assert_eq!(e.change, Change::WeightsSet { weights: expected });
+            assert_eq!(e.words.as_deref(), Some("convenience matters more to me"));
+            assert_eq!(e.scope, None, "weights hold for all rooms");
+            assert_eq!(e.source, Source::Conversation);
         }
         other => panic!("{other:?}"),
     }
-    match fx.last() {
-        Some(Effect::Replan {
-            weights,
-            constraints,
-            usage,
-        }) => {
-            assert_eq!(*weights, expected);
-            assert!(constraints.is_empty() && usage.is_empty());
-        }
-        other => panic!("{other:?}"),
-    }
+    assert!(matches!(fx.last(), Some(Effect::Replan)));
     assert_eq!(c.weights(), expected);
+    assert!(c.s.constraints().is_empty() && c.s.facts().usage.is_empty());
     // Planned → a diff is printed.
-    let all = drive(&mut c, fx);
+    let all = c.drive(fx);
     let text = printed(&all);
     assert!(
         text.contains("moved") || text.contains("Nothing moved"),
@@ -225,67 +202,80 @@ fn reweight_persists_and_replans_with_the_new_weights() {
 
 #[test]
 fn set_weight_scales_the_others_and_bad_values_change_nothing() {
-    let mut c = started();
-    say(&mut c, "make spatial 0.5");
+    let mut c = Chat::started(false);
+    c.say("make spatial 0.5");
     let w = c.weights().as_array();
     assert!((w[0] - 0.5).abs() < 1e-12 && (w.iter().sum::<f64>() - 1.0).abs() < 1e-12);
     let others = W0[1] + W0[2] + W0[3];
     assert!((w[1] - 0.5 * W0[1] / others).abs() < 1e-12);
     let before = c.weights();
-    let fx = say(&mut c, "make spatial 5");
+    let fx = c.say("make spatial 5");
     assert!(printed(&fx).contains("out of range"), "{}", printed(&fx));
-    assert!(persisted(&fx).is_empty() && replans(&fx) == 0);
+    assert!(recorded(&fx).is_empty() && replans(&fx) == 0);
     assert_eq!(c.weights(), before);
 }
 
 #[test]
 fn zeroing_every_weight_is_refused() {
-    let mut c = started();
+    let mut c = Chat::started(false);
     for line in ["ignore the layout", "ignore convenience", "ignore grouping"] {
-        let fx = say(&mut c, line);
-        assert_eq!(persisted(&fx).len(), 1, "{line}: {}", printed(&fx));
+        let fx = c.say(line);
+        assert_eq!(recorded(&fx).len(), 1, "{line}: {}", printed(&fx));
     }
-    let fx = say(&mut c, "I don't care what other people would expect");
+    let fx = c.say("I don't care what other people would expect");
     assert!(
         printed(&fx).contains("every weight zero"),
         "{}",
         printed(&fx)
     );
-    assert!(persisted(&fx).is_empty() && replans(&fx) == 0);
+    assert!(recorded(&fx).is_empty() && replans(&fx) == 0);
     assert_eq!(c.weights().as_array(), [0.0, 0.0, 0.0, 1.0]);
 }
 
 #[test]
 fn a_pin_moves_the_object_and_the_diff_names_it() {
-    let mut c = started();
-    let kettle = idx(&c, "electric_kettle");
-    let drawers = ridx(&c, "drawers");
-    let here = c.scene().slots[c.plan().unwrap()[kettle]].receptacle;
+    let mut c = Chat::started(false);
+    let kettle = c.idx("electric_kettle");
+    let drawers = c.ridx("drawers");
+    let here = c.s.scene().slots[c.conv.plan().unwrap()[kettle]].receptacle;
     let target = if here == drawers {
-        ridx(&c, "lower_cabinet")
+        c.ridx("lower_cabinet")
     } else {
         drawers
     };
-    let target_name = c.scene().receptacles[target].name.clone();
-    let fx = say(&mut c, &format!("keep the kettle in the {target_name}"));
-    assert!(
-        matches!(persisted(&fx).as_slice(), [Change::Pin { object, receptacle, .. }] if *object == kettle && *receptacle == target)
-    );
-    assert_eq!(c.constraints().pinned(kettle), Some(target));
+    let target_name = c.s.scene().receptacles[target].name.clone();
+    let target_id = c.s.scene().receptacles[target].id.clone();
+    let fx = c.say(&format!("keep the kettle in the {target_name}"));
+    match recorded(&fx).as_slice() {
+        [e] => {
+            assert_eq!(
+                e.change,
+                Change::Pin {
+                    object: "electric_kettle".into(),
+                    receptacle: target_id
+                }
+            );
+            assert_eq!(e.scope.as_deref(), Some("k"), "facts hold for their room");
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(c.s.constraints().pinned(kettle), Some(target));
     assert_eq!(
-        c.scene().slots[c.plan().unwrap()[kettle]].receptacle,
+        c.s.scene().slots[c.conv.plan().unwrap()[kettle]].receptacle,
         target
     );
     let text = printed(&fx);
-    let from = &c.scene().receptacles[here].id;
-    let to = &c.scene().receptacles[target].id;
+    let from = &c.s.scene().receptacles[here].name;
     assert!(
-        text.contains(&format!("electric_kettle {from} → {to} (you pinned it)")),
+        text.contains(&format!(
+            "electric kettle: {from} → {target_name} (you pinned it)"
+        )),
         "{text}"
     );
+    assert!(!text.contains("electric_kettle"), "no ids: {text}");
     assert!(text.contains("moved:"), "{text}");
     // why here? says it was asked for
-    let fx = say(&mut c, "why is the kettle there?");
+    let fx = c.say("why is the kettle there?");
     assert!(
         printed(&fx).contains("you asked for it to be here"),
         "{}",
@@ -294,110 +284,118 @@ fn a_pin_moves_the_object_and_the_diff_names_it() {
 }
 
 #[test]
+fn why_not_refers_to_the_object_last_talked_about() {
+    let mut c = Chat::started(false);
+    c.say("keep the kettle on the island");
+    let fx = c.say("why not the drawers?");
+    let t = printed(&fx);
+    assert!(!t.contains("Which object"), "{t}");
+    assert!(t.to_lowercase().contains("kettle"), "{t}");
+    assert_eq!(c.conv.last_object(), Some(c.idx("electric_kettle")));
+}
+
+#[test]
 fn an_unsatisfiable_pin_gets_a_clear_answer_and_changes_nothing() {
-    let mut c = started();
-    let fx = say(&mut c, "keep the kettle on the oven handle bar");
+    let mut c = Chat::started(false);
+    let fx = c.say("keep the kettle on the oven handle bar");
     let text = printed(&fx);
     assert!(
         text.contains("can't") && text.contains("does not fit") && text.contains("Nothing changed"),
         "{text}"
     );
-    assert!(persisted(&fx).is_empty() && replans(&fx) == 0);
-    assert!(c.constraints().is_empty());
+    assert!(recorded(&fx).is_empty() && replans(&fx) == 0);
+    assert!(c.s.constraints().is_empty() && c.s.facts().pins.is_empty());
     // A pin and a ban on the same place contradict each other.
-    say(&mut c, "never put the kettle in the drawers");
-    let fx = say(&mut c, "keep the kettle in the drawers");
+    c.say("never put the kettle in the drawers");
+    let fx = c.say("keep the kettle in the drawers");
     assert!(printed(&fx).contains("banned"), "{}", printed(&fx));
-    assert!(c.constraints().pins.is_empty());
+    assert!(c.s.constraints().pins.is_empty());
 }
 
 #[test]
 fn usage_fact_updates_the_scene_and_the_replan() {
-    let mut c = started();
-    let towel = idx(&c, "tea_towel");
+    let mut c = Chat::started(false);
+    let towel = c.idx("tea_towel");
     let fx = c.handle(Event::Line("I use the tea towel every day".into()));
     assert!(printed(&fx).contains("every day"), "{}", printed(&fx));
-    match persisted(&fx).as_slice() {
-        [
-            Change::Usage {
-                object,
-                before,
-                after,
-                words,
-            },
-        ] => {
-            assert_eq!((*object, *before, *after), (towel, None, 7.0));
-            assert_eq!(words, "I use the tea towel every day");
+    match recorded(&fx).as_slice() {
+        [e] => {
+            assert_eq!(
+                e.change,
+                Change::UsageSet {
+                    object: "tea_towel".into(),
+                    usage: 7.0
+                }
+            );
+            assert_eq!(e.words.as_deref(), Some("I use the tea towel every day"));
         }
         other => panic!("{other:?}"),
     }
-    assert!(
-        matches!(fx.last(), Some(Effect::Replan { usage, .. }) if usage.get(&towel) == Some(&7.0))
-    );
-    assert_eq!(c.scene().objects[towel].usage, 7.0);
+    assert!(matches!(fx.last(), Some(Effect::Replan)));
+    assert_eq!(c.s.scene().objects[towel].usage, 7.0);
+    assert_eq!(c.s.facts().usage["tea_towel"], 7.0);
 }
 
 #[test]
 fn undo_walks_back_each_kind_of_change() {
-    let mut c = started();
+    let mut c = Chat::started(false);
     let w0 = c.weights();
-    let towel = idx(&c, "tea_towel");
-    let kettle = idx(&c, "electric_kettle");
-    let cleaner = idx(&c, "surface_cleaner_bottle");
-    let upper = ridx(&c, "upper_cupboards");
-    let u0 = c.scene().objects[towel].usage;
-    type Check = Box<dyn Fn(&Conversation) -> bool>;
+    let towel = c.idx("tea_towel");
+    let kettle = c.idx("electric_kettle");
+    let cleaner = c.idx("surface_cleaner_bottle");
+    let upper = c.ridx("upper_cupboards");
+    let u0 = c.s.scene().objects[towel].usage;
+    type Check = Box<dyn Fn(&Situation) -> bool>;
     let steps: Vec<(&str, Check)> = vec![
         (
             "group related things together much more",
-            Box::new(move |c: &Conversation| c.weights() != w0),
+            Box::new(move |s: &Situation| s.weights() != w0),
         ),
         (
             "I use the tea towel twice a day",
-            Box::new(move |c: &Conversation| c.scene().objects[towel].usage == 14.0),
+            Box::new(move |s: &Situation| s.scene().objects[towel].usage == 14.0),
         ),
         (
             "keep the kettle on the island",
-            Box::new(move |c: &Conversation| c.constraints().pinned(kettle).is_some()),
+            Box::new(move |s: &Situation| s.constraints().pinned(kettle).is_some()),
         ),
         (
             "never put the cleaner in the upper cupboards",
-            Box::new(move |c: &Conversation| c.constraints().banned(cleaner, upper)),
+            Box::new(move |s: &Situation| s.constraints().banned(cleaner, upper)),
         ),
         (
             "you can move the kettle again",
-            Box::new(move |c: &Conversation| c.constraints().pinned(kettle).is_none()),
+            Box::new(move |s: &Situation| s.constraints().pinned(kettle).is_none()),
         ),
         (
             "allow the cleaner in the upper cupboards",
-            Box::new(move |c: &Conversation| !c.constraints().banned(cleaner, upper)),
+            Box::new(move |s: &Situation| !s.constraints().banned(cleaner, upper)),
         ),
     ];
-    let mut states = vec![c.facts()];
+    let mut states = vec![c.s.preferences().clone()];
     for (line, check) in &steps {
-        let fx = say(&mut c, line);
-        assert_eq!(persisted(&fx).len(), 1, "{line}: {}", printed(&fx));
-        assert!(check(&c), "{line} did not apply");
-        states.push(c.facts());
+        let fx = c.say(line);
+        assert_eq!(recorded(&fx).len(), 1, "{line}: {}", printed(&fx));
+        assert!(check(&c.s), "{line} did not apply");
+        states.push(c.s.preferences().clone());
     }
-    assert_eq!(c.history().len(), steps.len());
     for k in (0..steps.len()).rev() {
-        let fx = say(&mut c, "undo");
-        assert!(printed(&fx).starts_with("Undid"), "{}", printed(&fx));
-        assert!(matches!(persisted(&fx).as_slice(), [Change::Undo { words }] if words == "undo"));
+        let fx = c.say("undo");
+        assert!(printed(&fx).starts_with("Undid: the "), "{}", printed(&fx));
+        assert!(matches!(fx.first(), Some(Effect::Undo { words }) if words == "undo"));
         assert_eq!(replans(&fx), 1);
-        assert_eq!(c.facts(), states[k], "undo of step {}", k + 1);
+        assert_eq!(c.s.preferences(), &states[k], "undo of step {}", k + 1);
     }
-    assert_eq!(c.scene().objects[towel].usage, u0);
+    assert_eq!(c.s.scene().objects[towel].usage, u0);
     assert_eq!(c.weights(), w0);
-    let fx = say(&mut c, "undo");
-    assert!(printed(&fx).contains("Nothing to undo") && persisted(&fx).is_empty());
+    let fx = c.say("undo");
+    assert!(printed(&fx).contains("nothing to undo") && recorded(&fx).is_empty());
+    assert_eq!(replans(&fx), 0);
 }
 
 #[test]
-fn stored_changes_restore_the_conversation() {
-    let mut c = started();
-    let mut stored = Vec::new();
+fn recorded_events_are_what_the_conversation_continues_from() {
+    let mut c = Chat::started(false);
     for line in [
         "convenience matters more to me",
         "I use the kettle twice a day",
@@ -405,70 +403,69 @@ fn stored_changes_restore_the_conversation() {
         "undo",
         "never put the cleaner in the upper cupboards",
     ] {
-        stored.extend(persisted(&say(&mut c, line)));
+        c.say(line);
     }
-    // Through JSON, as a store would keep them.
-    let scene = kitchen();
-    let json: Vec<_> = stored.iter().map(|ch| ch.to_json(&scene)).collect();
-    let back: Vec<Change> = json
-        .iter()
-        .map(|j| Change::from_json(j, &scene).unwrap())
-        .collect();
-    assert_eq!(back, stored);
-    let w = Weights::new(W0).unwrap();
-    let r = Conversation::replay(scene.clone(), Some(w), w, &back, false).unwrap();
-    assert_eq!(r.facts(), c.facts());
-    let f = Conversation::restore(scene.clone(), Some(w), c.facts(), false).unwrap();
-    assert_eq!(f.facts(), c.facts());
-    assert_eq!(f.scene().objects[idx(&f, "electric_kettle")].usage, 14.0);
-    // Bad stored facts are an error, not a panic.
-    let mut bad = c.facts();
-    bad.pins.push((99, 0));
-    assert!(Conversation::restore(scene.clone(), None, bad, false).is_err());
-    assert!(
-        Change::from_json(
-            &json!({"kind": "pin", "object": "piano", "receptacle": "drawers"}),
-            &scene
-        )
-        .is_err()
-    );
+    // The store's derivation of the recorded events gives the situation's preferences…
+    let state = derive(&c.events, Some("k"));
+    let restored = Preferences {
+        weights: state.weights.expect("a weights_set was recorded"),
+        facts: state.facts,
+    };
+    assert_eq!(&restored, c.s.preferences());
+    // …and a new situation built from it is the same situation.
+    let (s, notices) = Situation::new(c.s.base().clone(), restored).expect("applies");
+    assert!(notices.is_empty());
+    assert_eq!(s.scene().objects[c.idx("electric_kettle")].usage, 14.0);
+    assert_eq!(s.constraints(), c.s.constraints());
+    // Stored facts with ids the scene lacks are noticed and skipped, never a panic.
+    let mut bad = c.s.preferences().clone();
+    bad.facts.pins.insert("piano".into(), "drawers".into());
+    let (s, notices) = Situation::new(Arc::clone(c.s.base()), bad).expect("applies");
+    assert_eq!(notices.len(), 1, "{notices:?}");
+    assert!(notices[0].contains("piano"));
+    assert_eq!(s.constraints(), c.s.constraints());
 }
 
 #[test]
 fn questions_and_commands_answer_without_changing_anything() {
-    let mut c = started();
-    let fx = say(&mut c, "why is the kettle on the countertop?");
+    let mut c = Chat::started(false);
+    let fx = c.say("why is the kettle on the countertop?");
     let t = printed(&fx);
     assert!(t.starts_with("Electric kettle → "), "{t}");
-    assert!(persisted(&fx).is_empty() && replans(&fx) == 0);
-    let fx = say(&mut c, "why not the fridge?");
+    assert!(recorded(&fx).is_empty() && replans(&fx) == 0);
+    let fx = c.say("why not the fridge?");
     assert!(!printed(&fx).is_empty());
-    assert_eq!(c.last_object(), Some(idx(&c, "electric_kettle")));
-    let fx = say(&mut c, "why not the oven handle bar?");
+    assert_eq!(c.conv.last_object(), Some(c.idx("electric_kettle")));
+    let fx = c.say("why not the oven handle bar?");
     assert!(printed(&fx).contains("too tall"), "{}", printed(&fx));
-    assert!(printed(&say(&mut c, "show weights")).contains("spatial 0.37"));
-    assert!(printed(&say(&mut c, "help")).contains("keep the kettle on the island"));
-    assert!(printed(&say(&mut c, "what changed?")).contains("Nothing has changed"));
-    say(&mut c, "keep the kettle in the lower cabinet");
-    assert!(printed(&say(&mut c, "what changed?")).contains("pin of the electric kettle"));
-    assert_eq!(replans(&say(&mut c, "replan")), 1);
-    let fx = say(&mut c, "quit");
+    assert!(printed(&c.say("show weights")).contains("spatial 0.37"));
+    assert!(printed(&c.say("help")).contains("keep the kettle on the island"));
+    assert!(printed(&c.say("what changed?")).contains("Nothing has changed"));
+    c.say("keep the kettle in the lower cabinet");
+    assert!(printed(&c.say("what changed?")).contains("pin of the electric kettle"));
+    assert_eq!(replans(&c.say("replan")), 1);
+    let fx = c.say("quit");
     assert!(matches!(fx.last(), Some(Effect::Quit)));
     // Not understood: says so with examples, never guesses.
-    let fx = say(&mut c, "blorp the zizzle");
-    assert!(printed(&fx).contains("didn't understand") && printed(&fx).contains("You could say"));
-    assert!(persisted(&fx).is_empty() && replans(&fx) == 0);
+    let fx = c.say("blorp the zizzle");
+    let t = printed(&fx);
+    assert!(t.contains("didn't understand") && t.contains("You could say"));
+    assert_eq!(
+        t.matches("understand").count(),
+        1,
+        "says it once, not twice: {t}"
+    );
+    assert!(recorded(&fx).is_empty() && replans(&fx) == 0);
 }
 
 #[test]
 fn reset_to_the_questionnaire() {
-    let mut c = started();
-    say(&mut c, "make spatial 0.9");
-    let fx = say(&mut c, "reset to my questionnaire");
+    let mut c = Chat::started(false);
+    c.say("make spatial 0.9");
+    let fx = c.say("reset to my questionnaire");
     assert_eq!(c.weights(), Weights::new(W0).unwrap());
-    assert_eq!(persisted(&fx).len(), 1);
-    let w = Weights::uniform();
-    let mut n = Conversation::new(kitchen(), None, w, false);
+    assert_eq!(recorded(&fx).len(), 1);
+    let mut n = Chat::new(false, None);
     let fx = n.handle(Event::Line("reset to my questionnaire".into()));
     assert!(
         printed(&fx).contains("no questionnaire"),
@@ -479,9 +476,7 @@ fn reset_to_the_questionnaire() {
 
 #[test]
 fn llm_path_uses_valid_intents_and_falls_back_on_invalid_ones() {
-    let mut c = new_chat(true);
-    let fx = c.start();
-    drive(&mut c, fx);
+    let mut c = Chat::started(true);
     // Valid intent.
     let fx = c.handle(Event::Line("make things handier".into()));
     assert_eq!(
@@ -490,15 +485,15 @@ fn llm_path_uses_valid_intents_and_falls_back_on_invalid_ones() {
             text: "make things handier".into()
         }]
     );
-    assert!(c.awaiting_llm());
+    assert!(c.conv.awaiting_llm());
     let reply = json!({"intent": "reweight", "changes": [{"construct": "habitual", "direction": "more", "strength": 2}]});
     let fx = c.handle(Event::IntentFromLlm(Ok(reply)));
     let expected = Weights::new([W0[0], W0[1] * 2.0, W0[2], W0[3]]).unwrap();
     assert!(
-        matches!(persisted(&fx).as_slice(), [Change::Weights { after, words, .. }] if *after == expected && words == "make things handier")
+        matches!(recorded(&fx).as_slice(), [e] if e.change == Change::WeightsSet { weights: expected } && e.words.as_deref() == Some("make things handier"))
     );
     assert_eq!(replans(&fx), 1);
-    drive(&mut c, fx);
+    c.drive(fx);
     // Invalid intent (unknown object): fall back to the rules, and say so.
     c.handle(Event::Line("keep the kettle on the island".into()));
     let fx = c.handle(Event::IntentFromLlm(Ok(
@@ -509,7 +504,9 @@ fn llm_path_uses_valid_intents_and_falls_back_on_invalid_ones() {
         t.contains("could not be used") && t.contains("built-in rules"),
         "{t}"
     );
-    assert!(matches!(persisted(&fx).as_slice(), [Change::Pin { .. }]));
+    // The rules read the person's own words: no confirmation needed.
+    assert!(matches!(recorded(&fx).as_slice(), [e] if matches!(e.change, Change::Pin { .. })));
+    c.drive(fx);
     // Out-of-range value from the model: fall back too.
     c.handle(Event::Line("spatial to 0.5 please".into()));
     let fx = c.handle(Event::IntentFromLlm(Ok(
@@ -517,6 +514,7 @@ fn llm_path_uses_valid_intents_and_falls_back_on_invalid_ones() {
     )));
     assert!(printed(&fx).contains("outside 0..1"), "{}", printed(&fx));
     assert!((c.weights().as_array()[0] - 0.5).abs() < 1e-12);
+    c.drive(fx);
     // LLM error and rules do not understand either.
     c.handle(Event::Line("blorp the zizzle".into()));
     let fx = c.handle(Event::IntentFromLlm(Err("timed out".into())));
@@ -525,7 +523,7 @@ fn llm_path_uses_valid_intents_and_falls_back_on_invalid_ones() {
         t.contains("timed out") && t.contains("Neither the language model nor the built-in rules"),
         "{t}"
     );
-    assert!(persisted(&fx).is_empty());
+    assert!(recorded(&fx).is_empty());
     // Quick commands skip the LLM.
     assert!(
         !c.handle(Event::Line("undo".into()))
@@ -533,23 +531,72 @@ fn llm_path_uses_valid_intents_and_falls_back_on_invalid_ones() {
             .any(|e| matches!(e, Effect::AskLlm { .. }))
     );
     // A reply nobody waits for is ignored.
-    assert!(persisted(&c.handle(Event::IntentFromLlm(Ok(json!({"intent": "quit"}))))).is_empty());
+    assert!(recorded(&c.handle(Event::IntentFromLlm(Ok(json!({"intent": "quit"}))))).is_empty());
+}
+
+#[test]
+fn llm_changes_that_turn_a_construct_off_or_pin_ask_first() {
+    let mut c = Chat::started(true);
+    // The model proposes dropping commonsense: asked, and "no" changes nothing.
+    c.handle(Event::Line("appearances don't matter".into()));
+    let fx = c.handle(Event::IntentFromLlm(Ok(
+        json!({"intent": "reweight", "changes": [{"construct": "commonsense", "direction": "less", "zero": true}]}),
+    )));
+    let t = printed(&fx);
+    assert!(
+        t.contains("Set commonsense to 0?") && t.contains("(y/n)"),
+        "{t}"
+    );
+    assert!(recorded(&fx).is_empty() && replans(&fx) == 0);
+    assert!(matches!(c.conv.state(), State::Confirming { .. }));
+    let fx = c.say("no");
+    assert!(printed(&fx).contains("changed nothing"), "{}", printed(&fx));
+    assert!(recorded(&fx).is_empty());
+    assert_eq!(c.weights(), Weights::new(W0).unwrap());
+    // A pin proposed by the model: asked, and "yes" applies it with the person's words.
+    c.handle(Event::Line("the kettle lives on the island".into()));
+    let fx = c.handle(Event::IntentFromLlm(Ok(
+        json!({"intent": "pin", "object": "electric_kettle", "receptacle": "kitchen_island"}),
+    )));
+    assert!(printed(&fx).contains("Always keep the electric kettle on the kitchen island?"));
+    assert!(recorded(&fx).is_empty());
+    let fx = c.say("y");
+    match recorded(&fx).as_slice() {
+        [e] => {
+            assert!(matches!(e.change, Change::Pin { .. }));
+            assert_eq!(e.words.as_deref(), Some("the kettle lives on the island"));
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(c.s.constraints().pinned(c.idx("electric_kettle")).is_some());
+    // Anything but yes or no drops the proposal and is read as a new message.
+    c.handle(Event::Line("never put the kettle near the sink".into()));
+    c.handle(Event::IntentFromLlm(Ok(
+        json!({"intent": "ban", "object": "electric_kettle", "receptacle": "drawers"}),
+    )));
+    let fx = c.handle(Event::Line("show weights".into()));
+    let t = printed(&fx);
+    assert!(t.contains("Not doing it") && t.contains("Weights:"), "{t}");
+    assert!(
+        !c.s.constraints()
+            .banned(c.idx("electric_kettle"), c.ridx("drawers"))
+    );
 }
 
 #[test]
 fn printed_text_has_no_control_characters() {
-    let mut c = started();
+    let mut c = Chat::started(false);
     for line in [
         "\u{1b}[2Jkeep the kettle on the \u{7}island",
         "why is the \u{1b}kettle here",
         "\u{1b}]0;x\u{7}",
     ] {
-        for e in say(&mut c, line) {
+        for e in c.say(line) {
             if let Effect::Print(s) = &e {
                 assert!(!s.chars().any(|ch| ch.is_control() && ch != '\n'), "{s:?}");
             }
-            if let Effect::Persist(ch) = &e {
-                assert!(!ch.words().chars().any(char::is_control));
+            if let Effect::Record(ev) = &e {
+                assert!(!ev.words.iter().any(|w| w.chars().any(char::is_control)));
             }
         }
     }
@@ -557,22 +604,22 @@ fn printed_text_has_no_control_characters() {
 
 #[test]
 fn a_bad_plan_from_the_driver_is_reported_not_used() {
-    let mut c = started();
-    let before = c.plan().map(<[usize]>::to_vec);
+    let mut c = Chat::started(false);
+    let before = c.conv.plan().map(<[usize]>::to_vec);
     let fx = c.handle(Event::Planned {
         arrangement: vec![9999; 3],
         reward: 0.0,
     });
     assert!(printed(&fx).contains("unusable"));
-    assert_eq!(c.plan().map(<[usize]>::to_vec), before);
+    assert_eq!(c.conv.plan().map(<[usize]>::to_vec), before);
     let fx = c.handle(Event::PlanFailed("boom".into()));
     assert!(printed(&fx).contains("boom"));
 }
 
 #[test]
-#[ignore]
+#[ignore = "prints a transcript for reading; run with --ignored --nocapture"]
 fn transcript() {
-    let mut c = started();
+    let mut c = Chat::started(false);
     for line in [
         "group related things together much more",
         "why are the apples there?",
@@ -584,7 +631,7 @@ fn transcript() {
         "show weights",
     ] {
         println!("> {line}");
-        for e in say(&mut c, line) {
+        for e in c.say(line) {
             match e {
                 Effect::Print(s) => println!("{s}"),
                 other => println!(

@@ -2,66 +2,13 @@
 
 use whereto::constructs::Construct::{self, *};
 use whereto::dialogue::{Direction, Intent, WeightChange, parse};
-use whereto::scene::{Scene, from_json_str};
+use whereto::scene::Scene;
 
-const OBJECTS: &[&str] = &[
-    "apples",
-    "bag_of_potatoes",
-    "bananas",
-    "cracker_box",
-    "cutlery",
-    "electric_kettle",
-    "reusable_shopping_bags",
-    "spice_jar",
-    "surface_cleaner_bottle",
-    "tea_towel",
-];
-const RECEPTACLES: &[&str] = &[
-    "fridge_interior",
-    "black_metal_rack",
-    "kitchen_island",
-    "drawers",
-    "countertop",
-    "upper_cupboards",
-    "lower_cabinet",
-    "bowl_on_kitchen_island",
-    "oven_handle_bar",
-];
+mod common;
 
-/// A kitchen with the reference ids and names derived from them.
-pub fn kitchen() -> Scene {
-    let objects: Vec<String> = OBJECTS
-        .iter()
-        .map(|id| {
-            format!(
-                r#"{{"id": "{id}", "size": [0.1,0.1,0.1], "usage": 3, "spatial_prior": [0,0,0.9]}}"#
-            )
-        })
-        .collect();
-    let receptacles: Vec<String> = RECEPTACLES
-        .iter()
-        .enumerate()
-        .map(|(k, id)| {
-            format!(
-                r#"{{"id": "{id}", "surfaces": [{{"center": [{k},0,0.9], "extent": [0.6,0.6]}}]}}"#
-            )
-        })
-        .collect();
-    let cs: Vec<String> = OBJECTS
-        .iter()
-        .flat_map(|o| {
-            RECEPTACLES
-                .iter()
-                .map(move |r| format!(r#"{{"object": "{o}", "receptacle": "{r}", "score": 0.5}}"#))
-        })
-        .collect();
-    let json = format!(
-        r#"{{"id": "k", "objects": [{}], "receptacles": [{}], "commonsense": [{}]}}"#,
-        objects.join(","),
-        receptacles.join(","),
-        cs.join(",")
-    );
-    from_json_str(&json, "test").expect("test kitchen is valid")
+/// The shared small kitchen (reference ids, names derived from them).
+fn kitchen() -> Scene {
+    (*common::small_kitchen()).clone()
 }
 
 fn o(s: &Scene, id: &str) -> usize {

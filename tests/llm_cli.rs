@@ -1,10 +1,10 @@
 //! `whereto priors` through the binary: JSON shape, --write, replay miss, fallback exit,
 //! and secrets never printed.
 
-mod llm_common;
+mod common;
 
 use assert_cmd::Command;
-use llm_common::*;
+use common::llm::*;
 use predicates::prelude::*;
 use serde_json::Value;
 use wiremock::matchers::method;

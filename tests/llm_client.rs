@@ -1,9 +1,9 @@
 //! The real HttpBackend against wiremock: request shape, auth, retries, timeouts,
 //! malformed replies, and use from inside a runtime.
 
-mod llm_common;
+mod common;
 
-use llm_common::*;
+use common::llm::*;
 use serde_json::json;
 use std::time::{Duration, Instant};
 use whereto::llm::{ChatBackend, ChatMessage, ChatRequest, HttpBackend, LlmError, Problem, Secret};

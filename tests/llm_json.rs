@@ -1,9 +1,9 @@
 //! The generic structured request: response-format fallback, JSON extraction, local
 //! validation and the repair round, against the real HttpBackend and wiremock.
 
-mod llm_common;
+mod common;
 
-use llm_common::*;
+use common::llm::*;
 use serde_json::{Value, json};
 use whereto::llm::{FormatMode, Problem, json_request};
 use wiremock::matchers::{body_partial_json, method};

@@ -2,9 +2,9 @@
 //! (range, ids, missing pairs, escapes), prompt injection through names, the cache and
 //! the fallback when the LLM fails.
 
-mod llm_common;
+mod common;
 
-use llm_common::*;
+use common::llm::*;
 use serde_json::{Value, json};
 use whereto::llm::priors::{candidate_pairs, commonsense_prompt};
 use whereto::llm::{MemoryCache, PriorSource, PriorsOptions, derive_priors, scene_graph};

@@ -1,9 +1,9 @@
 //! Recording and replay: the JSONL format, hits, loud misses, recorded refusals, and the
 //! committed fixture `tests/fixtures/kitchen_priors.jsonl` (see tests/fixtures/README.md).
 
-mod llm_common;
+mod common;
 
-use llm_common::*;
+use common::llm::*;
 use serde_json::{Value, json};
 use std::path::Path;
 use whereto::llm::{

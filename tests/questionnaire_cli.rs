@@ -1,6 +1,8 @@
 //! `whereto questionnaire` end to end, on a temporary database.
 
-use assert_cmd::cargo::cargo_bin_cmd;
+mod common;
+
+use common::{P24, P24_ANSWERS, whereto};
 use predicates::prelude::*;
 use serde_json::Value;
 use std::io::{BufRead, BufReader, Write};
@@ -9,15 +11,6 @@ use std::process::{Command, Stdio};
 use std::sync::mpsc;
 use std::time::Duration;
 use whereto::questionnaire::{ITEMS, order_for};
-
-/// P24's answers in canonical order; their construct means are (4.33, 5, 2.33, 1).
-const P24: [u8; 12] = [4, 4, 5, 5, 5, 5, 2, 2, 3, 1, 1, 1];
-
-fn whereto(db: &Path) -> assert_cmd::Command {
-    let mut c = cargo_bin_cmd!("whereto");
-    c.env_remove("WHERETO_DB").arg("--db").arg(db);
-    c
-}
 
 fn show_json(db: &Path, user: &str, scene: Option<&str>) -> Value {
     let mut c = whereto(db);
@@ -220,13 +213,7 @@ fn answers_flag_stores_all_twelve() {
     let dir = tempfile::tempdir().unwrap();
     let db = dir.path().join("w.db");
     whereto(&db)
-        .args([
-            "questionnaire",
-            "--user",
-            "p24",
-            "--answers",
-            "4,4,5,5,5,5,2,2,3,1,1,1",
-        ])
+        .args(["questionnaire", "--user", "p24", "--answers", P24_ANSWERS])
         .assert()
         .success()
         .stdout(predicate::str::contains("0.342").and(predicate::str::contains("0.079")));
@@ -286,13 +273,7 @@ fn restart_starts_over_and_keeps_history() {
     let dir = tempfile::tempdir().unwrap();
     let db = dir.path().join("w.db");
     whereto(&db)
-        .args([
-            "questionnaire",
-            "--user",
-            "ana",
-            "--answers",
-            "4,4,5,5,5,5,2,2,3,1,1,1",
-        ])
+        .args(["questionnaire", "--user", "ana", "--answers", P24_ANSWERS])
         .assert()
         .success();
     whereto(&db)
@@ -338,7 +319,7 @@ fn scene_answers_apply_to_their_scene_only() {
             "--scene",
             "kitchen",
             "--answers",
-            "4,4,5,5,5,5,2,2,3,1,1,1",
+            P24_ANSWERS,
         ])
         .assert()
         .success();

@@ -5,29 +5,10 @@ use serde_json::{Value, json};
 use std::collections::BTreeSet;
 use whereto::scene::{self, Scene};
 
-const KITCHEN_OBJECTS: &[&str] = &[
-    "apples",
-    "bag_of_potatoes",
-    "bananas",
-    "cracker_box",
-    "cutlery",
-    "electric_kettle",
-    "reusable_shopping_bags",
-    "spice_jar",
-    "surface_cleaner_bottle",
-    "tea_towel",
-];
-const KITCHEN_RECEPTACLES: &[&str] = &[
-    "fridge_interior",
-    "black_metal_rack",
-    "kitchen_island",
-    "drawers",
-    "countertop",
-    "upper_cupboards",
-    "lower_cabinet",
-    "bowl_on_kitchen_island",
-    "oven_handle_bar",
-];
+mod common;
+
+use common::{KITCHEN_OBJECTS, KITCHEN_RECEPTACLES};
+
 const LIVING_OBJECTS: &[&str] = &[
     "blanket",
     "candle",

@@ -1,16 +1,13 @@
 //! The store through the binary: concurrency, refusing foreign files, profiles.
 
+mod common;
+
 use assert_cmd::cargo::cargo_bin_cmd;
+use common::{P24_ANSWERS, whereto};
 use predicates::prelude::*;
 use serde_json::{Value, json};
 use std::path::Path;
 use std::process::{Command, Stdio};
-
-fn whereto(db: &Path) -> assert_cmd::Command {
-    let mut c = cargo_bin_cmd!("whereto");
-    c.env_remove("WHERETO_DB").arg("--db").arg(db);
-    c
-}
 
 fn stdout_of(c: &mut assert_cmd::Command) -> String {
     String::from_utf8(c.assert().success().get_output().stdout.clone()).unwrap()
@@ -53,7 +50,7 @@ fn two_processes_write_at_once() {
             "--user",
             &user,
             "--answers",
-            "4,4,5,5,5,5,2,2,3,1,1,1",
+            P24_ANSWERS,
         ]));
         children.push(spawn(&[
             "profile",
@@ -88,13 +85,7 @@ fn export_import_round_trip() {
     let dir = tempfile::tempdir().unwrap();
     let (a, b) = (dir.path().join("a.db"), dir.path().join("b.db"));
     whereto(&a)
-        .args([
-            "questionnaire",
-            "--user",
-            "p24",
-            "--answers",
-            "4,4,5,5,5,5,2,2,3,1,1,1",
-        ])
+        .args(["questionnaire", "--user", "p24", "--answers", P24_ANSWERS])
         .assert()
         .success();
     whereto(&a)
@@ -446,13 +437,7 @@ fn set_weights_history_undo_reset_delete() {
     let dir = tempfile::tempdir().unwrap();
     let db = dir.path().join("w.db");
     whereto(&db)
-        .args([
-            "questionnaire",
-            "--user",
-            "ana",
-            "--answers",
-            "4,4,5,5,5,5,2,2,3,1,1,1",
-        ])
+        .args(["questionnaire", "--user", "ana", "--answers", P24_ANSWERS])
         .assert()
         .success();
     whereto(&db)

@@ -6,7 +6,8 @@ use anyhow::{Result, bail};
 use clap::Args;
 use std::io::{BufRead, IsTerminal, Write};
 use std::path::Path;
-use whereto::chat::{ChatDriver, ChatOutput, IntentModel};
+use whereto::chat::{ChatDriver, ChatOutput};
+use whereto::dialogue::IntentModel;
 
 #[derive(Args, Debug)]
 pub struct ChatArgs {
@@ -49,7 +50,7 @@ pub fn run(args: &ChatArgs, db: &Path) -> Result<()> {
         let Some(line) = lines.next() else { break };
         let line = line?;
         if !interactive && !line.trim().is_empty() {
-            writeln!(stdout, "› {}", whereto::dialogue::sanitize(line.trim()))?;
+            writeln!(stdout, "› {}", whereto::text::sanitize(line.trim()))?;
         }
         let outputs = driver.handle_line(&line);
         if print_outputs(&mut stdout, outputs)? {

@@ -142,8 +142,12 @@ pub fn apply_llm(
         refresh: false,
         arrangement: None,
     };
-    let outcome =
-        whereto::llm::derive_priors(&session.priors_scene, Some(backend.as_ref()), &store, &opts);
+    let outcome = whereto::llm::derive_priors(
+        session.priors_scene(),
+        Some(backend.as_ref()),
+        &store,
+        &opts,
+    );
     session.apply_priors(&outcome);
     Ok(Some(backend))
 }

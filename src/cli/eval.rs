@@ -26,7 +26,7 @@ pub fn run(args: &EvalArgs, db: &Path) -> Result<()> {
     let Some(map) = value.as_object() else {
         bail!("{shown}: expected a JSON object {{\"object_id\": \"receptacle_id\", ...}}");
     };
-    let scene = &session.scene;
+    let scene = session.scene();
     let mut truth = Vec::new();
     for (oid, rid) in map {
         let o = scene
@@ -61,7 +61,7 @@ pub fn run(args: &EvalArgs, db: &Path) -> Result<()> {
         println!(
             "{}",
             serde_json::to_string_pretty(&serde_json::json!({
-                "scene": scene.id, "weights": session.weights.to_json(), "accuracy": accuracy, "jaccard": jaccard,
+                "scene": scene.id, "weights": session.weights().to_json(), "accuracy": accuracy, "jaccard": jaccard,
                 "objects": truth.len(), "not_in_truth": missing, "per_object": per, "reward": outcome.plan.reward,
             }))?
         );

@@ -22,7 +22,7 @@ pub struct ExplainArgs {
 
 pub fn run(args: &ExplainArgs, db: &Path) -> Result<()> {
     let session = args.target.session(db, true)?;
-    let scene = &session.scene;
+    let scene = session.scene();
     let object = resolve_object(scene, &args.object)
         .map_err(|e| anyhow!("--object '{}': {e}", args.object))?;
     let versus = match &args.versus {
@@ -35,21 +35,21 @@ pub fn run(args: &ExplainArgs, db: &Path) -> Result<()> {
         None => outcome.explanations[object].clone(),
         Some(r) => whereto::explain::explain_versus(
             scene,
-            &session.weights,
+            &session.weights(),
             arrangement,
             object,
             r,
-            &session.constraints,
+            session.constraints(),
         )?,
     };
     if args.json {
         let mut v = e.to_json(scene);
         v["scene"] = serde_json::json!(scene.id);
-        v["weights"] = session.weights.to_json();
+        v["weights"] = session.weights().to_json();
         v["margin"] = serde_json::json!(e.margin);
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
-        println!("{}", whereto::dialogue::sanitize(&e.text));
+        println!("{}", whereto::text::sanitize(&e.text));
         let c = e.contributions;
         println!(
             "weighted difference against {}: spatial {:+.4}  habitual {:+.4}  semantic {:+.4}  commonsense {:+.4}  (margin {:+.4})",

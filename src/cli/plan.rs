@@ -61,11 +61,13 @@ pub fn plan_with_progress(session: &Session) -> Result<PlanOutcome> {
 
 /// The human-readable plan.
 pub fn print_plan(session: &Session, outcome: &PlanOutcome, source: &str) {
-    let scene = &session.scene;
+    let scene = session.scene();
     let plan = &outcome.plan;
     println!(
         "{} — weights {} ({source}); commonsense priors: {}",
-        scene.name, session.weights, session.priors_source
+        scene.name,
+        session.weights(),
+        session.priors_source
     );
     let width = scene
         .objects
@@ -87,7 +89,7 @@ pub fn print_plan(session: &Session, outcome: &PlanOutcome, source: &str) {
     }
     println!();
     for e in &outcome.explanations {
-        println!("  • {}", whereto::dialogue::sanitize(&e.text));
+        println!("  • {}", whereto::text::sanitize(&e.text));
     }
     println!();
     let f = plan.scores.0;

@@ -138,6 +138,7 @@ fn list(store: &Store, out: &mut dyn Write) -> anyhow::Result<()> {
 pub fn state_json(user: &str, st: &ProfileState) -> Value {
     let (answers, answers_scope) = st.answers();
     let bans: Vec<Value> = st
+        .facts
         .bans
         .iter()
         .map(|(o, r)| json!({"object": o, "receptacle": r}))
@@ -150,7 +151,7 @@ pub fn state_json(user: &str, st: &ProfileState) -> Value {
         "answers": answers.to_json(),
         "answers_scope": answers_scope,
         "complete": st.complete,
-        "facts": {"usage": st.usage, "pins": st.pins, "bans": bans},
+        "facts": {"usage": st.facts.usage, "pins": st.facts.pins, "bans": bans},
     })
 }
 
@@ -210,13 +211,13 @@ fn show_answers(st: &ProfileState, out: &mut dyn Write) -> anyhow::Result<()> {
 }
 
 fn show_facts(st: &ProfileState, out: &mut dyn Write) -> anyhow::Result<()> {
-    for (o, r) in &st.pins {
+    for (o, r) in &st.facts.pins {
         writeln!(out, "pin: {o} → {r}")?;
     }
-    for (o, r) in &st.bans {
+    for (o, r) in &st.facts.bans {
         writeln!(out, "ban: {o} never on {r}")?;
     }
-    for (o, u) in &st.usage {
+    for (o, u) in &st.facts.usage {
         writeln!(out, "usage: {o} = {u}")?;
     }
     Ok(())

@@ -4,7 +4,9 @@ use super::common::open_store;
 use anyhow::Result;
 use clap::{Args, Subcommand};
 use std::path::Path;
-use whereto::session::{Facts, Session};
+use std::sync::Arc;
+use whereto::profile::Preferences;
+use whereto::situation::Situation;
 
 #[derive(Args, Debug)]
 pub struct SceneArgs {
@@ -77,16 +79,15 @@ pub fn run(args: &SceneArgs, db: &Path) -> Result<()> {
             if let Some(u) = user {
                 let store = open_store(db)?;
                 let state = store.state(u, Some(&scene.id))?;
-                let mut session = Session::new(scene, whereto::constructs::Weights::uniform());
-                session.apply_facts(&Facts {
-                    usage: state.usage.clone(),
-                    pins: state.pins.clone(),
-                    bans: state.bans.iter().cloned().collect(),
-                })?;
-                for n in &session.notices {
+                let preferences = Preferences {
+                    weights: whereto::constructs::Weights::uniform(),
+                    facts: state.facts,
+                };
+                let (situation, notices) = Situation::new(Arc::new(scene), preferences)?;
+                for n in &notices {
                     eprintln!("note: {n}");
                 }
-                scene = session.scene;
+                scene = situation.scene().clone();
             }
             if *json {
                 println!(

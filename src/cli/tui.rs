@@ -96,7 +96,7 @@ pub fn run(args: &TuiArgs, db: &Path) -> Result<()> {
             let store = whereto::store::Store::open(db).map_err(|e| e.to_string())?;
             let intents = backend.map(|b| {
                 let outcome = whereto::llm::derive_priors(
-                    &session.priors_scene,
+                    session.priors_scene(),
                     Some(b.as_ref()),
                     &store,
                     &whereto::llm::PriorsOptions {
@@ -105,7 +105,7 @@ pub fn run(args: &TuiArgs, db: &Path) -> Result<()> {
                     },
                 );
                 session.apply_priors(&outcome);
-                Box::new(whereto::llm::LlmIntent::new(b)) as Box<dyn whereto::chat::IntentModel>
+                Box::new(whereto::llm::LlmIntent::new(b)) as Box<dyn whereto::dialogue::IntentModel>
             });
             let store = session.user.as_ref().map(|_| store);
             let mut driver = whereto::chat::ChatDriver::new(session, store, intents)

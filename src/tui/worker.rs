@@ -95,23 +95,26 @@ impl PlanView {
         moved: Vec<usize>,
         weights_before: Option<Weights>,
     ) -> PlanView {
-        let scene = &session.scene;
+        let scene = session.scene();
         let arrangement = &outcome.plan.arrangement;
         let placement: Vec<usize> = arrangement
             .iter()
             .map(|&s| scene.slots.get(s).map_or(0, |sl| sl.receptacle))
             .collect();
         let explanations = match explain::check_arrangement(scene, arrangement) {
-            Ok(()) => {
-                explain::explain_all(scene, &session.weights, arrangement, &session.constraints)
-                    .into_iter()
-                    .map(|mut e| {
-                        e.text = sanitize_text(&e.text, true);
-                        e.evidence = sanitize_line(&e.evidence);
-                        e
-                    })
-                    .collect()
-            }
+            Ok(()) => explain::explain_all(
+                scene,
+                &session.weights(),
+                arrangement,
+                session.constraints(),
+            )
+            .into_iter()
+            .map(|mut e| {
+                e.text = sanitize_text(&e.text, true);
+                e.evidence = sanitize_line(&e.evidence);
+                e
+            })
+            .collect(),
             Err(_) => Vec::new(),
         };
         let receptacle_xy = scene
@@ -129,7 +132,7 @@ impl PlanView {
             scene_id: sanitize_line(&scene.id),
             scene_name: sanitize_line(&scene.name),
             user: session.user.as_deref().map(sanitize_line),
-            weights: session.weights,
+            weights: session.weights(),
             weights_before,
             objects: scene
                 .objects
@@ -143,7 +146,7 @@ impl PlanView {
                 .collect(),
             receptacle_xy,
             pinned: (0..scene.n_objects())
-                .map(|i| session.constraints.pinned(i).is_some())
+                .map(|i| session.constraints().pinned(i).is_some())
                 .collect(),
             placement,
             moved,
@@ -310,7 +313,7 @@ pub fn default_save_name(scene_id: &str) -> String {
 fn save(b: &dyn ChatBackend, path: Option<PathBuf>, dir: &Path) -> Result<PathBuf, String> {
     let outcome = b.outcome().ok_or("there is no plan to save yet")?;
     let session = b.session();
-    let path = path.unwrap_or_else(|| dir.join(default_save_name(&session.scene.id)));
+    let path = path.unwrap_or_else(|| dir.join(default_save_name(&session.scene().id)));
     let json = crate::report::plan_json(session, outcome);
     let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?;
     std::fs::write(&path, text + "\n").map_err(|e| format!("writing {}: {e}", path.display()))?;

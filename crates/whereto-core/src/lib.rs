@@ -11,6 +11,7 @@
 //! - [`constructs`] (f1–f4, R, decomposition), [`questionnaire`];
 //! - [`planner`] (MCTS, exact, greedy), [`profile`] (the event model of a person's
 //!   preferences and facts), [`profiles`] (the paper's Table 3);
+//! - [`situation`] (a room and a person's preferences for it: what a plan is made in);
 //! - [`explain`] (faithful explanations from the score decomposition);
 //! - [`dialogue`] (understanding what the person says, and the conversation machine).
 
@@ -22,4 +23,5 @@ pub mod profile;
 pub mod profiles;
 pub mod questionnaire;
 pub mod scene;
+pub mod situation;
 pub mod text;

@@ -75,6 +75,21 @@ pub enum Intent {
     Quit,
 }
 
+/// Refuse changes that contradict each other (one construct both more and less).
+pub fn check_consistent(changes: &[WeightChange]) -> Result<(), String> {
+    for (k, a) in changes.iter().enumerate() {
+        for b in &changes[k + 1..] {
+            if a.construct == b.construct && (a.direction != b.direction || a.zero != b.zero) {
+                return Err(format!(
+                    "that says both more and less about {}",
+                    a.construct.title()
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// The intent names of the JSON form.
 pub const INTENT_NAMES: &[&str] = &[
     "reweight",
@@ -166,7 +181,7 @@ pub fn intent_prompt(scene: &Scene, utterance: &str) -> String {
             ("objects", &objects),
             ("receptacles", &receptacles),
             ("schema", &schema),
-            ("utterance", &super::sanitize(utterance)),
+            ("utterance", &crate::text::sanitize(utterance)),
         ],
     )
 }
@@ -257,7 +272,7 @@ pub fn parse_intent_json(v: &Value, scene: &Scene, words: &str) -> Result<Intent
                 return Err("\"changes\" must have 1 to 4 items".into());
             }
             let changes = items.iter().map(change).collect::<Result<Vec<_>, _>>()?;
-            super::parse::check_consistent(&changes).map_err(|e| e.reason)?;
+            check_consistent(&changes)?;
             Intent::Reweight(changes)
         }
         "set_weight" => {
@@ -281,7 +296,7 @@ pub fn parse_intent_json(v: &Value, scene: &Scene, words: &str) -> Result<Intent
             Intent::Usage {
                 object: object("object")?,
                 per_week,
-                words: super::sanitize(words),
+                words: crate::text::sanitize(words),
             }
         }
         "pin" => Intent::Pin {
@@ -321,9 +336,14 @@ pub fn parse_intent_json(v: &Value, scene: &Scene, words: &str) -> Result<Intent
                 .unwrap_or("no reason given");
             return Err(format!(
                 "the model did not understand ({})",
-                super::sanitize(reason)
+                crate::text::sanitize(reason)
             ));
         }
-        other => return Err(format!("unknown intent \"{}\"", super::sanitize(other))),
+        other => {
+            return Err(format!(
+                "unknown intent \"{}\"",
+                crate::text::sanitize(other)
+            ));
+        }
     })
 }

@@ -13,16 +13,19 @@ pub mod parse;
 pub use intent::{
     Direction, Intent, WeightChange, intent_prompt, intent_schema, parse_intent_json,
 };
-pub use machine::{Change, Conversation, Effect, Event, Facts};
+pub use machine::{
+    Conversation, Effect, Event, State, Undone, describe_change, help_text, reweight, set_weight,
+    weights_diff, weights_line,
+};
 pub use parse::{NotUnderstood, parse};
 
-/// Strip control characters and escape sequences (the crate's one sanitiser).
-pub use crate::text::sanitize;
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn sanitize_strips_escapes_but_keeps_newlines() {
-        assert_eq!(super::sanitize("a\u{1b}[31mb\nc\u{7}"), "ab\nc");
-    }
+/// Something that turns an utterance into an intent JSON (an LLM, a recording, a
+/// mock): the port the conversation's driver asks for [`Effect::AskLlm`].
+pub trait IntentModel: Send {
+    /// The model's JSON for the utterance about `scene`, or a one-line error.
+    fn intent(
+        &mut self,
+        scene: &crate::scene::Scene,
+        utterance: &str,
+    ) -> Result<serde_json::Value, String>;
 }

@@ -16,9 +16,10 @@
 //!   (object, receptacle) pairs.
 
 use super::event::{Change, Event, EventId, Source};
+use super::facts::Facts;
 use crate::constructs::Weights;
 use crate::questionnaire::{Answers, weights_from_answers};
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeSet;
 use std::fmt;
 
 /// Where the current weights come from.
@@ -63,9 +64,8 @@ pub struct ProfileState {
     pub scene: Option<Answers>,
     /// The answers in use ([`ProfileState::answers`]) are complete.
     pub complete: bool,
-    pub usage: BTreeMap<String, f64>,
-    pub pins: BTreeMap<String, String>,
-    pub bans: BTreeSet<(String, String)>,
+    /// Usage, pins and bans in force for the scope.
+    pub facts: Facts,
 }
 
 impl ProfileState {
@@ -125,9 +125,7 @@ struct Deriver<'a> {
     general: Answers,
     scene_answers: Answers,
     manual: Option<(Weights, WeightsSource)>,
-    usage: BTreeMap<String, f64>,
-    pins: BTreeMap<String, String>,
-    bans: BTreeSet<(String, String)>,
+    facts: Facts,
 }
 
 impl<'a> Deriver<'a> {
@@ -137,9 +135,7 @@ impl<'a> Deriver<'a> {
             general: Answers::new(),
             scene_answers: Answers::new(),
             manual: None,
-            usage: BTreeMap::new(),
-            pins: BTreeMap::new(),
-            bans: BTreeSet::new(),
+            facts: Facts::default(),
         }
     }
 
@@ -171,22 +167,7 @@ impl<'a> Deriver<'a> {
                 self.manual = Some((*weights, src));
             }
             Change::WeightsReset => self.manual = None,
-            Change::UsageSet { object, usage } => {
-                self.usage.insert(object.clone(), *usage);
-            }
-            Change::Pin { object, receptacle } => {
-                self.pins.insert(object.clone(), receptacle.clone());
-            }
-            Change::Unpin { object } => {
-                self.pins.remove(object);
-            }
-            Change::Ban { object, receptacle } => {
-                self.bans.insert((object.clone(), receptacle.clone()));
-            }
-            Change::Unban { object, receptacle } => {
-                self.bans.remove(&(object.clone(), receptacle.clone()));
-            }
-            Change::Undo | Change::Imported { .. } => {}
+            fact => self.facts.apply(fact),
         }
     }
 
@@ -218,9 +199,7 @@ impl<'a> Deriver<'a> {
             general: self.general,
             scene: self.scene.map(|_| self.scene_answers),
             complete: false,
-            usage: self.usage,
-            pins: self.pins,
-            bans: self.bans,
+            facts: self.facts,
         };
         st.complete = st.answers().0.complete();
         st
@@ -231,6 +210,7 @@ impl<'a> Deriver<'a> {
 mod tests {
     use super::*;
     use crate::questionnaire::ITEMS;
+    use std::collections::BTreeMap;
 
     /// Builds event streams with increasing ids.
     #[derive(Default)]
@@ -506,16 +486,16 @@ mod tests {
         );
         let k = derive(&s.0, Some("kitchen"));
         assert_eq!(
-            k.pins,
+            k.facts.pins,
             BTreeMap::from([("mug".to_string(), "cabinet".to_string())])
         );
         assert_eq!(
-            k.bans,
+            k.facts.bans,
             BTreeSet::from([("knife".to_string(), "table".to_string())])
         );
-        assert_eq!(k.usage["mug"], 2.0);
+        assert_eq!(k.facts.usage["mug"], 2.0);
         let g = derive(&s.0, None);
-        assert_eq!(g.pins["mug"], "shelf");
-        assert_eq!(g.usage["mug"], 9.0);
+        assert_eq!(g.facts.pins["mug"], "shelf");
+        assert_eq!(g.facts.usage["mug"], 9.0);
     }
 }

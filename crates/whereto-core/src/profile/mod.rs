@@ -6,11 +6,13 @@
 
 mod derive;
 mod event;
+mod facts;
 pub mod file;
 pub mod time;
 
 pub use derive::{ProfileState, WeightsSource, derive, undo_target, undone_ids};
 pub use event::{Change, ChangeError, Event, EventId, NewEvent, Source};
+pub use facts::{Facts, Preferences};
 pub use file::{FORMAT as PROFILE_FORMAT, FieldError, ProfileFile, VERSION as PROFILE_VERSION};
 
 /// Longest user name, in characters.

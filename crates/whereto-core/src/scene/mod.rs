@@ -11,6 +11,7 @@ mod geometry;
 pub mod matching;
 pub mod model;
 pub mod synthetic;
+mod usage;
 mod validate;
 
 pub use geometry::{Slot, reach_accessibility};

@@ -1,5 +1,4 @@
 //! Shared helpers of the `tests/llm_*.rs` suites (wiremock servers, replies, scenes).
-#![allow(dead_code)]
 
 use serde_json::{Value, json};
 use std::time::Duration;
