@@ -26,7 +26,7 @@ pub fn run(args: &ChatArgs, db: &Path) -> Result<()> {
             "say who is talking: --user NAME (changes are remembered), or --weights / --profile for a chat that is not saved"
         );
     }
-    let mut session = args.target.session(db, true)?;
+    let mut session = args.target.session(db)?;
     let llm: Option<Box<dyn IntentModel>> = super::common::apply_llm(&mut session, &args.llm, db)?
         .map(|b| Box::new(whereto::llm::LlmIntent::new(b)) as Box<dyn IntentModel>);
     let store = match &args.target.weights.user {

@@ -1,12 +1,33 @@
 //! Arguments and helpers shared by several subcommands.
 
 use anyhow::{Context, Result, bail};
-use clap::Args;
+use clap::{Args, ValueEnum};
 use std::path::Path;
 use whereto::constructs::Weights;
 use whereto::planner::{Budget, PlannerKind};
-use whereto::session::{PlannerConfig, Session};
+use whereto::session::{PlannerConfig, Session, Whose};
 use whereto::store::Store;
+
+/// The planners, as the command line names them.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlannerArg {
+    /// Monte Carlo Tree Search (the paper's planner).
+    Mcts,
+    /// Branch and bound: a certified optimum when it finishes.
+    Exact,
+    /// One object at a time, best place first.
+    Greedy,
+}
+
+impl From<PlannerArg> for PlannerKind {
+    fn from(p: PlannerArg) -> PlannerKind {
+        match p {
+            PlannerArg::Mcts => PlannerKind::Mcts,
+            PlannerArg::Exact => PlannerKind::Exact,
+            PlannerArg::Greedy => PlannerKind::Greedy,
+        }
+    }
+}
 
 /// Where the weights come from (exactly one).
 #[derive(Args, Debug, Clone, Default)]
@@ -34,15 +55,14 @@ pub struct PlannerArgs {
     /// Time budget in milliseconds instead of iterations.
     #[arg(long)]
     pub time_ms: Option<u64>,
-    /// mcts | exact | greedy
-    #[arg(long, default_value = "mcts", value_parser = ["mcts", "exact", "greedy"])]
-    pub planner: String,
+    /// The planner.
+    #[arg(long, value_enum, default_value_t = PlannerArg::Mcts)]
+    pub planner: PlannerArg,
 }
 
 impl PlannerArgs {
     pub fn config(&self) -> Result<PlannerConfig> {
-        let kind = PlannerKind::parse(&self.planner)
-            .with_context(|| format!("unknown planner '{}'", self.planner))?;
+        let kind = PlannerKind::from(self.planner);
         let budget = match (self.iterations, self.time_ms) {
             (Some(0), _) => bail!("--iterations must be at least 1"),
             (Some(n), _) => Budget::iterations(n),
@@ -78,8 +98,8 @@ pub struct Target {
 
 impl Target {
     /// The session to plan with (see [`session_for`]).
-    pub fn session(&self, db: &Path, require: bool) -> Result<Session> {
-        let mut session = session_for(&self.scene, &self.weights, db, require)?;
+    pub fn session(&self, db: &Path) -> Result<Session> {
+        let mut session = session_for(&self.scene, &self.weights, db)?;
         session.config = self.planner.config()?;
         Ok(session)
     }
@@ -103,24 +123,23 @@ pub fn open_store(db: &Path) -> Result<Store> {
     Store::open(db).with_context(|| format!("opening the whereto database {}", db.display()))
 }
 
-/// Build a session for `scene` with the weights chosen on the command line.
-/// `require` makes a missing weight source an error (instead of balanced weights).
-pub fn session_for(scene_arg: &str, w: &WeightArgs, db: &Path, require: bool) -> Result<Session> {
-    let scene = whereto::input::load_scene(scene_arg)?;
-    if let Some(user) = &w.user {
-        let store = open_store(db)?;
-        return Ok(Session::for_user(scene, &store, user)?);
-    }
-    let weights = if let Some(text) = &w.weights {
-        Weights::parse_csv(text).with_context(|| format!("--weights '{text}'"))?
+/// Build a session for `scene` with the weights chosen on the command line (balanced,
+/// with a notice, when none were chosen).
+pub fn session_for(scene_arg: &str, w: &WeightArgs, db: &Path) -> Result<Session> {
+    let whose = if let Some(user) = &w.user {
+        Whose::User(user.clone())
+    } else if let Some(text) = &w.weights {
+        Whose::Weights(Weights::parse_csv(text).with_context(|| format!("--weights '{text}'"))?)
     } else if let Some(p) = &w.profile {
-        whereto::input::load_profile_weights(p)?.1
-    } else if require {
-        bail!("say whose preferences to use: --weights S,H,Se,C, --profile NAME or --user NAME");
+        Whose::Weights(whereto::input::load_profile_weights(p)?.1)
     } else {
-        Weights::uniform()
+        Whose::Default
     };
-    Ok(Session::new(scene, weights))
+    let store = match &whose {
+        Whose::User(_) => Some(open_store(db)?),
+        _ => None,
+    };
+    Session::open(scene_arg, whose, store.as_ref())
 }
 
 /// Resolve `--llm`: with a model configured, derive the scene's commonsense priors

@@ -17,9 +17,12 @@ pub struct EvalArgs {
 }
 
 pub fn run(args: &EvalArgs, db: &Path) -> Result<()> {
-    let session = args.target.session(db, true)?;
+    let session = args.target.session(db)?;
+    for n in &session.notices {
+        eprintln!("note: {n}");
+    }
     let shown = args.truth.display().to_string();
-    let text = std::fs::read_to_string(&args.truth)
+    let text = whereto::input::read_text(&args.truth, whereto::input::MAX_PROFILE_BYTES)
         .with_context(|| format!("{shown}: cannot read the ground truth"))?;
     let value: serde_json::Value =
         serde_json::from_str(&text).with_context(|| format!("{shown}: not JSON"))?;

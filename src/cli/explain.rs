@@ -21,7 +21,10 @@ pub struct ExplainArgs {
 }
 
 pub fn run(args: &ExplainArgs, db: &Path) -> Result<()> {
-    let session = args.target.session(db, true)?;
+    let session = args.target.session(db)?;
+    for n in &session.notices {
+        eprintln!("note: {n}");
+    }
     let scene = session.scene();
     let object = resolve_object(scene, &args.object)
         .map_err(|e| anyhow!("--object '{}': {e}", args.object))?;

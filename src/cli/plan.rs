@@ -20,7 +20,7 @@ pub struct PlanArgs {
 }
 
 pub fn run(args: &PlanArgs, db: &Path) -> Result<()> {
-    let mut session = args.target.session(db, false)?;
+    let mut session = args.target.session(db)?;
     super::common::apply_llm(&mut session, &args.llm, db)?;
     for n in &session.notices {
         eprintln!("note: {n}");

@@ -31,7 +31,7 @@ impl Default for PlannerArgs {
             seed: 7,
             iterations: None,
             time_ms: None,
-            planner: "mcts".into(),
+            planner: super::common::PlannerArg::Mcts,
         }
     }
 }

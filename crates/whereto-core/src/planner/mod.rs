@@ -39,14 +39,6 @@ impl PlannerKind {
             PlannerKind::Greedy => "greedy",
         }
     }
-    pub fn parse(s: &str) -> Option<PlannerKind> {
-        match s {
-            "mcts" => Some(PlannerKind::Mcts),
-            "exact" => Some(PlannerKind::Exact),
-            "greedy" => Some(PlannerKind::Greedy),
-            _ => None,
-        }
-    }
 }
 
 /// A search budget: stop at whichever limit comes first.
