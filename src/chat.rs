@@ -60,6 +60,8 @@ pub struct ChatDriver {
     weights_before: Weights,
     /// Where planner progress goes (the TUI's gauge).
     progress: Option<Box<dyn FnMut(crate::planner::Progress) + Send>>,
+    /// Lines for the log (how the LLM and the rules read each utterance).
+    log: Vec<String>,
 }
 
 impl ChatDriver {
@@ -98,6 +100,7 @@ impl ChatDriver {
             outcome: None,
             weights_before,
             progress: None,
+            log: Vec::new(),
         })
     }
 
@@ -114,6 +117,11 @@ impl ChatDriver {
     }
     pub fn conversation(&self) -> &Conversation {
         &self.conversation
+    }
+
+    /// The log lines since the last call (for the log file; never shown on screen).
+    pub fn take_log(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.log)
     }
 
     /// Greet (with anything the person must be told first, such as an LLM that could not
@@ -156,6 +164,10 @@ impl ChatDriver {
                 }
                 Effect::Quit => {
                     out.push(ChatOutput::Quit);
+                    continue;
+                }
+                Effect::Log(line) => {
+                    self.log.push(line);
                     continue;
                 }
                 Effect::Record(event) => {

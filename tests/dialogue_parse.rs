@@ -1,7 +1,9 @@
 //! The rule parser on a table of phrasings, and on phrasings it must refuse.
 
 use whereto::constructs::Construct::{self, *};
-use whereto::dialogue::{Direction, Intent, WeightChange, parse};
+use whereto::dialogue::{
+    Context, Direction, Embeddings, Intent, Reading, WeightChange, parse, understand,
+};
 use whereto::scene::Scene;
 
 mod common;
@@ -120,6 +122,23 @@ fn understands_the_table() {
         ("reduce spatial practicality", less(Spatial, 1.0)),
         (
             "convenience matters more, and layout less",
+            Intent::Reweight(vec![
+                WeightChange {
+                    construct: Habitual,
+                    direction: Direction::More,
+                    strength: 1.0,
+                    zero: false,
+                },
+                WeightChange {
+                    construct: Spatial,
+                    direction: Direction::Less,
+                    strength: 1.0,
+                    zero: false,
+                },
+            ]),
+        ),
+        (
+            "convenience matters more than layout",
             Intent::Reweight(vec![
                 WeightChange {
                     construct: Habitual,
@@ -323,14 +342,13 @@ fn refuses_what_it_does_not_understand() {
         ("more please", "of what"),
         ("keep the piano in the fridge", "piano"),
         ("keep the kettle in the garage", "garage"),
-        ("put the bag on the rack", "could be more than one"),
         (
             "keep the kettle next to the spice jar",
             "object, not a place",
         ),
         ("I use the kettle a lot", "how often"),
         ("why?", "which object"),
-        ("convenience matters more than layout", "at once"),
+        ("convenience, grouping", "more or less"),
         ("\u{1b}[31m", ""),
     ];
     for (text, must_mention) in refusals {
@@ -353,17 +371,30 @@ fn refuses_what_it_does_not_understand() {
 }
 
 #[test]
-fn ambiguous_names_list_the_candidates() {
+fn ambiguous_names_ask_which_one() {
     let s = kitchen();
-    let e = parse("keep the bag in the drawers", &s).unwrap_err();
+    let none = Embeddings::none();
+    let cx = Context::plain(&s, &none);
+    let Reading::Ask(q) = understand("keep the bag in the drawers", &cx) else {
+        panic!("expected a question");
+    };
     assert!(
-        e.suggestions.iter().any(|c| c == "bag of potatoes"),
-        "{:?}",
-        e.suggestions
+        q.text.contains("bag of potatoes") && q.text.contains("reusable shopping bags"),
+        "{}",
+        q.text
     );
-    assert!(
-        e.suggestions.iter().any(|c| c == "reusable shopping bags"),
-        "{:?}",
-        e.suggestions
+    let pins: Vec<Intent> = q.choices.iter().map(|c| c.intent.clone()).collect();
+    assert_eq!(
+        pins,
+        vec![
+            Intent::Pin {
+                object: o(&s, "bag_of_potatoes"),
+                receptacle: r(&s, "drawers")
+            },
+            Intent::Pin {
+                object: o(&s, "reusable_shopping_bags"),
+                receptacle: r(&s, "drawers")
+            },
+        ]
     );
 }

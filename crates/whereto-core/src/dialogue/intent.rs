@@ -68,6 +68,20 @@ pub enum Intent {
         receptacle: usize,
     },
     ShowWeights,
+    /// "What matters most to me?": the constructs by weight, in words.
+    WhatMatters,
+    /// "A is as important as B" (factor 1), "twice as important as B" (2): A's weight
+    /// becomes `factor` times B's.
+    Relate {
+        construct: Construct,
+        to: Construct,
+        factor: f64,
+    },
+    /// "A is the most (least) important thing": A becomes the largest (smallest) weight.
+    Rank {
+        construct: Construct,
+        top: bool,
+    },
     WhatChanged,
     Help,
     Replan,

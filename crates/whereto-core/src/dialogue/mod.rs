@@ -9,6 +9,7 @@ pub mod intent;
 pub mod machine;
 pub mod names;
 pub mod parse;
+pub mod semantic;
 
 pub use intent::{
     Direction, Intent, WeightChange, intent_prompt, intent_schema, parse_intent_json,
@@ -17,7 +18,10 @@ pub use machine::{
     Conversation, Effect, Event, State, Undone, describe_change, help_text, reweight, set_weight,
     weights_diff, weights_line,
 };
-pub use parse::{NotUnderstood, parse};
+pub use parse::{
+    Choice, Context, NotUnderstood, Question, Reading, parse, texts_to_embed, understand,
+};
+pub use semantic::{Embeddings, VectorKind};
 
 /// Something that turns an utterance into an intent JSON (an LLM, a recording, a
 /// mock): the port the conversation's driver asks for [`Effect::AskLlm`].

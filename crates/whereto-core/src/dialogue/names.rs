@@ -83,6 +83,68 @@ fn plural_of(singular: &str, plural: &str) -> bool {
         .is_some_and(|rest| rest == "s" || rest == "es")
 }
 
+/// Words people use for the same household thing ("counter" for a countertop, "couch"
+/// for a sofa, "spuds" for potatoes): a match as good as a typo's, never an exact one.
+const SYNONYMS: &[&[&str]] = &[
+    &[
+        "cupboard",
+        "cupboards",
+        "cabinet",
+        "cabinets",
+        "closet",
+        "pantry",
+    ],
+    &["shelf", "shelves", "shelving", "rack", "racks"],
+    &[
+        "counter",
+        "counters",
+        "countertop",
+        "countertops",
+        "worktop",
+        "worktops",
+        "benchtop",
+    ],
+    &["sofa", "couch", "settee"],
+    &["table", "desk"],
+    &["drawer", "drawers"],
+    &["fridge", "refrigerator", "freezer"],
+    &[
+        "mantle",
+        "mantel",
+        "mantelpiece",
+        "mantlepiece",
+        "fireplace",
+    ],
+    &["bag", "bags", "sack"],
+    &[
+        "cutlery",
+        "silverware",
+        "knives",
+        "forks",
+        "spoons",
+        "utensils",
+    ],
+    &["potatoes", "potato", "spuds", "spud"],
+    &["crackers", "cracker", "biscuits"],
+    &["towel", "dishcloth", "cloth", "dishtowel"],
+    &["cleaner", "spray", "detergent", "disinfectant"],
+    &["charger", "charging", "cable", "lead"],
+    &["pillow", "cushion", "cushions"],
+    &["headphones", "earphones", "headset", "earbuds"],
+    &["glasses", "specs", "spectacles"],
+    &["notebook", "notepad", "journal"],
+    &["legos", "lego", "bricks"],
+    &["upper", "top", "high", "higher"],
+    &["lower", "bottom", "low", "base"],
+    &["kettle", "teakettle"],
+    &["oven", "stove", "cooker"],
+];
+
+/// Same word by the synonym table.
+pub fn word_synonym(a: &str, b: &str) -> bool {
+    a != b && SYNONYMS.iter().any(|g| g.contains(&a) && g.contains(&b))
+}
+
 /// Fuzzy word match for typos ("kettel", "towl"): both words of ≥ 4 letters and similar.
 pub fn word_fuzzy(a: &str, b: &str) -> bool {
     a.chars().count() >= 4
@@ -121,14 +183,17 @@ fn score(span: &[String], alias: &[String], head: Option<&str>) -> Option<Score>
         if alias.iter().any(|a| word_eq(w, a)) {
             matched += 1;
             exact += 1;
-        } else if alias.iter().any(|a| word_fuzzy(w, a)) {
+        } else if alias.iter().any(|a| word_fuzzy(w, a) || word_synonym(w, a)) {
             matched += 1;
         }
     }
     if matched == 0 {
         return None;
     }
-    let head_matched = head.is_some_and(|h| span.iter().any(|w| word_eq(w, h) || word_fuzzy(w, h)));
+    let head_matched = head.is_some_and(|h| {
+        span.iter()
+            .any(|w| word_eq(w, h) || word_fuzzy(w, h) || word_synonym(w, h))
+    });
     Some((u8::from(exact_full), matched, head_matched, exact))
 }
 
@@ -182,6 +247,20 @@ pub fn resolve(scene: &Scene, kind: Kind, text: &str) -> Result<usize, NameError
         .filter(|(_, s)| *s == top)
         .map(|(k, _)| *k)
         .collect();
+    // "the cupboard" where there are upper cupboards and a lower cabinet: the words name
+    // the kind of thing both are, and nothing that tells them apart.
+    let rivals: Vec<usize> = scored
+        .iter()
+        .filter(|(k, s)| {
+            *k != best && s.2 && top.2 && s.1 == top.1 && span.len() == 1 && top.0 == 0
+        })
+        .map(|(k, _)| *k)
+        .collect();
+    let tied: Vec<usize> = if tied.len() == 1 && !rivals.is_empty() {
+        std::iter::once(best).chain(rivals).collect()
+    } else {
+        tied
+    };
     if tied.len() > 1 {
         return Err(NameError::Ambiguous {
             kind,
@@ -190,6 +269,52 @@ pub fn resolve(scene: &Scene, kind: Kind, text: &str) -> Result<usize, NameError
         });
     }
     Ok(best)
+}
+
+/// The entities of `kind` that `text` names best, lexically (several when tied; none
+/// when no word of any name matches).
+pub fn candidates(scene: &Scene, kind: Kind, text: &str) -> Vec<usize> {
+    match resolve(scene, kind, text) {
+        Ok(k) => vec![k],
+        Err(NameError::Ambiguous { candidates, .. }) => {
+            let all = entities(scene, kind);
+            candidates
+                .iter()
+                .filter_map(|c| all.iter().position(|(_, n)| n == c))
+                .collect()
+        }
+        Err(NameError::Unknown { .. }) => Vec::new(),
+    }
+}
+
+/// The entities of `kind` carrying a tag that a word of `text` names ("the fruit" →
+/// apples and bananas).
+pub fn by_tag(scene: &Scene, kind: Kind, text: &str) -> Vec<usize> {
+    let words = content_words(text);
+    let tags = |k: usize| -> &[String] {
+        match kind {
+            Kind::Object => &scene.objects[k].tags,
+            Kind::Receptacle => &scene.receptacles[k].tags,
+        }
+    };
+    let n = match kind {
+        Kind::Object => scene.n_objects(),
+        Kind::Receptacle => scene.n_receptacles(),
+    };
+    (0..n)
+        .filter(|&k| {
+            tags(k)
+                .iter()
+                .any(|t| words.iter().any(|w| word_eq(w, &t.to_lowercase())))
+        })
+        .collect()
+}
+
+/// Up to `n` names of `kind`, most similar to `text` first.
+pub fn nearest(scene: &Scene, kind: Kind, text: &str, n: usize) -> Vec<String> {
+    let mut names = nearest_names(&entities(scene, kind), text);
+    names.truncate(n);
+    names
 }
 
 /// Resolve an object name.

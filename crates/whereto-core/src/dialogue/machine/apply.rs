@@ -1,7 +1,7 @@
 //! What an understood intent does: changes go through [`Situation::apply`] and are
 //! recorded with the person's words; questions go to the answers.
 
-use super::changes::{reweight, set_weight, zeroed};
+use super::changes::{rank, relate, reweight, set_weight, what_matters, zeroed};
 use super::format::{
     at_place, describe_change, fmt_num, help_text, object_name, same_weights, weights_diff,
     weights_line,
@@ -34,6 +34,26 @@ impl Conversation {
                 let after = set_weight(&s.weights(), construct, value);
                 self.change_weights(s, after, &words, from_llm)
             }
+            Intent::Rank { construct, top } => {
+                let after = rank(&s.weights(), construct, top);
+                if after.as_ref().is_ok_and(|a| same_weights(a, &s.weights())) {
+                    let which = if top { "most" } else { "least" };
+                    return vec![print(format!(
+                        "{} already matters {which} to you.",
+                        crate::explain::capitalise(construct.title())
+                    ))];
+                }
+                self.change_weights(s, after, &words, from_llm)
+            }
+            Intent::Relate {
+                construct,
+                to,
+                factor,
+            } => {
+                let after = relate(&s.weights(), construct, to, factor);
+                self.change_weights(s, after, &words, from_llm)
+            }
+            Intent::WhatMatters => vec![print(what_matters(&s.weights()))],
             Intent::ResetWeights => match s.questionnaire() {
                 Some(q) => self.change_weights(s, Ok(q), &words, from_llm),
                 None => vec![print(

@@ -62,6 +62,82 @@ fn finish_weights(raw: [f64; 4]) -> Result<Weights, String> {
     Weights::new(raw).map_err(|e| e.to_string())
 }
 
+/// `c` becomes the most important construct (`top`: at least 1.5 × the largest other
+/// weight) or the least (at most half the smallest other weight).
+pub fn rank(w: &Weights, c: Construct, top: bool) -> Result<Weights, String> {
+    let mut raw = w.as_array();
+    let k = c.index();
+    let others = (0..4).filter(|&j| j != k).map(|j| raw[j]);
+    raw[k] = if top {
+        raw[k].max(1.5 * others.fold(0.0, f64::max))
+    } else {
+        raw[k].min(0.5 * others.fold(f64::INFINITY, f64::min))
+    };
+    finish_weights(raw)
+}
+
+/// `c`'s weight becomes `factor` × `to`'s (the others keep theirs, then all are
+/// renormalised).
+pub fn relate(w: &Weights, c: Construct, to: Construct, factor: f64) -> Result<Weights, String> {
+    let mut raw = w.as_array();
+    if raw[to.index()] <= 0.0 {
+        return Err(format!(
+            "{} has no weight at the moment, so I can't set {} relative to it",
+            to.title(),
+            c.title()
+        ));
+    }
+    if !(factor.is_finite() && factor > 0.0 && factor <= 10.0) {
+        return Err(format!("a factor of {factor} is out of range"));
+    }
+    raw[c.index()] = factor * raw[to.index()];
+    finish_weights(raw)
+}
+
+/// "Habitual convenience matters most to you (0.40), then …": the constructs by weight,
+/// with ties named together.
+pub fn what_matters(w: &Weights) -> String {
+    let mut order: Vec<Construct> = Construct::ALL.to_vec();
+    order.sort_by(|a, b| w.get(*b).total_cmp(&w.get(*a)));
+    let mut groups: Vec<Vec<Construct>> = Vec::new();
+    for c in order {
+        match groups.last_mut() {
+            Some(g) if (w.get(g[0]) - w.get(c)).abs() < 0.005 => g.push(c),
+            _ => groups.push(vec![c]),
+        }
+    }
+    let named = |g: &[Construct]| -> String {
+        let titles: Vec<&str> = g.iter().map(|c| c.title()).collect();
+        let list = match titles.as_slice() {
+            [one] => one.to_string(),
+            [rest @ .., last] => format!("{} and {last}", rest.join(", ")),
+            [] => String::new(),
+        };
+        if g.len() == 1 {
+            format!("{list} ({:.2})", w.get(g[0]))
+        } else {
+            format!("{list} ({:.2} each)", w.get(g[0]))
+        }
+    };
+    if groups.len() == 1 {
+        return format!(
+            "All four constructs matter equally to you ({:.2} each).",
+            w.get(Construct::Spatial)
+        );
+    }
+    let verb = if groups[0].len() > 1 {
+        "matter"
+    } else {
+        "matters"
+    };
+    let rest: Vec<String> = groups[1..].iter().map(|g| named(g)).collect();
+    format!(
+        "{} {verb} most to you, then {}.",
+        crate::explain::capitalise(&named(&groups[0])),
+        rest.join(", then ")
+    )
+}
+
 /// The constructs that `after` turns off although they mattered in `before`.
 pub fn zeroed(before: &Weights, after: &Weights) -> Vec<Construct> {
     Construct::ALL

@@ -49,5 +49,8 @@ pub enum Effect {
     /// Plan the situation as it is now, then send [`Event::Planned`] or
     /// [`Event::PlanFailed`].
     Replan,
+    /// A line for the log (never shown to the person): e.g. how the LLM and the rules
+    /// each read an utterance.
+    Log(String),
     Quit,
 }

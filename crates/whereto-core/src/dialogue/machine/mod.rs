@@ -21,7 +21,8 @@ pub use events::{Effect, Event, Undone};
 pub use format::{describe_change, help_text, weights_diff, weights_line};
 
 use super::intent::{Intent, parse_intent_json};
-use super::parse::parse;
+use super::parse::{Context, Question, Reading, texts_to_embed, understand};
+use super::semantic::{Embeddings, vocabulary};
 use crate::explain;
 use crate::profile::Change;
 use crate::situation::Situation;
@@ -45,6 +46,9 @@ pub enum State {
         done: String,
         what: String,
     },
+    /// Which reading of `words` was meant (the answer picks one of the question's
+    /// choices: "the first", "grouping", …).
+    Clarifying { question: Question, words: String },
 }
 
 /// One person's conversation about one room.
@@ -57,6 +61,8 @@ pub struct Conversation {
     last_object: Option<usize>,
     last_diff: Option<String>,
     last_change: Option<String>,
+    /// Vectors of the scene's vocabulary and of the spans of what was said.
+    vectors: Embeddings,
 }
 
 fn print(s: impl Into<String>) -> Effect {
@@ -72,6 +78,7 @@ fn quick(intent: &Intent) -> bool {
             | Intent::Undo
             | Intent::Replan
             | Intent::ShowWeights
+            | Intent::WhatMatters
             | Intent::WhatChanged
     )
 }
@@ -83,6 +90,54 @@ impl Conversation {
             llm_enabled,
             ..Conversation::default()
         }
+    }
+
+    /// Use sentence-embedding vectors of this kind (fill them with [`Conversation::learn`]).
+    pub fn with_vectors(mut self, vectors: Embeddings) -> Conversation {
+        self.vectors = vectors;
+        self
+    }
+
+    /// The texts of the scene to embed once (names, construct descriptions, examples).
+    pub fn vocabulary(&self, s: &Situation) -> Vec<String> {
+        vocabulary(s.scene())
+            .into_iter()
+            .filter(|t| !self.vectors.contains(t))
+            .collect()
+    }
+
+    /// The spans of `line` whose vectors would help to understand it (embed them and
+    /// [`Conversation::learn`] them before sending the line; repeat until none are
+    /// asked for, since a span settled can lead to the next).
+    pub fn texts_to_embed(&self, s: &Situation, line: &str) -> Vec<String> {
+        if self.vectors.kind() == super::semantic::VectorKind::None {
+            return Vec::new();
+        }
+        texts_to_embed(&sanitize(line), &self.context(s))
+    }
+
+    /// Add vectors of texts.
+    pub fn learn(&mut self, vectors: impl IntoIterator<Item = (String, Vec<f32>)>) {
+        for (t, v) in vectors {
+            self.vectors.insert(&t, v);
+        }
+    }
+
+    pub fn vectors(&self) -> &Embeddings {
+        &self.vectors
+    }
+
+    fn context<'a>(&'a self, s: &'a Situation) -> Context<'a> {
+        Context {
+            scene: s.scene(),
+            vectors: &self.vectors,
+            last_object: self.last_object,
+        }
+    }
+
+    /// What the grammar and the vectors make of `text`.
+    pub fn read(&self, s: &Situation, text: &str) -> Reading {
+        understand(text, &self.context(s))
     }
 
     /// The start of a chat: a greeting and the first plan.
@@ -152,24 +207,54 @@ impl Conversation {
                     "(Not doing it: you did not say yes to \"{words}\".)"
                 ))),
             },
+            State::Clarifying { question, words } => match pick(&question, &text) {
+                Pick::Choice(k) => {
+                    let intent = question.choices[k].intent.clone();
+                    return self.dispatch(s, intent, &words, false);
+                }
+                Pick::Cancel => return vec![print("OK, I changed nothing.")],
+                Pick::Other => out.push(print(
+                    "(Leaving that question; reading this as something new.)",
+                )),
+            },
             State::AwaitingIntent { .. } => out.push(print(
                 "(Dropping the previous message, which had no answer yet.)",
             )),
             State::Idle => {}
         }
-        let parsed = parse(&text, s.scene());
-        if self.llm_enabled && !parsed.as_ref().is_ok_and(quick) {
+        let reading = self.read(s, &text);
+        let is_quick = matches!(&reading, Reading::Intent(i) if quick(i));
+        if self.llm_enabled && !is_quick {
             self.state = State::AwaitingIntent {
                 words: text.clone(),
             };
             out.push(Effect::AskLlm { text });
             return out;
         }
-        out.extend(match parsed {
-            Ok(intent) => self.dispatch(s, intent, &text, false),
-            Err(e) => vec![print(not_understood(&e, false))],
-        });
+        out.extend(self.act_on(s, reading, &text, false));
         out
+    }
+
+    /// Carry out a reading: an intent, a question back, or a refusal.
+    fn act_on(
+        &mut self,
+        s: &mut Situation,
+        reading: Reading,
+        words: &str,
+        after_llm: bool,
+    ) -> Vec<Effect> {
+        match reading {
+            Reading::Intent(intent) => self.dispatch(s, intent, words, false),
+            Reading::Ask(question) => {
+                let text = question.text.clone();
+                self.state = State::Clarifying {
+                    question,
+                    words: words.to_string(),
+                };
+                vec![print(text)]
+            }
+            Reading::Refuse(e) => vec![print(not_understood(&e, after_llm))],
+        }
     }
 
     fn on_llm(&mut self, s: &mut Situation, reply: Result<Value, String>) -> Vec<Effect> {
@@ -178,18 +263,63 @@ impl Conversation {
                 "(Ignored a language-model reply nobody was waiting for.)",
             )];
         };
+        let rules = self.read(s, &words);
         let problem = match reply.map(|v| parse_intent_json(&v, s.scene(), &words)) {
-            Ok(Ok(intent)) => return self.dispatch(s, intent, &words, true),
+            Ok(Ok(intent)) => {
+                let mut out = vec![Effect::Log(format!(
+                    "intent of {words:?}: the LLM read {intent:?}; the rules read {rules:?}"
+                ))];
+                out.extend(self.checked(s, intent, rules, &words));
+                return out;
+            }
             Ok(Err(e)) | Err(e) => e,
         };
-        let mut out = vec![print(format!(
-            "(The language model's answer could not be used: {problem}. Using the built-in rules instead.)"
-        ))];
-        match parse(&words, s.scene()) {
-            Ok(intent) => out.extend(self.dispatch(s, intent, &words, false)),
-            Err(e) => out.push(print(not_understood(&e, true))),
-        }
+        let mut out = vec![
+            Effect::Log(format!(
+                "intent of {words:?}: the LLM's answer was unusable ({problem}); the rules read {rules:?}"
+            )),
+            print(format!(
+                "(The language model's answer could not be used: {problem}. Using the built-in rules instead.)"
+            )),
+        ];
+        out.extend(self.act_on(s, rules, &words, true));
         out
+    }
+
+    /// The LLM's reading, checked against the rules': when the rules read the opposite
+    /// (the same construct the other way, say), the person is asked which was meant.
+    fn checked(
+        &mut self,
+        s: &mut Situation,
+        llm: Intent,
+        rules: Reading,
+        words: &str,
+    ) -> Vec<Effect> {
+        match rules {
+            Reading::Intent(r) if conflicts(&llm, &r) => {
+                let question = Question {
+                    text: format!(
+                        "I'm not sure what you mean: {} or {}?",
+                        summary(s, &llm),
+                        summary(s, &r)
+                    ),
+                    choices: vec![
+                        super::parse::Choice {
+                            label: summary(s, &llm),
+                            keys: Vec::new(),
+                            intent: llm,
+                        },
+                        super::parse::Choice {
+                            label: summary(s, &r),
+                            keys: Vec::new(),
+                            intent: r,
+                        },
+                    ],
+                };
+                self.act_on(s, Reading::Ask(question), words, false)
+            }
+            _ => self.dispatch(s, llm, words, true),
+        }
     }
 
     fn on_planned(&mut self, s: &Situation, arrangement: Vec<usize>, reward: f64) -> Vec<Effect> {
@@ -241,6 +371,161 @@ impl Conversation {
         self.last_change = Some(format!("undo of the {}", undone.what));
         out.push(Effect::Replan);
         out
+    }
+}
+
+/// Whether two readings of one utterance contradict each other: a construct moved in
+/// opposite directions, or a different object or place for the same kind of rule.
+fn conflicts(a: &Intent, b: &Intent) -> bool {
+    use super::intent::Direction;
+    match (a, b) {
+        (Intent::Reweight(x), Intent::Reweight(y)) => x.iter().any(|p| {
+            y.iter().any(|q| {
+                p.construct == q.construct
+                    && (p.direction != q.direction || p.zero != q.zero)
+                    && !(p.direction == Direction::Less && q.direction == Direction::Less)
+            })
+        }),
+        (
+            Intent::Pin {
+                object: o1,
+                receptacle: r1,
+            },
+            Intent::Pin {
+                object: o2,
+                receptacle: r2,
+            },
+        )
+        | (
+            Intent::Ban {
+                object: o1,
+                receptacle: r1,
+            },
+            Intent::Ban {
+                object: o2,
+                receptacle: r2,
+            },
+        ) => o1 != o2 || r1 != r2,
+        (
+            Intent::Pin {
+                object: o1,
+                receptacle: r1,
+            },
+            Intent::Ban {
+                object: o2,
+                receptacle: r2,
+            },
+        )
+        | (
+            Intent::Ban {
+                object: o1,
+                receptacle: r1,
+            },
+            Intent::Pin {
+                object: o2,
+                receptacle: r2,
+            },
+        ) => o1 == o2 && r1 == r2,
+        _ => false,
+    }
+}
+
+/// A reading in a few words, for a question back.
+fn summary(s: &Situation, i: &Intent) -> String {
+    use super::intent::Direction;
+    let scene = s.scene();
+    match i {
+        Intent::Reweight(changes) => changes
+            .iter()
+            .map(|c| {
+                let way = match (c.zero, c.direction) {
+                    (true, _) => "not at all",
+                    (_, Direction::More) => "more",
+                    (_, Direction::Less) => "less",
+                };
+                format!("{} {way}", c.construct.title())
+            })
+            .collect::<Vec<_>>()
+            .join(", "),
+        Intent::Pin { object, receptacle } => format!(
+            "always keep the {} {}",
+            format::object_name(scene, *object),
+            format::at_place(scene, *receptacle)
+        ),
+        Intent::Ban { object, receptacle } => format!(
+            "never put the {} {}",
+            format::object_name(scene, *object),
+            format::at_place(scene, *receptacle)
+        ),
+        other => format!("{other:?}"),
+    }
+}
+
+/// What an answer to a question back picks.
+#[derive(Debug, PartialEq)]
+enum Pick {
+    Choice(usize),
+    Cancel,
+    Other,
+}
+
+fn pick(q: &Question, reply: &str) -> Pick {
+    let words = super::parse::normalize(reply);
+    let w: Vec<&str> = words
+        .iter()
+        .map(String::as_str)
+        .filter(|t| {
+            !matches!(
+                *t,
+                "the" | "one" | "i" | "mean" | "meant" | "please" | "," | "a"
+            )
+        })
+        .collect();
+    let ordinal = |t: &str| match t {
+        "first" | "1" | "1st" | "former" => Some(0),
+        "second" | "2" | "2nd" | "latter" | "other" => Some(1),
+        "third" | "3" | "3rd" => Some(2),
+        _ => None,
+    };
+    if let [t] = w.as_slice()
+        && let Some(k) = ordinal(t)
+        && k < q.choices.len()
+    {
+        return Pick::Choice(k);
+    }
+    if w.is_empty() {
+        return Pick::Other;
+    }
+    if matches!(
+        w.join(" ").as_str(),
+        "no" | "neither"
+            | "none"
+            | "cancel"
+            | "never mind"
+            | "nevermind"
+            | "forget it"
+            | "neither of them"
+            | "nothing"
+    ) {
+        return Pick::Cancel;
+    }
+    if w.len() > 6 {
+        return Pick::Other;
+    }
+    let hits: Vec<usize> = q
+        .choices
+        .iter()
+        .map(|c| {
+            w.iter()
+                .filter(|t| c.keys.iter().any(|k| super::names::word_eq(t, k)))
+                .count()
+        })
+        .collect();
+    let best = hits.iter().copied().max().unwrap_or(0);
+    let winners: Vec<usize> = (0..hits.len()).filter(|&k| hits[k] == best).collect();
+    match winners.as_slice() {
+        [k] if best > 0 => Pick::Choice(*k),
+        _ => Pick::Other,
     }
 }
 

@@ -1,95 +1,260 @@
-//! Commands: help, quit, undo, replan, show weights, what changed, reset.
+//! Commands: help, quit, undo ("go back to how it was", "put it back"), replan, show
+//! weights, what matters most, what changed, reset to the questionnaire.
 
 use super::words::{has, join, strip_politeness};
 use crate::dialogue::intent::Intent;
 
-pub(super) fn command(w: &[&str]) -> Option<Intent> {
-    let w = strip_politeness(w);
-    let t = join(w);
-    let is = |list: &[&str]| list.contains(&t.as_str());
-    if (has(w, &["reset"]) || has(w, &["questionnaire"]))
+const HELP: &[&str] = &[
+    "help",
+    "h",
+    "what can i say",
+    "what can i ask",
+    "what do you understand",
+    "what can i tell you",
+    "what can you do",
+    "what can i do",
+    "what do i say",
+    "commands",
+    "examples",
+    "how does this work",
+    "how do i use this",
+    "what are my options",
+];
+
+const QUIT: &[&str] = &[
+    "quit",
+    "exit",
+    "bye",
+    "goodbye",
+    "good bye",
+    "q",
+    "i am done",
+    "i am finished",
+    "i am all done",
+    "that is all for now",
+    "that will do",
+    "good night",
+    "later",
+    "cya",
+    "stop",
+    "bye bye",
+    "that is all",
+    "that is it",
+    "see you",
+    "we are done",
+    "all done",
+    "done",
+];
+
+const UNDO: &[&str] = &[
+    "undo",
+    "undo that",
+    "undo it",
+    "undo this",
+    "undo the last change",
+    "undo last change",
+    "undo my last change",
+    "undo the last thing",
+    "go back",
+    "go back one step",
+    "go back to how it was",
+    "go back to the way it was",
+    "go back to what it was",
+    "go back to before",
+    "put it back",
+    "put it back how it was",
+    "put it back the way it was",
+    "put that back",
+    "put things back",
+    "put everything back",
+    "change it back",
+    "change that back",
+    "take that back",
+    "take it back",
+    "revert",
+    "revert that",
+    "revert it",
+    "revert the last change",
+    "reverse that",
+    "scratch that",
+    "forget that",
+    "forget it",
+    "never mind that",
+    "cancel that",
+    "cancel the last change",
+    "oops",
+    "oops undo",
+    "that was a mistake",
+    "i did not mean that",
+    "i did not mean it",
+    "back to how it was",
+    "back to before",
+    "make it like before",
+    "restore it",
+    "restore the previous plan",
+    "restore the last plan",
+];
+
+const REPLAN: &[&str] = &[
+    "replan",
+    "plan",
+    "plan again",
+    "plan it again",
+    "re plan",
+    "make a new plan",
+    "redo the plan",
+    "recompute",
+    "update the plan",
+    "new plan",
+    "try again",
+    "rearrange",
+    "re arrange",
+    "rearrange everything",
+    "run it again",
+];
+
+const SHOW_WEIGHTS: &[&str] = &[
+    "show weights",
+    "show my weights",
+    "show the weights",
+    "weights",
+    "my weights",
+    "what are my weights",
+    "what are the weights",
+    "what are my current weights",
+    "current weights",
+    "show preferences",
+    "show my preferences",
+    "what are my preferences",
+    "my preferences",
+    "show my profile",
+    "my profile",
+    "what is my profile",
+    "how much does each thing matter",
+    "how much does each construct matter",
+    "how are things weighted",
+    "how is it weighted",
+    "how is everything weighted",
+    "what are the current weights",
+    "show me my weights",
+    "show me the weights",
+    "what do my weights look like",
+];
+
+const WHAT_MATTERS: &[&str] = &[
+    "what matters most to me",
+    "what matters most",
+    "what matters to me",
+    "what matters to me most",
+    "what do i care about most",
+    "what do i care about",
+    "what do i care most about",
+    "what is most important to me",
+    "what is the most important thing to me",
+    "what is important to me",
+    "what is my top priority",
+    "what is my priority",
+    "what are my priorities",
+    "what do i value most",
+    "what counts most for me",
+    "what counts most",
+    "which construct matters most",
+    "which matters most",
+    "what is my biggest priority",
+];
+
+const WHAT_CHANGED: &[&str] = &[
+    "what changed",
+    "what has changed",
+    "what did you change",
+    "what did that change",
+    "what moved",
+    "what has moved",
+    "what did you move",
+    "which things moved",
+    "what is different",
+    "what is different now",
+    "changes",
+    "diff",
+    "what did change",
+    "show me the changes",
+    "show the changes",
+    "show changes",
+];
+
+fn is_reset(w: &[&str]) -> bool {
+    (has(w, &["reset"]) || has(w, &["questionnaire"]))
         && !has(w, &["not"])
         && (w.len() <= 8)
         && (has(w, &["reset"])
             || ["back", "restore", "return", "use"]
                 .iter()
                 .any(|x| w.contains(x)))
-    {
-        return Some(Intent::ResetWeights);
+}
+
+/// A command, when the whole utterance is one.
+pub(super) fn command(w: &[&str]) -> Option<Intent> {
+    if let Some(i) = whole(w) {
+        return Some(i);
     }
-    if is(&[
-        "help",
-        "h",
-        "what can i say",
-        "what can you do",
-        "commands",
-        "examples",
-        "how does this work",
-    ]) {
-        return Some(Intent::Help);
-    }
-    if is(&[
-        "quit",
-        "exit",
-        "bye",
-        "goodbye",
-        "q",
-        "i am done",
-        "stop",
-        "bye bye",
-    ]) {
-        return Some(Intent::Quit);
-    }
-    if is(&[
-        "undo",
-        "undo that",
-        "undo the last change",
-        "undo last change",
-        "go back",
-        "take that back",
-        "revert",
-        "revert that",
-    ]) {
-        return Some(Intent::Undo);
-    }
-    if is(&[
-        "replan",
-        "plan",
-        "plan again",
-        "re plan",
-        "make a new plan",
-        "redo the plan",
-        "recompute",
-        "update the plan",
-        "new plan",
-    ]) {
-        return Some(Intent::Replan);
-    }
-    if is(&[
-        "show weights",
-        "show my weights",
-        "show the weights",
-        "weights",
-        "my weights",
-        "what are my weights",
-        "what are the weights",
-        "current weights",
-        "show preferences",
-        "show my preferences",
-    ]) {
-        return Some(Intent::ShowWeights);
-    }
-    if is(&[
-        "what changed",
-        "what has changed",
-        "what did you change",
-        "what moved",
-        "what is different",
-        "changes",
-        "diff",
-        "what did change",
-    ]) {
-        return Some(Intent::WhatChanged);
+    // "bye, I'm done", "ok, undo that": every clause the same command (or filler).
+    let clauses: Vec<&[&str]> = w.split(|t| *t == ",").filter(|c| !c.is_empty()).collect();
+    if clauses.len() > 1 {
+        let read: Vec<Option<Intent>> = clauses.iter().map(|c| whole(c)).collect();
+        let first = read.iter().flatten().next()?.clone();
+        let fillers = clauses.iter().zip(&read).all(|(c, r)| {
+            r.as_ref() == Some(&first) || strip_politeness(c).is_empty() || is_filler(c)
+        });
+        if fillers {
+            return Some(first);
+        }
     }
     None
+}
+
+fn is_filler(c: &[&str]) -> bool {
+    c.iter().all(|t| {
+        matches!(
+            *t,
+            "ok" | "okay"
+                | "so"
+                | "well"
+                | "right"
+                | "thanks"
+                | "please"
+                | "hmm"
+                | "oh"
+                | "nah"
+                | "no"
+                | "yes"
+                | "yeah"
+        )
+    })
+}
+
+fn whole(w: &[&str]) -> Option<Intent> {
+    let w = strip_politeness(w);
+    let w: Vec<&str> = w.iter().copied().filter(|t| *t != ",").collect();
+    let t = join(&w);
+    let t = t
+        .trim_end_matches(" please")
+        .trim_end_matches(" thanks")
+        .trim_end_matches(" for me");
+    let is = |list: &[&str]| list.contains(&t);
+    if is_reset(&w) {
+        return Some(Intent::ResetWeights);
+    }
+    let table: [(&[&str], Intent); 7] = [
+        (HELP, Intent::Help),
+        (QUIT, Intent::Quit),
+        (UNDO, Intent::Undo),
+        (REPLAN, Intent::Replan),
+        (SHOW_WEIGHTS, Intent::ShowWeights),
+        (WHAT_MATTERS, Intent::WhatMatters),
+        (WHAT_CHANGED, Intent::WhatChanged),
+    ];
+    table
+        .into_iter()
+        .find(|(list, _)| is(list))
+        .map(|(_, intent)| intent)
 }

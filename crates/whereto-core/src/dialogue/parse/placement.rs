@@ -1,57 +1,89 @@
-//! Placement rules: pins ("keep the kettle on the island"), bans ("never put …"),
-//! unbans and unpins.
+//! Placement rules: pins ("keep the kettle on the island", "the kettle lives on the
+//! island"), bans ("never put …", "the cleaner doesn't belong in the fridge"), and
+//! lifting them ("the cleaner may go in the cabinet again", "the kettle can go
+//! anywhere").
 
-use super::spans::{content, object_of, place_of, split_prep};
+use super::constructs::mentions;
+use super::spans::{Found, content, object_of, split_prep, with_object, with_pair};
 use super::words::{find, starts};
-use super::{Parsed, refuse_with};
+use super::{Context, Reading, refuse_with};
 use crate::dialogue::intent::Intent;
-use crate::scene::Scene;
 
 #[derive(Clone, Copy, PartialEq)]
-pub(super) enum Rule {
+enum Rule {
     Pin,
     Ban,
     Unban,
 }
 
-pub(super) const BAN_LEADS: &[&[&str]] = &[
+const BAN_LEADS: &[&[&str]] = &[
+    &["never", "ever", "put"],
     &["never", "put"],
     &["never", "keep"],
     &["never", "store"],
     &["never", "place"],
     &["never", "move"],
+    &["never", "leave"],
+    &["do", "not", "ever", "put"],
     &["do", "not", "put"],
     &["do", "not", "keep"],
     &["do", "not", "store"],
     &["do", "not", "place"],
     &["do", "not", "move"],
+    &["do", "not", "leave"],
+    &["stop", "putting"],
+    &["stop", "keeping"],
+    &["i", "do", "not", "want"],
+    &["i", "never", "want"],
+    &["i", "never", "keep"],
+    &["i", "never", "put"],
     &["ban"],
     &["no"],
 ];
 
-pub(super) const BAN_VERBS: &[&[&str]] = &[
+const BAN_VERBS: &[&[&str]] = &[
     &["should", "not", "go"],
     &["should", "not", "be"],
+    &["should", "not", "live"],
+    &["should", "not", "stay"],
     &["must", "not", "go"],
     &["must", "not", "be"],
     &["can", "not", "go"],
     &["can", "not", "be"],
+    &["may", "not", "go"],
+    &["may", "not", "be"],
     &["should", "never", "go"],
     &["should", "never", "be"],
     &["must", "never", "go"],
     &["must", "never", "be"],
+    &["will", "never", "go"],
+    &["should", "never", "end", "up"],
+    &["should", "not", "end", "up"],
+    &["must", "never", "end", "up"],
+    &["never", "ends", "up"],
+    &["never", "end", "up"],
     &["never", "goes"],
     &["never", "go"],
     &["never", "belongs"],
+    &["never", "belong"],
     &["does", "not", "go"],
     &["do", "not", "go"],
     &["does", "not", "belong"],
     &["do", "not", "belong"],
     &["is", "not", "allowed"],
     &["are", "not", "allowed"],
+    &["has", "no", "place"],
+    &["have", "no", "place"],
 ];
 
-pub(super) const PIN_LEADS: &[&[&str]] = &[
+const PIN_LEADS: &[&[&str]] = &[
+    &["i", "always", "keep"],
+    &["i", "always", "put"],
+    &["i", "keep"],
+    &["i", "put"],
+    &["i", "want"],
+    &["i", "would", "like"],
+    &["i", "prefer"],
     &["keep"],
     &["put"],
     &["store"],
@@ -59,24 +91,33 @@ pub(super) const PIN_LEADS: &[&[&str]] = &[
     &["leave"],
     &["move"],
     &["pin"],
-    &["i", "want"],
-    &["i", "would", "like"],
+    &["hang"],
+    &["make", "sure"],
 ];
 
-pub(super) const PIN_VERBS: &[&[&str]] = &[
+const PIN_VERBS: &[&[&str]] = &[
     &["always", "goes"],
+    &["always", "go"],
     &["should", "always", "be"],
     &["should", "always", "go"],
     &["has", "to", "be"],
     &["has", "to", "go"],
+    &["has", "to", "stay"],
     &["have", "to", "be"],
+    &["have", "to", "go"],
     &["needs", "to", "be"],
     &["need", "to", "be"],
+    &["needs", "to", "go"],
+    &["need", "to", "go"],
     &["should", "be"],
     &["must", "be"],
     &["should", "go"],
     &["must", "go"],
     &["should", "stay"],
+    &["should", "live"],
+    &["must", "stay"],
+    &["is", "always"],
+    &["are", "always"],
     &["goes"],
     &["go"],
     &["belongs"],
@@ -87,76 +128,103 @@ pub(super) const PIN_VERBS: &[&[&str]] = &[
     &["stay"],
 ];
 
-pub(super) const UNBAN_VERBS: &[&[&str]] = &[
+const UNBAN_VERBS: &[&[&str]] = &[
     &["can", "go"],
     &["may", "go"],
     &["can", "be"],
     &["may", "be"],
+    &["can", "live"],
+    &["can", "stay"],
     &["is", "allowed"],
     &["are", "allowed"],
+    &["is", "fine"],
+    &["are", "fine"],
+    &["is", "ok"],
+    &["are", "ok"],
 ];
 
-pub(super) const UNBAN_LEADS: &[&[&str]] = &[
+const UNBAN_LEADS: &[&[&str]] = &[
     &["allow"],
     &["unban"],
     &["you", "can", "put"],
     &["you", "may", "put"],
     &["it", "is", "ok", "to", "put"],
+    &["it", "is", "okay", "to", "put"],
     &["it", "is", "fine", "to", "put"],
+    &["feel", "free", "to", "put"],
+    &["lift", "the", "ban", "on"],
+    &["remove", "the", "ban", "on"],
+    &["you", "can", "use"],
 ];
 
-pub(super) fn placement(w: &[&str], scene: &Scene) -> Option<Parsed> {
-    if let Some(r) = unpin(w, scene) {
+/// Words to drop from the place part of a rule.
+const PLACE_FILLER: &[&str] = &[
+    "again", "anymore", "any", "more", "ever", ",", "please", "too", "instead", "now", "always",
+];
+
+pub(super) fn placement(w: &[&str], cx: &Context) -> Option<Reading> {
+    // "don't ever put", "never ever leave": "ever" adds nothing to a rule.
+    let kept: Vec<&str> = w
+        .iter()
+        .enumerate()
+        .filter(|(k, t)| !(**t == "ever" && *k > 0 && matches!(w[k - 1], "not" | "never")))
+        .map(|(_, t)| *t)
+        .collect();
+    let w = kept.as_slice();
+    if let Some(r) = unpin(w, cx) {
         return Some(r);
     }
     if let Some(rest) = lead(w, UNBAN_LEADS) {
-        return split_rule(rest, scene, Rule::Unban);
+        return split_rule(rest, cx, Rule::Unban);
     }
     if let Some(rest) = lead(w, BAN_LEADS) {
-        return split_rule(rest, scene, Rule::Ban);
+        return split_rule(rest, cx, Rule::Ban);
     }
-    if let Some(rest) = lead(w, &[&["keep"], &["get"], &["move"]])
+    if let Some(rest) = lead(w, &[&["keep"], &["get"], &["move"], &["take"], &["remove"]])
         && let Some((_, p, _)) = split_prep(rest)
-        && (p == "out of" || p == "away from")
+        && (p == "out of"
+            || p == "away from"
+            || p == "off"
+            || (p == "from" && starts(w, &["remove"])))
     {
-        return split_rule(rest, scene, Rule::Ban);
+        return split_rule(rest, cx, Rule::Ban);
     }
     if starts(w, &["not"])
         && let Some(k) = w.iter().position(|x| *x == "for")
     {
-        return Some(rule(scene, &w[k + 1..], &w[1..k], Rule::Ban));
+        return rule(cx, &w[k + 1..], &w[1..k], Rule::Ban);
     }
     for (verbs, kind) in [
         (BAN_VERBS, Rule::Ban),
         (UNBAN_VERBS, Rule::Unban),
         (PIN_VERBS, Rule::Pin),
     ] {
-        if let Some(r) = verb_rule(w, scene, verbs, kind) {
+        if let Some(r) = verb_rule(w, cx, verbs, kind) {
             return Some(r);
         }
     }
     let rest = lead(w, PIN_LEADS)?;
-    split_rule(rest, scene, Rule::Pin)
+    split_rule(rest, cx, Rule::Pin)
 }
 
 /// The words after one of the leads, if the utterance starts with it.
-pub(super) fn lead<'a, 'b>(w: &'b [&'a str], leads: &[&[&str]]) -> Option<&'b [&'a str]> {
+fn lead<'a, 'b>(w: &'b [&'a str], leads: &[&[&str]]) -> Option<&'b [&'a str]> {
     leads.iter().find(|l| starts(w, l)).map(|l| &w[l.len()..])
 }
 
 /// "X <prep> Y" after a lead verb. None when there is no preposition (not a rule).
-pub(super) fn split_rule(rest: &[&str], scene: &Scene, kind: Rule) -> Option<Parsed> {
-    let (x, _, y) = split_prep(rest)?;
-    Some(rule(scene, x, y, kind))
+fn split_rule(rest: &[&str], cx: &Context, kind: Rule) -> Option<Reading> {
+    let rest: Vec<&str> = rest
+        .iter()
+        .copied()
+        .filter(|t| !matches!(*t, "that" | "back" | "always"))
+        .collect();
+    let (x, _, y) = split_prep(&rest)?;
+    rule(cx, x, y, kind)
 }
 
 /// "X <verb> <prep> Y" (e.g. "the kettle goes on the island").
-pub(super) fn verb_rule(
-    w: &[&str],
-    scene: &Scene,
-    verbs: &[&[&str]],
-    kind: Rule,
-) -> Option<Parsed> {
+fn verb_rule(w: &[&str], cx: &Context, verbs: &[&[&str]], kind: Rule) -> Option<Reading> {
     let (at, verb) = verbs
         .iter()
         .filter_map(|v| find(w, v).map(|i| (i, v.len())))
@@ -166,70 +234,140 @@ pub(super) fn verb_rule(
     }
     let after = &w[at + verb..];
     let (before_prep, _, y) = split_prep(after)?;
-    if !content(before_prep).is_empty() {
+    if !content(before_prep)
+        .iter()
+        .all(|t| matches!(*t, "kept" | "stored" | "placed" | "left" | "in" | "there"))
+    {
         return None;
     }
-    Some(rule(scene, &w[..at], y, kind))
+    rule(cx, &w[..at], y, kind)
 }
 
-pub(super) fn rule(scene: &Scene, x: &[&str], y: &[&str], kind: Rule) -> Parsed {
+/// Words for things in general ("things", "everything"): not an object of the scene.
+const GENERIC: &[&str] = &[
+    "things",
+    "thing",
+    "everything",
+    "stuff",
+    "items",
+    "item",
+    "objects",
+    "all",
+    "whatever",
+    "anything",
+    "those",
+    "ones",
+];
+
+/// A pin, ban or unban of an object and a place; `None` when the words before the place
+/// are not about an object at all ("things should be near their point of use", "put
+/// commonsense at 10%"), so that re-weighting can read them.
+fn rule(cx: &Context, x: &[&str], y: &[&str], kind: Rule) -> Option<Reading> {
     let x = content(x);
+    // The place ends at a comma ("on the couch, full stop").
+    let y = y.split(|t| *t == ",").next().unwrap_or(y);
+    if matches!(object_of(cx, &x), Found::No(_)) {
+        let all: Vec<&str> = x.iter().chain(y).copied().collect();
+        let mut used = vec![false; all.len()];
+        if x.iter().any(|t| GENERIC.contains(t)) || !mentions(&all, &mut used).is_empty() {
+            return None;
+        }
+    }
     let y: Vec<&str> = y
         .iter()
         .copied()
-        .filter(|w| !matches!(*w, "again" | "anymore" | "any" | "more" | "ever" | ","))
+        .filter(|w| !PLACE_FILLER.contains(w))
         .collect();
     if y.is_empty() {
-        return Err(refuse_with(
+        return Some(Reading::Refuse(refuse_with(
             "which place? e.g. 'keep the kettle on the island'",
             &[],
-        ));
+        )));
     }
-    let object = object_of(scene, &x)?;
-    let receptacle = place_of(scene, &y)?;
-    Ok(match kind {
+    Some(with_pair(cx, &x, &y, &|object, receptacle| match kind {
         Rule::Pin => Intent::Pin { object, receptacle },
         Rule::Ban => Intent::Ban { object, receptacle },
         Rule::Unban => Intent::Unban { object, receptacle },
-    })
+    }))
 }
 
-pub(super) fn unpin(w: &[&str], scene: &Scene) -> Option<Parsed> {
+fn unpin(w: &[&str], cx: &Context) -> Option<Reading> {
     const LEADS: &[&[&str]] = &[
         &["unpin"],
         &["you", "can", "move"],
         &["you", "may", "move"],
         &["feel", "free", "to", "move"],
+        &["free", "up"],
         &["free"],
         &["release"],
         &["unlock"],
+        &["let"],
+        &["stop", "pinning"],
         &["forget", "the", "pin", "on"],
         &["forget", "the", "pin", "for"],
         &["remove", "the", "pin", "on"],
         &["remove", "the", "pin", "for"],
+        &["remove", "the", "pin", "from"],
+        &["stop", "forcing"],
+        &["stop", "making"],
+        &["stop", "keeping"],
+        &["no", "need", "to", "keep"],
+        &["you", "do", "not", "have", "to", "keep"],
+        &["you", "need", "not", "keep"],
     ];
     const TAIL: &[&str] = &[
-        "again", "around", "wherever", "anywhere", "freely", "you", "like", "want", "if", "it",
-        "is", "fine", ",",
+        "again", "around", "wherever", "anywhere", "freely", "you", "like", "want", "if", "is",
+        "fine", ",", "move", "go", "be", "free", "it", "now",
     ];
     let x: Vec<&str> = if let Some(rest) = lead(w, LEADS) {
-        if split_prep(rest).is_some_and(|(_, p, y)| p != "to" || !y.is_empty())
+        if starts(w, &["let"]) && !rest.iter().any(|t| matches!(*t, "move" | "go" | "free")) {
+            return None;
+        }
+        let forced = starts(w, &["stop"]) || starts(w, &["no", "need"]) || starts(w, &["you"]);
+        if !forced
+            && split_prep(rest).is_some_and(|(_, p, y)| p != "to" || !y.is_empty())
             && !rest.contains(&"again")
             && !rest.contains(&"anywhere")
             && !rest.contains(&"wherever")
         {
             return None;
         }
-        rest.iter().copied().filter(|t| !TAIL.contains(t)).collect()
-    } else if let Some(k) = find(w, &["go", "anywhere"]).or_else(|| find(w, &["move", "anywhere"]))
+        // "stop forcing the tea towel onto the oven handle": the object is before the place.
+        let rest = match split_prep(rest) {
+            Some((x, _, _)) if forced => x,
+            _ => rest,
+        };
+        let named: Vec<&str> = rest.iter().copied().filter(|t| !TAIL.contains(t)).collect();
+        if named.is_empty() && rest.contains(&"it") {
+            vec!["it"]
+        } else {
+            named
+        }
+    } else if let Some(k) = find(w, &["go", "anywhere"])
+        .or_else(|| find(w, &["move", "anywhere"]))
+        .or_else(|| find(w, &["be", "anywhere"]))
+        .or_else(|| find(w, &["does", "not", "have", "to", "stay"]))
+        .or_else(|| find(w, &["do", "not", "have", "to", "stay"]))
+        .or_else(|| find(w, &["no", "longer", "has", "to"]))
+        .or_else(|| find(w, &["can", "move", "again"]))
+        .or_else(|| find(w, &["is", "free", "to", "move"]))
+        .or_else(|| find(w, &["does", "not", "need", "a", "fixed"]))
+        .or_else(|| find(w, &["does", "not", "need", "to", "stay"]))
+        .or_else(|| find(w, &["do", "not", "need", "to", "stay"]))
+        .or_else(|| find(w, &["no", "longer", "needs"]))
+        .or_else(|| find(w, &["does", "not", "need", "its", "own"]))
+        .or_else(|| find(w, &["does", "not", "have", "a", "fixed"]))
+        .or_else(|| find(w, &["do", "not", "have", "a", "fixed"]))
+        .or_else(|| find(w, &["does", "not", "need", "a", "set"]))
+        .or_else(|| find(w, &["no", "longer", "has", "a"]))
     {
         w[..k]
             .iter()
             .copied()
-            .filter(|t| !matches!(*t, "can" | "may" | "is" | "free" | "to"))
+            .filter(|t| !matches!(*t, "can" | "may" | "is" | "are" | "free" | "to"))
             .collect()
     } else {
         return None;
     };
-    Some(object_of(scene, &x).map(|object| Intent::Unpin { object }))
+    Some(with_object(cx, &x, &|object| Intent::Unpin { object }))
 }

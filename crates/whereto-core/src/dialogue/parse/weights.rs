@@ -1,211 +1,150 @@
-//! Re-weighting: construct synonyms, more/less, intensifiers, zeroing and numbers.
+//! Re-weighting: which constructs, which way and how much. The structures: "A more (or
+//! less) than B" (A up, B down), "A over B", "prefer A to B", "A as important as B",
+//! "twice as important", "A is the most important thing", "don't care at all", "not …
+//! any more", plain "more"/"less" with intensifiers, and numbers ("make spatial 0.5").
+//! A word that could mean two constructs makes the question back.
 
-use super::{NotUnderstood, Parsed, refuse_with};
+use super::compare::{comparative, relation};
+use super::constructs::{Mention, consume, described, mentions};
+use super::reading::{How, Part, ask, descriptive, finish, more_or_less_of_what};
+use super::weight_words::{
+    BOTTOM, LESS, LESS_OR_ZERO, MORE, NEGATIVE, STRONG, STRONG_MORE, TOP, WEAK, ZERO,
+};
+use super::words::has;
+use super::{Context, NotUnderstood, Reading, refuse_with};
 use crate::constructs::Construct;
-use crate::dialogue::intent::{Direction, Intent, WeightChange, check_consistent};
+use crate::dialogue::intent::{Direction, Intent};
 
-pub(super) const SYNONYMS: &[(Construct, &[&[&str]])] = &[
-    (
-        Construct::Spatial,
-        &[
-            &["spatial"],
-            &["space"],
-            &["layout"],
-            &["fit"],
-            &["fits"],
-            &["practical"],
-            &["practicality"],
-            &["natural", "spot"],
-            &["natural", "spots"],
-            &["where", "it", "fits"],
-            &["where", "they", "fit"],
-            &["where", "things", "fit"],
-            &["position"],
-            &["positions"],
-            &["location"],
-            &["locations"],
-            &["distance"],
-            &["distances"],
-            &["s"],
-        ],
-    ),
-    (
-        Construct::Habitual,
-        &[
-            &["habitual"],
-            &["habit"],
-            &["habits"],
-            &["convenience"],
-            &["convenient"],
-            &["handy"],
-            &["handiness"],
-            &["routine"],
-            &["routines"],
-            &["reach"],
-            &["reachable"],
-            &["easy", "to", "grab"],
-            &["accessible"],
-            &["accessibility"],
-            &["use", "often"],
-            &["usage"],
-            &["h"],
-        ],
-    ),
-    (
-        Construct::Semantic,
-        &[
-            &["semantic"],
-            &["semantics"],
-            &["coherence"],
-            &["group"],
-            &["grouping"],
-            &["grouped"],
-            &["together"],
-            &["related"],
-            &["similar"],
-            &["categories"],
-            &["category"],
-            &["belong", "together"],
-            &["like", "with", "like"],
-            &["se"],
-        ],
-    ),
-    (
-        Construct::Commonsense,
-        &[
-            &["commonsense"],
-            &["common", "sense"],
-            &["other", "people"],
-            &["people"],
-            &["expect"],
-            &["expected"],
-            &["expects"],
-            &["expectations"],
-            &["normal"],
-            &["usual"],
-            &["conventional"],
-            &["convention"],
-            &["conventions"],
-            &["typical"],
-            &["what", "most", "people"],
-            &["appropriate"],
-            &["appropriateness"],
-            &["everyone"],
-            &["others"],
-            &["c"],
-        ],
-    ),
-];
+/// Words that may sit inside a phrase without changing it ("where I actually use
+/// them").
+const TRANSPARENT: &[&str] = &["actually", "usually", "basically", "generally", "mostly"];
 
-pub(super) const ZERO: &[&[&str]] = &[
-    &["do", "not", "care", "at", "all"],
-    &["do", "not", "care"],
-    &["does", "not", "matter"],
-    &["do", "not", "matter"],
-    &["not", "matter"],
-    &["ignore"],
-    &["irrelevant"],
-    &["forget", "about"],
-    &["not", "important"],
-    &["not", "at", "all"],
-    &["no", "weight"],
-];
-
-pub(super) const LESS: &[&[&str]] = &[
-    &["do", "not", "care", "much"],
-    &["do", "not", "care", "so", "much"],
-    &["do", "not", "care", "too", "much"],
-    &["do", "not", "care", "as", "much"],
-    &["not", "so", "much"],
-    &["not", "as", "much"],
-    &["not", "that", "important"],
-    &["not", "so", "important"],
-    &["not", "very", "important"],
-    &["care", "less"],
-    &["less"],
-    &["lower"],
-    &["decrease"],
-    &["reduce"],
-    &["deprioritise"],
-    &["deprioritize"],
-    &["down"],
-];
-
-pub(super) const MORE: &[&[&str]] = &[
-    &["more"],
-    &["higher"],
-    &["increase"],
-    &["raise"],
-    &["boost"],
-    &["prioritise"],
-    &["prioritize"],
-    &["focus", "on"],
-    &["emphasise"],
-    &["emphasize"],
-    &["most"],
-    &["important"],
-    &["care"],
-    &["up"],
-];
-
-pub(super) const STRONG: &[&str] = &[
-    "much",
-    "lot",
-    "lots",
-    "far",
-    "way",
-    "really",
-    "significantly",
-    "hugely",
-    "greatly",
-    "considerably",
-    "very",
-];
-pub(super) const WEAK: &[&str] = &[
-    "bit",
-    "slightly",
-    "little",
-    "somewhat",
-    "tad",
-    "marginally",
-    "touch",
-];
-
-/// Mark the first match of each pattern as consumed; whether any matched.
-pub(super) fn consume(w: &[&str], used: &mut [bool], patterns: &[&[&str]]) -> bool {
-    let mut any = false;
-    for p in patterns {
-        if p.len() > w.len() {
-            continue;
-        }
-        for i in 0..=w.len() - p.len() {
-            if w[i..i + p.len()] == **p && !used[i..i + p.len()].iter().any(|&u| u) {
-                used[i..i + p.len()].iter_mut().for_each(|u| *u = true);
-                any = true;
+pub(super) fn weights(w: &[&str], cx: &Context) -> Option<Reading> {
+    let kept: Vec<&str> = w
+        .iter()
+        .copied()
+        .filter(|t| !TRANSPARENT.contains(t))
+        .collect();
+    let w = kept.as_slice();
+    let mut all_used = vec![false; w.len()];
+    let named = mentions(w, &mut all_used);
+    if let Some(r) = numbers(w, &named) {
+        return Some(r);
+    }
+    if let Some(r) = relation(w, cx) {
+        return Some(r);
+    }
+    if let Some(r) = comparative(w, cx) {
+        return Some(r);
+    }
+    let mut parts: Vec<Part> = Vec::new();
+    let mut last: Option<How> = None;
+    let mut pending: Vec<Vec<Construct>> = Vec::new();
+    // A clause that says how but not what ("above all, …") lends it to the next.
+    let mut carry: Option<How> = None;
+    for c in clauses(w) {
+        match clause(c, cx) {
+            Ok(Some((slots, Some(how)))) if slots.is_empty() => carry = Some(how),
+            Ok(Some((slots, own))) => {
+                let how = match (carry.take(), own) {
+                    (Some(h @ (How::Top | How::Bottom)), _) => Some(h),
+                    (_, Some(h)) => Some(h),
+                    (Some(h), None) => Some(h),
+                    (None, None) => None,
+                };
+                match how {
+                    Some(how) => {
+                        for slot in pending.drain(..) {
+                            parts.push(Part { slot, how });
+                        }
+                        parts.extend(slots.into_iter().map(|slot| Part { slot, how }));
+                        last = Some(how);
+                    }
+                    // A construct with no direction takes the one before it ("more
+                    // convenience and grouping"), or the one after it ("convenience and
+                    // grouping matter more").
+                    None => match last {
+                        Some(how) => parts.extend(slots.into_iter().map(|slot| Part { slot, how })),
+                        None => pending.extend(slots),
+                    },
+                }
             }
+            Ok(None) => {}
+            Err(e) => return Some(Reading::Refuse(e)),
         }
     }
-    any
+    if carry.is_some() && parts.is_empty() && pending.is_empty() {
+        return Some(Reading::Refuse(more_or_less_of_what()));
+    }
+    if let Some(first) = pending.first() {
+        let construct = first.first().copied().unwrap_or(Construct::Habitual);
+        if parts.is_empty() && named.is_empty() {
+            return None;
+        }
+        return Some(Reading::Refuse(refuse_with(
+            format!("should {} matter more or less?", construct.title()),
+            &["convenience matters more to me", "a bit less about layout"],
+        )));
+    }
+    if parts.is_empty() {
+        let mut used = vec![false; w.len()];
+        let directed = [ZERO, LESS].iter().any(|p| consume(w, &mut used, p))
+            || consume(w, &mut used, &[&["more"], &["less"], &["important"]]);
+        return directed.then(|| Reading::Refuse(more_or_less_of_what()));
+    }
+    Some(finish(parts))
 }
 
-/// Constructs named in a clause (single-letter codes only as whole clauses' subjects).
-pub(super) fn constructs(w: &[&str], used: &mut [bool]) -> Vec<Construct> {
-    let mut out = Vec::new();
-    for (c, pats) in SYNONYMS {
-        let pats: Vec<&[&str]> = pats
-            .iter()
-            .copied()
-            .filter(|p| p.len() > 1 || p[0].len() > 2)
-            .collect();
-        if consume(w, used, &pats) && !out.contains(c) {
-            out.push(*c);
-        }
+/// "make spatial 0.5", "set convenience to 40%", "s 0.5".
+fn numbers(w: &[&str], named: &[Mention]) -> Option<Reading> {
+    if named.is_empty() {
+        return single_letter_set(w);
     }
-    out
+    let n = number(w)?;
+    Some(match (n, named) {
+        (Err(e), _) => Reading::Refuse(e),
+        (Ok(value), [m]) if m.constructs.len() == 1 => Reading::Intent(Intent::SetWeight {
+            construct: m.constructs[0],
+            value,
+        }),
+        (Ok(value), [m]) => ask(&m.constructs, |c| Intent::SetWeight {
+            construct: c,
+            value,
+        }),
+        (Ok(_), _) => Reading::Refuse(refuse_with(
+            "give one number for one construct at a time, e.g. 'make spatial 0.5'",
+            &["make spatial 0.5"],
+        )),
+    })
+}
+
+/// "s 0.5", "h = 0.3": single-letter construct codes with a number.
+fn single_letter_set(w: &[&str]) -> Option<Reading> {
+    let codes: Vec<Construct> = w
+        .iter()
+        .filter_map(|t| match *t {
+            "s" => Some(Construct::Spatial),
+            "h" => Some(Construct::Habitual),
+            "se" => Some(Construct::Semantic),
+            "c" => Some(Construct::Commonsense),
+            _ => None,
+        })
+        .collect();
+    let [construct] = codes.as_slice() else {
+        return None;
+    };
+    let n = number(w)?;
+    Some(match n {
+        Ok(value) => Reading::Intent(Intent::SetWeight {
+            construct: *construct,
+            value,
+        }),
+        Err(e) => Reading::Refuse(e),
+    })
 }
 
 /// A number in the clause: Some(Ok(value in [0,1])) or an out-of-range refusal.
-pub(super) fn number(w: &[&str]) -> Option<Result<f64, NotUnderstood>> {
+fn number(w: &[&str]) -> Option<Result<f64, NotUnderstood>> {
     let mut found = Vec::new();
     for (k, t) in w.iter().enumerate() {
         let (digits, pct) = match t.strip_suffix('%') {
@@ -224,7 +163,10 @@ pub(super) fn number(w: &[&str]) -> Option<Result<f64, NotUnderstood>> {
         [] => None,
         [v] if (0.0..=1.0).contains(v) => Some(Ok(*v)),
         [v] => Some(Err(refuse_with(
-            format!("weights go from 0 to 1 (or 0% to 100%); {v} is out of range"),
+            format!(
+                "weights go from 0 to 1 (or 0% to 100%); {} is out of range",
+                super::words::format_count(*v)
+            ),
             &["make spatial 0.5", "set convenience to 40%"],
         ))),
         _ => Some(Err(refuse_with(
@@ -234,141 +176,152 @@ pub(super) fn number(w: &[&str]) -> Option<Result<f64, NotUnderstood>> {
     }
 }
 
-pub(super) fn clauses<'a, 'b>(w: &'b [&'a str]) -> Vec<&'b [&'a str]> {
-    w.split(|t| matches!(*t, "," | "and" | "but" | "while" | "whereas" | "plus"))
-        .filter(|c| !c.is_empty())
-        .collect()
+fn clauses<'a, 'b>(w: &'b [&'a str]) -> Vec<&'b [&'a str]> {
+    w.split(|t| {
+        matches!(
+            *t,
+            "," | "and" | "but" | "while" | "whereas" | "plus" | "though" | "although" | "yet"
+        )
+    })
+    .filter(|c| !c.is_empty())
+    .collect()
 }
 
-pub(super) fn weights(w: &[&str]) -> Option<Parsed> {
-    let mut all_used = vec![false; w.len()];
-    let named = constructs(w, &mut all_used);
-    if named.is_empty() {
-        if let Some(r) = single_letter_set(w) {
-            return Some(r);
-        }
-        let mut used = vec![false; w.len()];
-        let directed = [ZERO, LESS, MORE].iter().any(|p| consume(w, &mut used, p));
-        return directed.then(|| {
-            Err(refuse_with(
-                "more or less of what? Name a construct: layout, convenience, grouping or what other people expect",
-                &["convenience matters more to me", "a bit less about layout"],
-            ))
-        });
-    }
-    if let Some(n) = number(w) {
-        return Some(match (n, named.as_slice()) {
-            (Err(e), _) => Err(e),
-            (Ok(value), [construct]) => Ok(Intent::SetWeight {
-                construct: *construct,
-                value,
-            }),
-            (Ok(_), _) => Err(refuse_with(
-                "give one number for one construct at a time, e.g. 'make spatial 0.5'",
-                &["make spatial 0.5"],
-            )),
-        });
-    }
-    let mut changes = Vec::new();
-    for c in clauses(w) {
-        match clause(c) {
-            Ok(Some(ch)) => changes.push(ch),
-            Ok(None) => {}
-            Err(e) => return Some(Err(e)),
-        }
-    }
-    if changes.is_empty() {
-        return None;
-    }
-    Some(
-        check_consistent(&changes)
-            .map(|()| Intent::Reweight(changes))
-            .map_err(|reason| refuse_with(reason, &["convenience matters more to me"])),
-    )
-}
+/// One clause: its construct slots and how they change (`None`: no direction named).
+type ClauseReading = Option<(Vec<Vec<Construct>>, Option<How>)>;
 
-/// "s 0.5", "h = 0.3": single-letter construct codes with a number.
-pub(super) fn single_letter_set(w: &[&str]) -> Option<Parsed> {
-    let codes: Vec<Construct> = w
-        .iter()
-        .filter_map(|t| match *t {
-            "s" => Some(Construct::Spatial),
-            "h" => Some(Construct::Habitual),
-            "se" => Some(Construct::Semantic),
-            "c" => Some(Construct::Commonsense),
-            _ => None,
-        })
-        .collect();
-    let [construct] = codes.as_slice() else {
-        return None;
-    };
-    let n = number(w)?;
-    Some(n.map(|value| Intent::SetWeight {
-        construct: *construct,
-        value,
-    }))
-}
-
-pub(super) fn clause(c: &[&str]) -> Result<Option<WeightChange>, NotUnderstood> {
+fn clause(c: &[&str], cx: &Context) -> Result<ClauseReading, NotUnderstood> {
     let mut used = vec![false; c.len()];
-    let named = constructs(c, &mut used);
+    let named = mentions(c, &mut used);
+    let top = consume(c, &mut used, TOP);
+    let bottom = consume(c, &mut used, BOTTOM);
     let all = consume(
         c,
         &mut used,
         &[&["do", "not", "care", "at", "all"], &["not", "at", "all"]],
     );
-    let less = consume(c, &mut used, LESS);
-    let zero = consume(c, &mut used, ZERO) || all;
-    let more = consume(c, &mut used, MORE);
-    let construct = match named.as_slice() {
-        [] if zero || less || more => {
-            return Err(refuse_with(
-                "more or less of what? Name a construct: layout, convenience, grouping or what other people expect",
-                &["convenience matters more to me", "a bit less about layout"],
-            ));
+    let any_more = has(c, &["any", "more"]) || c.contains(&"anymore");
+    // "don't care so much" is less, not "don't care": the negated-less phrases first.
+    let negated_less: Vec<&[&str]> = LESS
+        .iter()
+        .copied()
+        .filter(|p| matches!(p.first(), Some(&("do" | "does" | "not"))))
+        .collect();
+    let less_first = consume(c, &mut used, &negated_less);
+    let mut zero = consume(c, &mut used, ZERO) || all;
+    let unsure = !zero && consume(c, &mut used, LESS_OR_ZERO);
+    if unsure && any_more {
+        zero = true;
+    }
+    let less = consume(c, &mut used, LESS) || less_first;
+    let strong_more = consume(c, &mut used, STRONG_MORE);
+    let more = consume(c, &mut used, MORE) || strong_more;
+    let twice = c.contains(&"twice") || c.contains(&"double");
+    let negated_more = more
+        && !zero
+        && !less
+        && c.iter()
+            .enumerate()
+            .any(|(k, t)| matches!(*t, "not" | "never") && !used[k]);
+    // "less mess", "more clutter": words against a construct turn the direction round.
+    let against = !named.is_empty() && named.iter().all(|m| NEGATIVE.contains(&c[m.start]));
+    let slots: Vec<Vec<Construct>> = if named.is_empty() {
+        match described(cx, &descriptive(c, &used)) {
+            Some(slot) => vec![slot],
+            None if zero || less || more || top || bottom => {
+                let how = if top {
+                    How::Top
+                } else if bottom {
+                    How::Bottom
+                } else {
+                    return Err(more_or_less_of_what());
+                };
+                return Ok(Some((Vec::new(), Some(how))));
+            }
+            None => return Ok(None),
         }
-        [] => return Ok(None),
-        [c] => *c,
-        _ => {
-            return Err(refuse_with(
-                format!(
-                    "that names {} at once; change one at a time, e.g. 'convenience matters more, layout less'",
-                    named
-                        .iter()
-                        .map(|c| c.title())
-                        .collect::<Vec<_>>()
-                        .join(" and ")
-                ),
-                &["convenience matters more and layout less"],
-            ));
-        }
+    } else {
+        named.into_iter().map(|m| m.constructs).collect()
     };
-    if more && (less || zero) {
+    if slots.len() > 1 && (top || bottom) {
         return Err(refuse_with(
-            format!("that says both more and less about {}", construct.title()),
+            "only one thing can be the most (or least) important; name one",
+            &["convenience is the most important thing"],
+        ));
+    }
+    // Caring words ("matters", "important") go with "less" ("matters a little less"); a
+    // real "more" does not.
+    let more = more && (strong_more || !(less || zero));
+    if strong_more && (less || zero) && !any_more {
+        let name = slots[0]
+            .first()
+            .map(|c| c.title())
+            .unwrap_or("that construct");
+        return Err(refuse_with(
+            format!("that says both more and less about {name}"),
             &["convenience matters more to me", "a bit less about layout"],
         ));
     }
-    let direction = if zero || less {
-        Direction::Less
+    let how = if unsure && !any_more {
+        Some(How::LessOrZero)
+    } else if top {
+        Some(How::Top)
+    } else if bottom {
+        Some(How::Bottom)
+    } else if zero || (negated_more && any_more) {
+        Some(How::Change {
+            direction: Direction::Less,
+            strength: 1.0,
+            zero: true,
+        })
+    } else if less || negated_more {
+        Some(How::Change {
+            direction: Direction::Less,
+            strength: intensity(c, &used),
+            zero: false,
+        })
     } else if more {
-        Direction::More
+        Some(How::Change {
+            direction: Direction::More,
+            strength: if twice { 2.0 } else { intensity(c, &used) },
+            zero: false,
+        })
     } else {
-        return Err(refuse_with(
-            format!("should {} matter more or less?", construct.title()),
-            &["convenience matters more to me", "a bit less about layout"],
-        ));
+        None
     };
-    let strength = intensity(c, &used);
-    Ok(Some(WeightChange {
-        construct,
-        direction,
-        strength,
-        zero,
-    }))
+    let how = match how {
+        Some(How::Change {
+            direction,
+            strength,
+            zero: false,
+        }) if against => Some(How::Change {
+            direction: match direction {
+                Direction::More => Direction::Less,
+                Direction::Less => Direction::More,
+            },
+            strength,
+            zero: false,
+        }),
+        other => other,
+    };
+    if how.is_none() && slots.len() > 1 {
+        return Err(refuse_with(
+            format!(
+                "that names {} at once; change one at a time, e.g. 'convenience matters more, layout less'",
+                slots
+                    .iter()
+                    .filter_map(|s| s.first())
+                    .map(|c| c.title())
+                    .collect::<Vec<_>>()
+                    .join(" and ")
+            ),
+            &["convenience matters more and layout less"],
+        ));
+    }
+    Ok(Some((slots, how)))
 }
 
-pub(super) fn intensity(c: &[&str], used: &[bool]) -> f64 {
+fn intensity(c: &[&str], used: &[bool]) -> f64 {
     let free = |k: usize| !used[k];
     if c.iter()
         .enumerate()

@@ -21,6 +21,13 @@ pub fn normalize(text: &str) -> Vec<String> {
         ("where's", "where is"),
         ("it's", "it is"),
         ("that's", "that is"),
+        ("let's", "let us"),
+        ("here's", "here is"),
+        ("there's", "there is"),
+        ("who's", "who is"),
+        ("how's", "how is"),
+        // A possessive: "people's expectations" → "people expectations".
+        ("'s ", " "),
     ] {
         s = s.replace(a, b);
     }
@@ -33,11 +40,54 @@ pub fn normalize(text: &str) -> Vec<String> {
             out.push(c);
         } else if c == ',' || c == ';' {
             out.push_str(" , ");
+        } else if c == '/' {
+            out.push_str(" per ");
         } else {
             out.push(' ');
         }
     }
-    out.split_whitespace().map(str::to_string).collect()
+    let mut words = Vec::new();
+    for t in out.split_whitespace() {
+        match unapostrophed(t) {
+            Some(expanded) => words.extend(expanded.iter().map(|x| x.to_string())),
+            None => words.push(t.to_string()),
+        }
+    }
+    words
+}
+
+/// Contractions typed without their apostrophe ("dont", "doesnt", "im") and spoken
+/// forms ("wanna").
+fn unapostrophed(t: &str) -> Option<&'static [&'static str]> {
+    Some(match t {
+        "dont" => &["do", "not"],
+        "doesnt" => &["does", "not"],
+        "didnt" => &["did", "not"],
+        "isnt" => &["is", "not"],
+        "arent" => &["are", "not"],
+        "wasnt" => &["was", "not"],
+        "werent" => &["were", "not"],
+        "cant" => &["can", "not"],
+        "shouldnt" => &["should", "not"],
+        "wouldnt" => &["would", "not"],
+        "couldnt" => &["could", "not"],
+        "mustnt" => &["must", "not"],
+        "havent" => &["have", "not"],
+        "hasnt" => &["has", "not"],
+        "im" => &["i", "am"],
+        "ive" => &["i", "have"],
+        "youre" => &["you", "are"],
+        "theyre" => &["they", "are"],
+        "thats" => &["that", "is"],
+        "whats" => &["what", "is"],
+        "wheres" => &["where", "is"],
+        "lets" => &["let", "us"],
+        "wanna" => &["want", "to"],
+        "gonna" => &["going", "to"],
+        "kinda" => &["kind", "of"],
+        "sorta" => &["sort", "of"],
+        _ => return None,
+    })
 }
 
 pub(super) fn find(w: &[&str], pat: &[&str]) -> Option<usize> {
@@ -79,7 +129,77 @@ pub(super) const POLITE_LEADS: &[&[&str]] = &[
     &["from", "now", "on"],
     &["you", "should"],
     &["always"],
+    &["hi"],
+    &["hello"],
+    &["um"],
+    &["uh"],
+    &["hmm"],
+    &["oh"],
+    &["right"],
+    &["alright"],
+    &["actually"],
+    &["honestly"],
+    &["basically"],
+    &["i", "think"],
+    &["i", "guess"],
+    &["i", "feel", "like"],
+    &["i", "would", "say"],
+    &["you", "know"],
+    &["to", "be", "honest"],
+    &["if", "possible"],
+    &["for", "me"],
+    &["nah"],
+    &["nope"],
+    &["yeah"],
+    &["yes"],
+    &["ok", "so"],
+    &["look"],
+    &["listen"],
+    &["by", "the", "way"],
+    &["one", "more", "thing"],
 ];
+
+/// Endings that add nothing ("what are my weights right now", "bye, full stop").
+pub(super) const TRAILERS: &[&[&str]] = &[
+    &["right", "now"],
+    &["at", "the", "moment"],
+    &["thank", "you"],
+    &["to", "you"],
+    &["for", "me"],
+    &["full", "stop"],
+    &["period"],
+    &["end", "of", "story"],
+    &["if", "you", "can"],
+    &["if", "possible"],
+];
+
+/// Whether the utterance is a question: a question mark, or a question word or an
+/// auxiliary verb first ("can the kettle go in the drawers").
+pub(super) fn is_question(text: &str, w: &[&str]) -> bool {
+    text.trim_end().ends_with('?')
+        || w.first().is_some_and(|first| {
+            matches!(
+                *first,
+                "why"
+                    | "what"
+                    | "where"
+                    | "how"
+                    | "which"
+                    | "could"
+                    | "would"
+                    | "can"
+                    | "should"
+                    | "is"
+                    | "are"
+                    | "does"
+                    | "do"
+                    | "did"
+                    | "will"
+                    | "wouldn"
+                    | "isn"
+            )
+        })
+}
 
 pub(super) fn strip_politeness<'a, 'b>(mut w: &'b [&'a str]) -> &'b [&'a str] {
     loop {
@@ -90,14 +210,34 @@ pub(super) fn strip_politeness<'a, 'b>(mut w: &'b [&'a str]) -> &'b [&'a str] {
             }
         }
         while let Some(last) = w.last() {
-            if matches!(*last, "please" | "thanks" | "now" | "," | "ok") && w.len() > 1 {
+            if matches!(
+                *last,
+                "please" | "thanks" | "now" | "," | "ok" | "then" | "anyway" | "thx" | "cheers"
+            ) && w.len() > 1
+            {
                 w = &w[..w.len() - 1];
             } else {
                 break;
             }
         }
+        for tail in TRAILERS {
+            if w.len() > tail.len() && w.ends_with(tail) {
+                w = &w[..w.len() - tail.len()];
+            }
+        }
         if w.len() == before {
             return w;
         }
+    }
+}
+
+/// A count for a message: plain up to a million, else in scientific notation (never a
+/// 309-digit number).
+pub(super) fn format_count(v: f64) -> String {
+    if !v.is_finite() || v.abs() >= 1e6 {
+        format!("{v:.3e}")
+    } else {
+        let s = format!("{v:.2}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
     }
 }
