@@ -371,9 +371,7 @@ pub(super) fn usage(w: &[&str], cx: &Context, original: &str) -> Option<Reading>
         vec![names_of(&rest)]
     };
     let spans: Vec<Vec<&str>> = spans.into_iter().filter(|s| !s.is_empty()).collect();
-    let Some(first) = spans.first() else {
-        return None;
-    };
+    let first = spans.first()?;
     let span = spans
         .iter()
         .find(|s| !matches!(super::spans::object_of(cx, s), super::spans::Found::No(_)))
