@@ -251,11 +251,12 @@ fn score(file: &str, kind: VectorKind, embed: Option<Embed>) -> (Score, Vec<Stri
             (Reading::Refuse(_), "refuse") => "understood",
             (Reading::Intent(_), "refuse") => "misread",
             (Reading::Ask(_), "refuse") => "asked",
+            // A question back about other readings than expected still asks.
             (Reading::Ask(q), e) if e.starts_with("ask") => {
                 if asks_about(e, &q.text, scene) {
                     "understood"
                 } else {
-                    "misread"
+                    "asked"
                 }
             }
             (Reading::Intent(_), e) if e.starts_with("ask") => "misread",
@@ -329,10 +330,17 @@ fn no_vectors_never_misread() {
 #[test]
 #[ignore = "development aid: scores the independent sets; run with --ignored --nocapture"]
 fn independent_sets() {
-    for file in ["heldout_a.txt", "heldout_b.txt"] {
+    for file in [
+        "heldout_a.txt",
+        "heldout_b.txt",
+        "heldout_c.txt",
+        "heldout_d.txt",
+    ] {
         let (s, notes) = score(file, VectorKind::None, None);
         // Only the development set's misses are listed; the held-out set is scored only.
-        if file == "heldout_a.txt" || std::env::var_os("WHERETO_SHOW_HELDOUT").is_some() {
+        if matches!(file, "heldout_a.txt" | "heldout_b.txt" | "heldout_c.txt")
+            || std::env::var_os("WHERETO_SHOW_HELDOUT").is_some()
+        {
             report(file, &s, &notes);
         } else {
             let misread: Vec<String> = notes

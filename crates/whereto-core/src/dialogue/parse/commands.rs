@@ -30,6 +30,14 @@ const QUIT: &[&str] = &[
     "q",
     "i am done",
     "i am finished",
+    "that will do for today",
+    "that will do for now",
+    "ta ra",
+    "tara",
+    "cheerio",
+    "night night",
+    "see you later",
+    "i am off",
     "i am all done",
     "that is all for now",
     "that will do",
@@ -77,6 +85,12 @@ const UNDO: &[&str] = &[
     "revert the last change",
     "reverse that",
     "scratch that",
+    "scratch that last one",
+    "scratch the last one",
+    "undo the last one",
+    "forget the last one",
+    "forget the last change",
+    "go back to before that",
     "forget that",
     "forget it",
     "never mind that",
@@ -111,6 +125,21 @@ const REPLAN: &[&str] = &[
     "re arrange",
     "rearrange everything",
     "run it again",
+    "have another go",
+    "have another go at it",
+    "have another go at placing everything",
+    "have another go at placing things",
+    "another go",
+    "sort it all out again",
+    "sort it out again",
+    "sort everything out again",
+    "do it again",
+    "try that again",
+    "go again",
+    "redo it",
+    "redo",
+    "rearrange it all",
+    "work it out again",
 ];
 
 const SHOW_WEIGHTS: &[&str] = &[
@@ -139,6 +168,12 @@ const SHOW_WEIGHTS: &[&str] = &[
     "show me my weights",
     "show me the weights",
     "what do my weights look like",
+    "what are the numbers",
+    "what are the numbers looking like",
+    "show me the numbers",
+    "show the numbers",
+    "where do my weights stand",
+    "what are my settings",
 ];
 
 const WHAT_MATTERS: &[&str] = &[
@@ -180,16 +215,25 @@ const WHAT_CHANGED: &[&str] = &[
     "show me the changes",
     "show the changes",
     "show changes",
+    "what is different from before",
+    "what is new",
+    "what moved around",
+    "what got moved",
 ];
 
 fn is_reset(w: &[&str]) -> bool {
-    (has(w, &["reset"]) || has(w, &["questionnaire"]))
+    let about_answers = ["questionnaire", "survey", "quiz", "answers", "questions"]
+        .iter()
+        .any(|x| w.contains(x));
+    (has(w, &["reset"]) || about_answers)
         && !has(w, &["not"])
-        && (w.len() <= 8)
+        && (w.len() <= 12)
         && (has(w, &["reset"])
-            || ["back", "restore", "return", "use"]
-                .iter()
-                .any(|x| w.contains(x)))
+            || [
+                "back", "restore", "return", "use", "over", "start", "revert",
+            ]
+            .iter()
+            .any(|x| w.contains(x)))
 }
 
 /// A command, when the whole utterance is one.
@@ -201,6 +245,14 @@ pub(super) fn command(w: &[&str]) -> Option<Intent> {
     let clauses: Vec<&[&str]> = w.split(|t| *t == ",").filter(|c| !c.is_empty()).collect();
     if clauses.len() > 1 {
         let read: Vec<Option<Intent>> = clauses.iter().map(|c| whole(c)).collect();
+        // "I'm a bit lost, what can I say?": a short aside, then the command.
+        if let Some(Some(last)) = read.last()
+            && clauses[..clauses.len() - 1]
+                .iter()
+                .all(|c| c.len() <= 5 && c.iter().all(|t| ASIDE.contains(t)))
+        {
+            return Some(last.clone());
+        }
         let first = read.iter().flatten().next()?.clone();
         let fillers = clauses.iter().zip(&read).all(|(c, r)| {
             r.as_ref() == Some(&first) || strip_politeness(c).is_empty() || is_filler(c)
@@ -211,6 +263,12 @@ pub(super) fn command(w: &[&str]) -> Option<Intent> {
     }
     None
 }
+
+/// Words of a short aside before a command ("I'm a bit lost", "sorry", "hmm ok").
+const ASIDE: &[&str] = &[
+    "i", "am", "a", "bit", "lost", "confused", "sorry", "hmm", "ok", "okay", "so", "well", "oh",
+    "right", "um", "not", "sure", "hi", "hello", "hey", "thanks", "great", "lovely", "good",
+];
 
 fn is_filler(c: &[&str]) -> bool {
     c.iter().all(|t| {

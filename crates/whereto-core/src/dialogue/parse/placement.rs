@@ -232,6 +232,20 @@ fn verb_rule(w: &[&str], cx: &Context, verbs: &[&[&str]], kind: Rule) -> Option<
     if at == 0 {
         return None;
     }
+    // "needn't live on the sofa": a pin verb under a negation is no pin.
+    if kind == Rule::Pin
+        && w[at.saturating_sub(3)..at]
+            .iter()
+            .any(|t| matches!(*t, "not" | "never" | "no" | "longer"))
+    {
+        return None;
+    }
+    // "there's no reason the spice jar can't go in …": two negations allow it.
+    let kind = if kind == Rule::Ban && w[..at].iter().any(|t| matches!(*t, "no" | "nothing")) {
+        Rule::Unban
+    } else {
+        kind
+    };
     let after = &w[at + verb..];
     let (before_prep, _, y) = split_prep(after)?;
     if !content(before_prep)
@@ -244,7 +258,7 @@ fn verb_rule(w: &[&str], cx: &Context, verbs: &[&[&str]], kind: Rule) -> Option<
 }
 
 /// Words for things in general ("things", "everything"): not an object of the scene.
-const GENERIC: &[&str] = &[
+pub(super) const GENERIC: &[&str] = &[
     "things",
     "thing",
     "everything",
@@ -360,6 +374,18 @@ fn unpin(w: &[&str], cx: &Context) -> Option<Reading> {
         .or_else(|| find(w, &["do", "not", "have", "a", "fixed"]))
         .or_else(|| find(w, &["does", "not", "need", "a", "set"]))
         .or_else(|| find(w, &["no", "longer", "has", "a"]))
+        .or_else(|| find(w, &["need", "not", "live"]))
+        .or_else(|| find(w, &["need", "not", "stay"]))
+        .or_else(|| find(w, &["need", "not", "be"]))
+        .or_else(|| find(w, &["need", "not", "always"]))
+        .or_else(|| find(w, &["need", "not", "go"]))
+        .or_else(|| find(w, &["does", "not", "need", "to", "be"]))
+        .or_else(|| find(w, &["do", "not", "need", "to", "be"]))
+        .or_else(|| find(w, &["does", "not", "have", "to", "be"]))
+        .or_else(|| find(w, &["do", "not", "have", "to", "be"]))
+        .or_else(|| find(w, &["does", "not", "have", "to", "go"]))
+        .or_else(|| find(w, &["no", "longer", "needs", "to"]))
+        .or_else(|| find(w, &["no", "longer", "has", "to"]))
     {
         w[..k]
             .iter()

@@ -32,12 +32,34 @@ const HYPOTHETICAL: &[&str] = &[
 
 pub(super) fn question(w: &[&str], asked: bool, cx: &Context) -> Option<Reading> {
     let why = starts(w, &["why"]) || starts(w, &["how", "come"]);
-    let where_ = starts(w, &["where"]) || starts(w, &["explain"]);
+    // "where is …?" asks; "where things fit matters more" says.
+    let where_ = (starts(w, &["where"])
+        && w.get(1).is_some_and(|t| {
+            matches!(
+                *t,
+                "is" | "are"
+                    | "did"
+                    | "does"
+                    | "do"
+                    | "would"
+                    | "will"
+                    | "has"
+                    | "have"
+                    | "should"
+                    | "can"
+                    | "was"
+                    | "were"
+            )
+        }))
+        || starts(w, &["explain"]);
     let about =
         starts(w, &["what", "about"]) || starts(w, &["how", "about"]) || starts(w, &["what", "if"]);
     let doing = (starts(w, &["what", "is"]) && find(w, &["doing"]).is_some())
         || starts(w, &["what", "is", "the", "reasoning"])
         || starts(w, &["what", "is", "the", "reason"])
+        || starts(w, &["what", "is", "the", "thinking"])
+        || starts(w, &["what", "is", "the", "logic"])
+        || starts(w, &["what", "is", "the", "idea"])
         || starts(w, &["what", "made", "you"])
         || starts(w, &["how", "did"])
         || starts(w, &["explain", "why"]);
@@ -56,6 +78,11 @@ pub(super) fn question(w: &[&str], asked: bool, cx: &Context) -> Option<Reading>
             .filter(|t| !HYPOTHETICAL.contains(t) && !matches!(*t, "can" | "could" | "off"))
             .collect();
         if let Some((x, _, y)) = split_prep(&words) {
+            // "could the things I use often be closer to hand?": a wish, not a question
+            // about one object; and "can X always go in Y?" asks for a pin.
+            if x.iter().any(|t| super::placement::GENERIC.contains(t)) || w.contains(&"always") {
+                return None;
+            }
             return Some(why_not(cx, &words, x, y));
         }
     }

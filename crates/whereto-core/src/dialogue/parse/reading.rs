@@ -82,11 +82,36 @@ fn intent_of(parts: &[(Construct, How)]) -> Result<Intent, NotUnderstood> {
 
 /// Settle the parts: one intent, or a question when one slot could mean two constructs.
 pub(super) fn finish(parts: Vec<Part>) -> Reading {
-    // The same construct said twice the same way is said once.
+    // The same construct said twice the same way is said once (the stronger wording).
     let mut unique: Vec<Part> = Vec::new();
     for p in parts {
-        if !unique.iter().any(|u| u.slot == p.slot && u.how == p.how) {
-            unique.push(p);
+        let same = unique.iter_mut().find(|u| {
+            u.slot == p.slot
+                && match (u.how, p.how) {
+                    (
+                        How::Change {
+                            direction: a,
+                            zero: za,
+                            ..
+                        },
+                        How::Change {
+                            direction: b,
+                            zero: zb,
+                            ..
+                        },
+                    ) => a == b && za == zb,
+                    (a, b) => a == b,
+                }
+        });
+        match same {
+            Some(u) => {
+                if let (How::Change { strength: a, .. }, How::Change { strength: b, .. }) =
+                    (&mut u.how, p.how)
+                {
+                    *a = a.max(b);
+                }
+            }
+            None => unique.push(p),
         }
     }
     let parts = unique;

@@ -11,9 +11,9 @@ use crate::dialogue::intent::{Intent, MAX_PER_WEEK};
 const USE_WORDS: &[&str] = &[
     "use", "uses", "used", "using", "need", "needs", "grab", "grabs", "take", "takes", "open",
     "opens", "make", "makes", "drink", "eat", "eats", "wear", "wears", "play", "plays", "read",
-    "reads", "cook", "touch", "touches", "touched", "pick", "picks", "get", "gets", "wash",
-    "light", "lights", "charge", "wipe", "boil", "boils", "have", "has", "flick", "browse", "wrap",
-    "listen", "write", "fetch", "reach",
+    "reads", "cook", "touch", "touches", "touched", "pick", "picks", "wash", "light", "lights",
+    "charge", "wipe", "boil", "boils", "have", "has", "flick", "browse", "wrap", "listen", "write",
+    "fetch", "reach",
 ];
 
 /// Words of a time of day or week: not the object ("twice a day, morning and night").
@@ -359,16 +359,38 @@ pub(super) fn usage(w: &[&str], cx: &Context, original: &str) -> Option<Reading>
     }
     // A construct named and no verb of using: a wish about the plan, not a usage fact.
     let mut used = vec![false; rest.len()];
-    if verb.is_none() && !super::constructs::mentions(&rest, &mut used).is_empty() {
+    let wish = !super::constructs::mentions(&rest, &mut used).is_empty();
+    if verb.is_none() && wish {
         return None;
     }
+    // "I read it once a week, when the new one comes": the reason is not the object.
+    let cut = rest
+        .iter()
+        .position(|t| {
+            matches!(
+                *t,
+                "when" | "because" | "since" | "as" | "so" | "while" | "regular"
+            )
+        })
+        .unwrap_or(rest.len());
+    let rest = &rest[..cut];
     let u = verb.map_or(0, |u| u.min(rest.len()));
+    // "the knives get used twice a day": passive, the object comes first.
+    let passive = verb.is_some_and(|v| {
+        v > 0
+            && matches!(
+                w[v - 1],
+                "get" | "gets" | "got" | "is" | "are" | "was" | "were" | "been"
+            )
+    });
     // The object after the verb ("I use the kettle"), else before it ("the kettle gets
     // used"); with no verb, the words around the frequency ("the crackers? once a month").
-    let spans: Vec<Vec<&str>> = if verb.is_some() {
+    let spans: Vec<Vec<&str>> = if passive {
+        vec![names_of(&rest[..u]), names_of(&rest[u..])]
+    } else if verb.is_some() {
         vec![names_of(&rest[u..]), names_of(&rest[..u])]
     } else {
-        vec![names_of(&rest)]
+        vec![names_of(rest)]
     };
     let spans: Vec<Vec<&str>> = spans.into_iter().filter(|s| !s.is_empty()).collect();
     let first = spans.first()?;

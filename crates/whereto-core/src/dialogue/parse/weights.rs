@@ -73,6 +73,13 @@ pub(super) fn weights(w: &[&str], cx: &Context) -> Option<Reading> {
             Err(e) => return Some(Reading::Refuse(e)),
         }
     }
+    // "Like with like, …, and that's how I'd like it": a direction said after the
+    // constructs it is about.
+    if let Some(how) = carry
+        && !pending.is_empty()
+    {
+        parts.extend(pending.drain(..).map(|slot| Part { slot, how }));
+    }
     if carry.is_some() && parts.is_empty() && pending.is_empty() {
         return Some(Reading::Refuse(more_or_less_of_what()));
     }
@@ -143,8 +150,57 @@ fn single_letter_set(w: &[&str]) -> Option<Reading> {
     })
 }
 
+/// A number said in words: "nought point three", "point five", "one point oh", "a half".
+fn spoken_number(w: &[&str]) -> Option<f64> {
+    let digit = |t: &str| -> Option<u32> {
+        Some(match t {
+            "zero" | "nought" | "naught" | "nil" | "oh" | "o" => 0,
+            "one" => 1,
+            "two" => 2,
+            "three" => 3,
+            "four" => 4,
+            "five" => 5,
+            "six" => 6,
+            "seven" => 7,
+            "eight" => 8,
+            "nine" => 9,
+            _ => return None,
+        })
+    };
+    if let Some(k) = w.iter().position(|t| *t == "point") {
+        let whole = if k > 0 {
+            digit(w[k - 1]).unwrap_or(0)
+        } else {
+            0
+        };
+        let frac: String = w[k + 1..]
+            .iter()
+            .map_while(|t| digit(t))
+            .map(|d| char::from_digit(d, 10).unwrap_or('0'))
+            .collect();
+        if !frac.is_empty() {
+            return format!("{whole}.{frac}").parse().ok();
+        }
+    }
+    for (pat, v) in [
+        (&["a", "half"][..], 0.5),
+        (&["half"][..], 0.5),
+        (&["a", "quarter"][..], 0.25),
+        (&["a", "third"][..], 1.0 / 3.0),
+    ] {
+        if super::words::has(w, pat) && (has(w, &["weight"]) || has(w, &["to"]) || has(w, &["at"]))
+        {
+            return Some(v);
+        }
+    }
+    None
+}
+
 /// A number in the clause: Some(Ok(value in [0,1])) or an out-of-range refusal.
 fn number(w: &[&str]) -> Option<Result<f64, NotUnderstood>> {
+    if let Some(v) = spoken_number(w) {
+        return Some(Ok(v));
+    }
     let mut found = Vec::new();
     for (k, t) in w.iter().enumerate() {
         let (digits, pct) = match t.strip_suffix('%') {
@@ -177,14 +233,46 @@ fn number(w: &[&str]) -> Option<Result<f64, NotUnderstood>> {
 }
 
 fn clauses<'a, 'b>(w: &'b [&'a str]) -> Vec<&'b [&'a str]> {
-    w.split(|t| {
-        matches!(
-            *t,
+    let breaks = |k: usize| -> bool {
+        match w[k] {
             "," | "and" | "but" | "while" | "whereas" | "plus" | "though" | "although" | "yet"
-        )
-    })
-    .filter(|c| !c.is_empty())
-    .collect()
+            | "because" | "since" | ":" => true,
+            // "so" joins clauses ("nobody visits, so …"), not "so much" or "so important".
+            "so" => !w.get(k + 1).is_some_and(|n| {
+                matches!(
+                    *n,
+                    "much"
+                        | "many"
+                        | "important"
+                        | "bothered"
+                        | "fussed"
+                        | "keen"
+                        | "very"
+                        | "far"
+                        | "long"
+                        | "often"
+                        | "little"
+                        | "strict"
+                        | "worried"
+                )
+            }),
+            _ => false,
+        }
+    };
+    let mut out = Vec::new();
+    let mut start = 0;
+    for k in 0..w.len() {
+        if breaks(k) {
+            if k > start {
+                out.push(&w[start..k]);
+            }
+            start = k + 1;
+        }
+    }
+    if start < w.len() {
+        out.push(&w[start..]);
+    }
+    out
 }
 
 /// One clause: its construct slots and how they change (`None`: no direction named).

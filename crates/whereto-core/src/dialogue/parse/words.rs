@@ -42,12 +42,23 @@ pub fn normalize(text: &str) -> Vec<String> {
             out.push_str(" , ");
         } else if c == '/' {
             out.push_str(" per ");
+        } else if c == '>' {
+            out.push_str(" more than ");
+        } else if c == '<' {
+            out.push_str(" less than ");
+        } else if c == ':' {
+            out.push_str(" : ");
         } else {
             out.push(' ');
         }
     }
     let mut words = Vec::new();
-    for t in out.split_whitespace() {
+    for (k, t) in out.split_whitespace().enumerate() {
+        // "y there?": why, as a first word.
+        if k == 0 && t == "y" {
+            words.push("why".to_string());
+            continue;
+        }
         match unapostrophed(t) {
             Some(expanded) => words.extend(expanded.iter().map(|x| x.to_string())),
             None => words.push(t.to_string()),
@@ -86,6 +97,18 @@ fn unapostrophed(t: &str) -> Option<&'static [&'static str]> {
         "gonna" => &["going", "to"],
         "kinda" => &["kind", "of"],
         "sorta" => &["sort", "of"],
+        "u" => &["you"],
+        "ur" => &["your"],
+        "pls" | "plz" | "plse" => &["please"],
+        "thx" => &["thanks"],
+        "n" => &["and"],
+        "wat" | "wot" => &["what"],
+        "evry" | "everey" => &["every"],
+        "alot" => &["a", "lot"],
+        "realy" => &["really"],
+        "cos" | "coz" | "cuz" | "becuase" | "becasue" => &["because"],
+        "tho" => &["though"],
+        "b4" => &["before"],
         _ => return None,
     })
 }
@@ -157,10 +180,33 @@ pub(super) const POLITE_LEADS: &[&[&str]] = &[
     &["listen"],
     &["by", "the", "way"],
     &["one", "more", "thing"],
+    &["on", "reflection"],
+    &["i", "suppose"],
+    &["i", "reckon"],
+    &["i", "guess"],
+    &["is", "there", "any", "chance"],
+    &["would", "you", "mind"],
+    &["could", "you", "possibly"],
+    &["do", "you", "think", "you", "could"],
+    &["would", "it", "be", "possible", "to"],
+    &["would", "it", "be", "possible"],
+    &["it", "would", "be", "nice", "if"],
+    &["it", "would", "be", "rather", "nice", "if"],
+    &["i", "would", "be", "grateful", "if", "you", "could"],
 ];
 
 /// Endings that add nothing ("what are my weights right now", "bye, full stop").
 pub(super) const TRAILERS: &[&[&str]] = &[
+    &["would", "you", "say"],
+    &["would", "you"],
+    &["could", "you"],
+    &["will", "you"],
+    &["can", "you"],
+    &["if", "you", "would"],
+    &["do", "you", "think"],
+    &["from", "now", "on"],
+    &["after", "all"],
+    &["every", "time"],
     &["right", "now"],
     &["at", "the", "moment"],
     &["thank", "you"],
