@@ -39,7 +39,7 @@ impl fmt::Display for ReadError {
 
 impl std::error::Error for ReadError {}
 
-fn kind_of(ft: std::fs::FileType) -> &'static str {
+pub(crate) fn kind_of(ft: std::fs::FileType) -> &'static str {
     #[cfg(unix)]
     {
         use std::os::unix::fs::FileTypeExt;
@@ -116,6 +116,51 @@ pub fn read_text(path: &Path, limit: u64) -> Result<String, ReadError> {
     })
 }
 
+/// Longest line read from a person (chat, questionnaire); the rest of a longer line is
+/// read and dropped.
+pub const MAX_LINE_BYTES: usize = 64 * 1024;
+
+/// One line typed or piped by a person: `None` at end of input. Invalid UTF-8 is decoded
+/// lossily (so it reads as something not understood, and the session goes on), the line
+/// ending is removed, and a line longer than `max` bytes is cut there (the rest of it
+/// is consumed, never held in memory).
+pub fn read_line_lossy(
+    input: &mut dyn std::io::BufRead,
+    max: usize,
+) -> std::io::Result<Option<String>> {
+    let mut buf = Vec::new();
+    let mut seen_any = false;
+    loop {
+        let chunk = match input.fill_buf() {
+            Ok(c) => c,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+        };
+        if chunk.is_empty() {
+            break;
+        }
+        seen_any = true;
+        let (part, done) = match chunk.iter().position(|&b| b == b'\n') {
+            Some(k) => (&chunk[..=k], true),
+            None => (chunk, false),
+        };
+        let room = max.saturating_sub(buf.len());
+        buf.extend_from_slice(&part[..part.len().min(room)]);
+        let n = part.len();
+        input.consume(n);
+        if done {
+            break;
+        }
+    }
+    if !seen_any {
+        return Ok(None);
+    }
+    while buf.last().is_some_and(|&b| b == b'\n' || b == b'\r') {
+        buf.pop();
+    }
+    Ok(Some(String::from_utf8_lossy(&buf).into_owned()))
+}
+
 /// A reference scene by id, or a scene file by path.
 pub fn load_scene(id_or_path: &str) -> Result<Scene, SceneError> {
     if let Some(scene) = scene::reference(id_or_path) {
@@ -167,4 +212,20 @@ pub fn load_profile_weights(name_or_path: &str) -> Result<(String, Weights), Pro
         error: e.to_string(),
     })?;
     profiles::weights_from_str(&text, name_or_path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lines_are_lossy_and_bounded() {
+        let mut input: &[u8] = b"ok\r\n\xff\xfeyes\nabcdefgh\nlast";
+        let mut next = || read_line_lossy(&mut input, 4).unwrap();
+        assert_eq!(next().as_deref(), Some("ok"));
+        assert_eq!(next().as_deref(), Some("\u{fffd}\u{fffd}ye"));
+        assert_eq!(next().as_deref(), Some("abcd"));
+        assert_eq!(next().as_deref(), Some("last"));
+        assert_eq!(next(), None);
+    }
 }

@@ -332,12 +332,55 @@ fn scene_answers_apply_to_their_scene_only() {
     assert_eq!(rounded_weights(&show_json(&db, "ana", None)), [0.25; 4]);
     // The scene's questionnaire has its own order and resumes on its own.
     whereto(&db)
-        .args(["questionnaire", "--user", "ana", "--scene", "bathroom"])
+        .args(["questionnaire", "--user", "ana", "--scene", "living_room"])
         .write_stdin("2\n")
         .assert()
         .success()
         .stdout(predicate::str::contains(format!(
             "(1/12) {}",
-            ITEMS[order_for("ana", Some("bathroom"))[0]].text
+            ITEMS[order_for("ana", Some("living_room"))[0]].text
         )));
+}
+
+#[test]
+fn a_scene_that_does_not_exist_is_refused_before_anything_is_stored() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    let out = whereto(&db)
+        .args(["questionnaire", "--user", "ana", "--scene", "attic"])
+        .write_stdin("2\n")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("'attic'") && err.contains("kitchen, living_room"),
+        "{err}"
+    );
+    assert!(!db.exists(), "nothing was written");
+}
+
+#[test]
+fn an_invalid_utf8_line_is_an_answer_not_understood() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    let mut input = b"\xff\xfe\n".to_vec();
+    input.extend_from_slice(b"3\n3\n3\n3\n3\n3\n3\n3\n3\n3\n3\n3\n");
+    let out = whereto(&db)
+        .args(["questionnaire", "--user", "ana"])
+        .write_stdin(input)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("is not a number"), "{stdout}");
+    assert!(stdout.contains("All 12 statements answered"), "{stdout}");
+    assert!(
+        stdout.contains("You weigh all four about equally."),
+        "{stdout}"
+    );
 }

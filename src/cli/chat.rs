@@ -4,7 +4,7 @@
 use super::common::{Target, open_store};
 use anyhow::{Result, bail};
 use clap::Args;
-use std::io::{BufRead, IsTerminal, Write};
+use std::io::{IsTerminal, Write};
 use std::path::Path;
 use whereto::chat::{ChatDriver, ChatOutput};
 use whereto::dialogue::IntentModel;
@@ -14,7 +14,7 @@ pub struct ChatArgs {
     #[command(flatten)]
     pub target: Target,
     #[command(flatten)]
-    pub llm: whereto::llm::LlmArgs,
+    pub llm: super::llm_args::LlmArgs,
 }
 
 pub fn run(args: &ChatArgs, db: &Path) -> Result<()> {
@@ -41,14 +41,18 @@ pub fn run(args: &ChatArgs, db: &Path) -> Result<()> {
         return Ok(());
     }
     let stdin = std::io::stdin();
-    let mut lines = stdin.lock().lines();
+    let mut input = stdin.lock();
     loop {
         if interactive {
             write!(stdout, "› ")?;
             stdout.flush()?;
         }
-        let Some(line) = lines.next() else { break };
-        let line = line?;
+        // Invalid UTF-8 reads lossily: a line not understood, never the end of the session.
+        let Some(line) =
+            whereto::input::read_line_lossy(&mut input, whereto::input::MAX_LINE_BYTES)?
+        else {
+            break;
+        };
         if !interactive && !line.trim().is_empty() {
             writeln!(stdout, "› {}", whereto::text::sanitize(line.trim()))?;
         }

@@ -118,9 +118,22 @@ pub fn describe_source(w: &WeightArgs) -> String {
     }
 }
 
-/// Open the store at `db` (only when a command needs it).
+/// Open the store at `db` for a command that writes to it (only when a command needs it).
 pub fn open_store(db: &Path) -> Result<Store> {
-    Store::open(db).with_context(|| format!("opening the whereto database {}", db.display()))
+    Ok(Store::open(db)?)
+}
+
+/// Open the store at `db` for a command that only reads it: works on a read-only
+/// database, and creates nothing when there is none.
+pub fn open_store_for_reading(db: &Path) -> Result<Store> {
+    Ok(Store::open_read_only(db)?)
+}
+
+/// Print the store's warnings (damaged events it skipped) on stderr.
+pub fn print_store_warnings(store: &Store) {
+    for w in store.take_warnings() {
+        eprintln!("warning: {w}");
+    }
 }
 
 /// Build a session for `scene` with the weights chosen on the command line (balanced,
@@ -136,17 +149,21 @@ pub fn session_for(scene_arg: &str, w: &WeightArgs, db: &Path) -> Result<Session
         Whose::Default
     };
     let store = match &whose {
-        Whose::User(_) => Some(open_store(db)?),
+        Whose::User(_) => Some(open_store_for_reading(db)?),
         _ => None,
     };
-    Session::open(scene_arg, whose, store.as_ref())
+    let mut session = Session::open(scene_arg, whose, store.as_ref())?;
+    if let Some(store) = &store {
+        session.notices.extend(store.take_warnings());
+    }
+    Ok(session)
 }
 
 /// Resolve `--llm`: with a model configured, derive the scene's commonsense priors
 /// (through the store's cache) into the session, and return the backend for intents.
 pub fn apply_llm(
     session: &mut Session,
-    llm: &whereto::llm::LlmArgs,
+    llm: &super::llm_args::LlmArgs,
     db: &Path,
 ) -> Result<Option<Box<dyn whereto::llm::ChatBackend>>> {
     let resolved = llm.resolve()?;

@@ -5,6 +5,7 @@ pub mod chat;
 pub mod common;
 pub mod eval;
 pub mod explain;
+pub mod llm_args;
 pub mod plan;
 pub mod priors;
 pub mod profile;
@@ -60,7 +61,7 @@ pub fn main() -> ExitCode {
     match run(&cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {}", whereto::llm::sanitize(&format!("{e:#}")));
+            eprintln!("error: {}", whereto::text::sanitize(&format!("{e:#}")));
             ExitCode::FAILURE
         }
     }

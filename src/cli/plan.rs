@@ -13,7 +13,7 @@ pub struct PlanArgs {
     #[command(flatten)]
     pub target: Target,
     #[command(flatten)]
-    pub llm: whereto::llm::LlmArgs,
+    pub llm: super::llm_args::LlmArgs,
     /// Print the plan as JSON (the documented contract).
     #[arg(long)]
     pub json: bool,

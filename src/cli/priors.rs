@@ -2,15 +2,16 @@
 //! beside the curated ones, store them in the cache, and optionally write an updated
 //! scene file with provenance `llm:<model>`.
 
+use super::llm_args::LlmArgs;
 use anyhow::{Context, bail};
 use serde_json::{Value, json};
 use std::io::Write;
 use std::path::PathBuf;
 use whereto::llm::{
-    LlmArgs, PriorCache, PriorSource, PriorsOptions, PriorsOutcome, build_backend, derive_priors,
-    sanitize_snippet,
+    PriorCache, PriorSource, PriorsOptions, PriorsOutcome, build_backend, derive_priors,
 };
 use whereto::scene::{self, Scene};
+use whereto::text::sanitize_snippet;
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct PriorsArgs {

@@ -10,6 +10,7 @@ use whereto::questionnaire::{ITEMS, LIKERT, N_ITEMS};
 use whereto::store::{
     Change, Event, EventId, ImportOptions, NewEvent, ProfileState, Source, Store,
 };
+use whereto::text::{sanitize_line, sanitize_snippet};
 
 /// Arguments of `whereto profile`.
 #[derive(clap::Args, Debug, Clone)]
@@ -60,7 +61,8 @@ pub enum ProfileCommand {
     /// Write a user's profile file (with full history).
     Export {
         name: String,
-        /// Write here instead of stdout.
+        /// Write here instead of stdout (`-` is stdout). An existing regular file is
+        /// replaced atomically; a symlink, device or directory is refused.
         #[arg(long, value_name = "FILE")]
         out: Option<PathBuf>,
     },
@@ -80,7 +82,29 @@ pub enum ProfileCommand {
 
 /// Run `whereto profile …`.
 pub fn run(args: &ProfileArgs, db: &Path) -> anyhow::Result<()> {
-    let store = Store::open(db)?;
+    let store = if read_only(&args.command) {
+        super::common::open_store_for_reading(db)?
+    } else {
+        super::common::open_store(db)?
+    };
+    let result = run_on(&store, args);
+    super::common::print_store_warnings(&store);
+    result
+}
+
+/// Does the command only read the database?
+fn read_only(c: &ProfileCommand) -> bool {
+    matches!(
+        c,
+        ProfileCommand::List
+            | ProfileCommand::Show { .. }
+            | ProfileCommand::History { .. }
+            | ProfileCommand::Export { .. }
+    )
+}
+
+fn run_on(store: &Store, args: &ProfileArgs) -> anyhow::Result<()> {
+    let store = store;
     let stdout = std::io::stdout();
     let out = &mut stdout.lock();
     match &args.command {
@@ -108,7 +132,8 @@ pub fn run(args: &ProfileArgs, db: &Path) -> anyhow::Result<()> {
             store.delete_user(name)?;
             writeln!(
                 out,
-                "deleted user '{name}' and everything recorded about them"
+                "deleted user '{}' and everything recorded about them",
+                sanitize_snippet(name, 80)
             )?;
             Ok(())
         }
@@ -129,6 +154,7 @@ fn list(store: &Store, out: &mut dyn Write) -> anyhow::Result<()> {
             .weights
             .map_or_else(|| "no weights yet".to_string(), |w| w.to_string());
         let (a, _) = st.answers();
+        let u = sanitize_line(&u);
         writeln!(out, "{u:<24} {w:<40} ({}/{N_ITEMS} answered)", a.answered())?;
     }
     Ok(())
@@ -171,12 +197,20 @@ fn show(
         )?;
         return Ok(());
     }
-    let where_ = scene.map_or_else(|| "all rooms".to_string(), |s| format!("scene '{s}'"));
-    writeln!(out, "{name} ({where_})")?;
+    let where_ = scene.map_or_else(
+        || "all rooms".to_string(),
+        |s| format!("scene '{}'", sanitize_snippet(s, 80)),
+    );
+    writeln!(out, "{} ({where_})", sanitize_line(name))?;
     match &st.weights {
         Some(w) => {
-            writeln!(out, "weights, from {}:", st.weights_source)?;
+            writeln!(
+                out,
+                "weights, from {}:",
+                sanitize_line(&st.weights_source.to_string())
+            )?;
             super::questionnaire::write_weight_bars(out, w)?;
+            writeln!(out, "{}", whereto::profile::plain_words(w))?;
         }
         None => writeln!(
             out,
@@ -189,7 +223,10 @@ fn show(
 
 fn show_answers(st: &ProfileState, out: &mut dyn Write) -> anyhow::Result<()> {
     let (answers, scope) = st.answers();
-    let scope = scope.map_or_else(|| "all rooms".to_string(), |s| format!("scene '{s}'"));
+    let scope = scope.map_or_else(
+        || "all rooms".to_string(),
+        |s| format!("scene '{}'", sanitize_snippet(s, 80)),
+    );
     writeln!(out, "answers ({scope}, {}/{N_ITEMS}):", answers.answered())?;
     for it in &ITEMS {
         match answers.get(it.id) {
@@ -211,14 +248,20 @@ fn show_answers(st: &ProfileState, out: &mut dyn Write) -> anyhow::Result<()> {
 }
 
 fn show_facts(st: &ProfileState, out: &mut dyn Write) -> anyhow::Result<()> {
+    let q = sanitize_line;
     for (o, r) in &st.facts.pins {
-        writeln!(out, "pin: {o} → {r}")?;
+        writeln!(out, "pin: {} → {}", q(o), q(r))?;
     }
     for (o, r) in &st.facts.bans {
-        writeln!(out, "ban: {o} never on {r}")?;
+        writeln!(out, "ban: {} never goes to {}", q(o), q(r))?;
     }
     for (o, u) in &st.facts.usage {
-        writeln!(out, "usage: {o} = {u}")?;
+        writeln!(
+            out,
+            "usage: {} = {} a week",
+            q(o),
+            whereto::text::number(*u)
+        )?;
     }
     Ok(())
 }
@@ -241,6 +284,7 @@ fn set_weights(
         writeln!(out, "created user '{name}'")?;
     }
     writeln!(out, "weights of {name} set to {weights}")?;
+    writeln!(out, "{}", whereto::profile::plain_words(&weights))?;
     Ok(())
 }
 
@@ -267,7 +311,12 @@ fn reset_weights(
 
 fn undo(store: &Store, name: &str, out: &mut dyn Write) -> anyhow::Result<()> {
     match store.undo_last(name, None, Source::Manual, None)? {
-        Some(e) => writeln!(out, "undid #{}: {}", e.id, e.change.describe())?,
+        Some(e) => writeln!(
+            out,
+            "undid #{}: {}",
+            e.id,
+            sanitize_line(&e.change.describe())
+        )?,
         None => writeln!(out, "nothing to undo for {name}")?,
     }
     Ok(())
@@ -281,11 +330,15 @@ fn history(store: &Store, name: &str, as_json: bool, out: &mut dyn Write) -> any
         return Ok(());
     }
     if events.is_empty() {
-        writeln!(out, "nothing recorded for {name} yet")?;
+        writeln!(out, "nothing recorded for {} yet", sanitize_line(name))?;
     }
     let undone: BTreeSet<EventId> = whereto::store::undone_ids(&events);
     for e in &events {
-        writeln!(out, "{}", history_line(e, undone.contains(&e.id)))?;
+        writeln!(
+            out,
+            "{}",
+            sanitize_line(&history_line(e, undone.contains(&e.id)))
+        )?;
     }
     Ok(())
 }
@@ -317,22 +370,12 @@ fn export(
 ) -> anyhow::Result<()> {
     let text = serde_json::to_string_pretty(&store.export_profile(name)?)? + "\n";
     match file {
-        None => out.write_all(text.as_bytes())?,
-        Some(path) => {
-            write_atomically(path, &text)?;
+        Some(path) if !whereto::output::is_stdout(path) => {
+            whereto::output::write_file(path, text.as_bytes())?;
             eprintln!("exported {name} to {}", path.display());
         }
+        _ => out.write_all(text.as_bytes())?,
     }
-    Ok(())
-}
-
-/// Write via a temporary file and rename, so a crash never leaves half a file.
-fn write_atomically(path: &Path, text: &str) -> anyhow::Result<()> {
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".tmp");
-    let tmp = PathBuf::from(tmp);
-    std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))?;
     Ok(())
 }
 
@@ -343,8 +386,8 @@ fn import(
     replace: bool,
     out: &mut dyn Write,
 ) -> anyhow::Result<()> {
-    let text =
-        std::fs::read_to_string(file).with_context(|| format!("reading {}", file.display()))?;
+    let text = whereto::input::read_text(file, whereto::input::MAX_PROFILE_BYTES)
+        .with_context(|| format!("cannot read the profile file {}", file.display()))?;
     let value: Value = serde_json::from_str(&text).with_context(|| {
         format!(
             "{} is not a whereto profile file (not valid JSON)",
@@ -358,6 +401,6 @@ fn import(
     let w = st
         .weights
         .map_or_else(|| "no weights yet".to_string(), |w| w.to_string());
-    writeln!(out, "imported profile '{name}': {w}")?;
+    writeln!(out, "imported profile '{}': {w}", sanitize_line(&name))?;
     Ok(())
 }

@@ -34,16 +34,46 @@ pub fn run(args: &QuestionnaireArgs, db: &Path) -> anyhow::Result<()> {
         .as_deref()
         .map(questionnaire::parse_answers_csv)
         .transpose()?;
-    let scope = args.scene.as_deref();
-    if scope.is_some_and(|s| s.trim().is_empty()) {
+    if args.scene.as_deref().is_some_and(|s| s.trim().is_empty()) {
         anyhow::bail!("--scene needs a scene id (leave it out to answer for all rooms)");
     }
-    let store = Store::open(db)?;
+    // Answers for a room are kept under its scene id: the scene must exist.
+    let scene_id = match args.scene.as_deref() {
+        Some(s) => Some(
+            whereto::input::load_scene(s)
+                .with_context(|| {
+                    format!(
+                        "--scene '{}': answers for one room need an existing scene",
+                        whereto::text::sanitize_snippet(s, 80)
+                    )
+                })?
+                .id,
+        ),
+        None => None,
+    };
+    let args = &QuestionnaireArgs {
+        scene: scene_id,
+        ..args.clone()
+    };
+    let scope = args.scene.as_deref();
+    let store = super::common::open_store(db)?;
+    let result = run_with(&store, args, values, scope);
+    super::common::print_store_warnings(&store);
+    result
+}
+
+fn run_with(
+    store: &Store,
+    args: &QuestionnaireArgs,
+    values: Option<[u8; N_ITEMS]>,
+    scope: Option<&str>,
+) -> anyhow::Result<()> {
+    let store = store;
     store.ensure_user(&args.user)?;
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     if let Some(values) = values {
-        store_all(&store, args, values)?;
+        store_all(store, args, values)?;
         return print_summary(&mut out, &store.state(&args.user, scope)?);
     }
     if args.restart {
@@ -51,7 +81,7 @@ pub fn run(args: &QuestionnaireArgs, db: &Path) -> anyhow::Result<()> {
     }
     let stdin = std::io::stdin();
     let echo = !stdin.is_terminal();
-    ask(&store, &args.user, scope, &mut stdin.lock(), &mut out, echo)
+    ask(store, &args.user, scope, &mut stdin.lock(), &mut out, echo)
 }
 
 fn restart_event(scope: Option<&str>) -> NewEvent {
@@ -75,7 +105,7 @@ fn store_all(store: &Store, args: &QuestionnaireArgs, values: [u8; N_ITEMS]) -> 
 /// Where the answers hold, for messages.
 fn scope_label(scope: Option<&str>) -> String {
     match scope {
-        Some(s) => format!("the scene '{s}'"),
+        Some(s) => format!("the scene '{}'", whereto::text::sanitize_snippet(s, 80)),
         None => "all rooms".to_string(),
     }
 }
@@ -161,13 +191,15 @@ fn ask_item(
     loop {
         write!(out, "answer [1-5]: ")?;
         out.flush()?;
-        let mut line = String::new();
-        if input.read_line(&mut line).context("reading the answer")? == 0 {
+        // Invalid UTF-8 reads lossily: an answer not understood, asked again.
+        let Some(line) = whereto::input::read_line_lossy(input, whereto::input::MAX_LINE_BYTES)
+            .context("reading the answer")?
+        else {
             writeln!(out)?;
             return Ok(None);
-        }
+        };
         if echo {
-            writeln!(out, "{}", line.trim_end())?;
+            writeln!(out, "{}", whereto::text::sanitize_line(line.trim_end()))?;
         }
         if matches!(line.trim(), "q" | "quit") {
             return Ok(None);
@@ -203,6 +235,7 @@ fn print_summary(out: &mut dyn Write, st: &ProfileState) -> anyhow::Result<()> {
         Some(w) => {
             writeln!(out, "Weights ({}):", st.weights_source)?;
             write_weight_bars(out, w)?;
+            writeln!(out, "{}", whereto::profile::plain_words(w))?;
         }
         None => writeln!(
             out,

@@ -22,7 +22,7 @@ pub struct TuiArgs {
     #[command(flatten)]
     pub planner: PlannerArgs,
     #[command(flatten)]
-    pub llm: whereto::llm::LlmArgs,
+    pub llm: super::llm_args::LlmArgs,
 }
 
 impl Default for PlannerArgs {

@@ -1,8 +1,9 @@
 //! Chat-completions backends: the synchronous [`ChatBackend`] boundary, the real
-//! [`HttpBackend`] (reqwest on its own tokio runtime) and [`build_backend`].
+//! [`HttpBackend`] (reqwest on its own tokio runtime). Choosing a backend for `--llm` is
+//! [`super::backend::build_backend`].
 
-use super::config::{LlmChoice, LlmConfig, ResolvedLlm};
-use super::replay::{RecordingBackend, ReplayBackend};
+use super::config::LlmConfig;
+use super::redact::Redactor;
 use super::{LlmError, Problem, sanitize_snippet};
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
@@ -106,31 +107,19 @@ pub(crate) fn hex_sha256(bytes: &[u8]) -> String {
     digest.iter().map(|b| format!("{b:02x}")).collect()
 }
 
-/// The backend for a resolved `--llm` choice; `None` for `off`.
-pub fn build_backend(resolved: &ResolvedLlm) -> Result<Option<Box<dyn ChatBackend>>, LlmError> {
-    let cfg = &resolved.config;
-    Ok(match &resolved.choice {
-        LlmChoice::Off => None,
-        LlmChoice::OpenAi | LlmChoice::Ollama => Some(Box::new(HttpBackend::new(cfg.clone())?)),
-        LlmChoice::Replay(path) => {
-            let model = cfg.model_given.then_some(cfg.model.as_str());
-            Some(Box::new(ReplayBackend::open(path, model)?))
-        }
-        LlmChoice::Record(path) => Some(Box::new(RecordingBackend::new(
-            HttpBackend::new(cfg.clone())?,
-            path,
-        )?)),
-    })
-}
-
 /// The real client: OpenAI-compatible chat completions over reqwest, with timeouts and
 /// retries (429 and 5xx with exponential backoff honouring `Retry-After`; never 401/403
 /// or `insufficient_quota`; a timeout once).
 pub struct HttpBackend {
     config: LlmConfig,
+    redactor: Redactor,
     client: reqwest::Client,
     rt: Option<tokio::runtime::Runtime>,
 }
+
+/// Largest reply body read from a server; a longer one is refused (and never held in
+/// memory whole).
+pub const MAX_REPLY_BYTES: usize = 8 * 1024 * 1024;
 
 impl std::fmt::Debug for HttpBackend {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -142,8 +131,12 @@ impl std::fmt::Debug for HttpBackend {
 
 impl HttpBackend {
     pub fn new(config: LlmConfig) -> Result<Self, LlmError> {
+        let redactor = Redactor::new(
+            &config.base_url,
+            config.api_key.as_ref().map(|k| k.expose()),
+        );
         let err = |detail: String| LlmError::Server {
-            server: config.base_url.clone(),
+            server: redactor.shown_url().to_string(),
             model: config.model.clone(),
             problem: Problem::Transport { detail },
         };
@@ -151,7 +144,7 @@ impl HttpBackend {
             .connect_timeout(config.connect_timeout)
             .read_timeout(config.read_timeout)
             .build()
-            .map_err(|e| err(format!("cannot build the HTTP client: {e}")))?;
+            .map_err(|e| err(redactor.text(&format!("cannot build the HTTP client: {e}"))))?;
         let rt = tokio::runtime::Builder::new_multi_thread()
             .worker_threads(1)
             .thread_name("whereto-llm")
@@ -160,6 +153,7 @@ impl HttpBackend {
             .map_err(|e| err(format!("cannot start the async runtime: {e}")))?;
         Ok(HttpBackend {
             config,
+            redactor,
             client,
             rt: Some(rt),
         })
@@ -171,7 +165,7 @@ impl HttpBackend {
 
     fn error(&self, problem: Problem) -> LlmError {
         LlmError::Server {
-            server: self.config.base_url.clone(),
+            server: self.redactor.shown_url().to_string(),
             model: self.config.model.clone(),
             problem,
         }
@@ -194,7 +188,12 @@ impl ChatBackend for HttpBackend {
                 detail: "the client was shut down".into(),
             }));
         };
-        let fut = send_with_retries(self.client.clone(), self.config.clone(), req.clone());
+        let fut = send_with_retries(
+            self.client.clone(),
+            self.config.clone(),
+            self.redactor.clone(),
+            req.clone(),
+        );
         // Run on our own runtime and wait on a plain channel: works from a plain thread and
         // from inside another runtime (no nested block_on).
         let (tx, rx) = std::sync::mpsc::channel();
@@ -208,8 +207,10 @@ impl ChatBackend for HttpBackend {
             })),
         }
     }
+    /// The base URL without its user name, password or secret query values: what
+    /// messages, cache keys and recordings see.
     fn base_url(&self) -> &str {
-        &self.config.base_url
+        self.redactor.shown_url()
     }
     fn model(&self) -> &str {
         &self.config.model
@@ -257,9 +258,50 @@ fn retry_after(headers: &reqwest::header::HeaderMap) -> Option<Duration> {
     (secs.is_finite() && secs >= 0.0).then(|| Duration::from_secs_f64(secs.min(3600.0)))
 }
 
+/// Why a body could not be read in full.
+enum BodyError {
+    Timeout,
+    TooLarge,
+    Other(String),
+}
+
+/// Read a reply body in chunks: at most [`MAX_REPLY_BYTES`], and all of it within
+/// `within` (a server that drips one byte a second does not hold the client).
+async fn read_body(resp: reqwest::Response, within: Duration) -> Result<String, BodyError> {
+    if resp
+        .content_length()
+        .is_some_and(|n| n > MAX_REPLY_BYTES as u64)
+    {
+        return Err(BodyError::TooLarge);
+    }
+    let read = async move {
+        let mut resp = resp;
+        let mut body: Vec<u8> = Vec::new();
+        loop {
+            match resp.chunk().await {
+                Ok(Some(chunk)) => {
+                    if body.len() + chunk.len() > MAX_REPLY_BYTES {
+                        return Err(BodyError::TooLarge);
+                    }
+                    body.extend_from_slice(&chunk);
+                }
+                Ok(None) => break,
+                Err(e) if e.is_timeout() => return Err(BodyError::Timeout),
+                Err(e) => return Err(BodyError::Other(e.to_string())),
+            }
+        }
+        Ok(String::from_utf8_lossy(&body).into_owned())
+    };
+    match tokio::time::timeout(within, read).await {
+        Ok(r) => r,
+        Err(_) => Err(BodyError::Timeout),
+    }
+}
+
 async fn send_with_retries(
     client: reqwest::Client,
     config: LlmConfig,
+    redactor: Redactor,
     req: ChatRequest,
 ) -> Result<ChatReply, Problem> {
     let url = format!("{}/chat/completions", config.base_url);
@@ -273,7 +315,12 @@ async fn send_with_retries(
     let mut timeouts: u32 = 0;
     loop {
         attempts += 1;
-        let mut rb = client.post(&url).json(&body);
+        // An overall deadline per attempt, on top of the read timeout (which restarts with
+        // every byte): connecting, the headers and the whole body.
+        let mut rb = client
+            .post(&url)
+            .timeout(config.connect_timeout + config.read_timeout)
+            .json(&body);
         if let Some(key) = &config.api_key {
             rb = rb.bearer_auth(key.expose());
         }
@@ -301,31 +348,39 @@ async fn send_with_retries(
             }
             Err(e) if e.is_connect() => {
                 return Err(Problem::Connect {
-                    detail: connect_detail(&e),
+                    detail: redactor.text(&connect_detail(&e)),
                 });
             }
             Err(e) => {
                 return Err(Problem::Transport {
-                    detail: sanitize_snippet(&e.to_string(), 240),
+                    detail: sanitize_snippet(&redactor.text(&e.to_string()), 240),
                 });
             }
         };
         let status = resp.status().as_u16();
         let ra = retry_after(resp.headers());
-        let text = match resp.text().await {
+        let text = match read_body(resp, config.read_timeout).await {
             Ok(t) => t,
-            Err(e) if e.is_timeout() => {
+            Err(BodyError::Timeout) => {
                 if timeouts < 1 {
                     timeouts += 1;
                     continue;
                 }
                 return Err(timeout_problem());
             }
-            Err(e) => {
+            Err(BodyError::TooLarge) => {
+                return Err(Problem::BadReply {
+                    detail: format!(
+                        "the reply is larger than {} MiB; refused",
+                        MAX_REPLY_BYTES / (1024 * 1024)
+                    ),
+                });
+            }
+            Err(BodyError::Other(e)) => {
                 return Err(Problem::BadReply {
                     detail: format!(
                         "the reply body could not be read ({})",
-                        sanitize_snippet(&e.to_string(), 200)
+                        sanitize_snippet(&redactor.text(&e), 200)
                     ),
                 });
             }
@@ -333,6 +388,8 @@ async fn send_with_retries(
         if (200..300).contains(&status) {
             return parse_completion(&text);
         }
+        // An error body may echo the key or the URL: never keep them.
+        let text = redactor.text(&text);
         let detail = error_detail(&text);
         let status_problem = |attempts| Problem::Status {
             status,

@@ -18,7 +18,8 @@
 //! ```
 //!
 //! The API key comes only from `OPENAI_API_KEY` or the config file — never from a flag —
-//! and is held in a [`Secret`] that prints as `[redacted]`.
+//! and is held in a [`Secret`] that prints as `[redacted]`. (The clap arguments live in
+//! the binary, `src/cli/llm_args.rs`; they convert into [`LlmOptions`].)
 
 use super::LlmError;
 use serde::Deserialize;
@@ -150,8 +151,8 @@ impl Backoff {
     }
 }
 
-/// Settings of one OpenAI-compatible server.
-#[derive(Debug, Clone, PartialEq)]
+/// Settings of one OpenAI-compatible server. `Debug` shows the base URL redacted.
+#[derive(Clone, PartialEq)]
 pub struct LlmConfig {
     /// Base URL without a trailing slash, e.g. `https://api.openai.com/v1`.
     pub base_url: String,
@@ -169,6 +170,22 @@ pub struct LlmConfig {
     /// (a small local model may otherwise ramble until its context is full) and unset for
     /// remote servers (some OpenAI models refuse the parameter).
     pub max_tokens: Option<u32>,
+}
+
+impl fmt::Debug for LlmConfig {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("LlmConfig")
+            .field("base_url", &super::redact::url(&self.base_url))
+            .field("model", &self.model)
+            .field("model_given", &self.model_given)
+            .field("api_key", &self.api_key)
+            .field("connect_timeout", &self.connect_timeout)
+            .field("read_timeout", &self.read_timeout)
+            .field("max_retries", &self.max_retries)
+            .field("backoff", &self.backoff)
+            .field("max_tokens", &self.max_tokens)
+            .finish()
+    }
 }
 
 impl LlmConfig {
@@ -208,56 +225,22 @@ pub fn is_local(url: &str) -> bool {
     }
 }
 
-/// The `--llm` option and the server flags, for `#[command(flatten)]` into any command
-/// that may call the LLM (`priors`, `plan`, `chat`).
-#[derive(clap::Args, Debug, Clone, Default, PartialEq)]
-pub struct LlmArgs {
-    /// Where commonsense priors come from: openai | ollama | replay:FILE | record:FILE | off
-    /// [default: off, or `llm` in the config file].
-    #[arg(
-        long = "llm",
-        value_name = "BACKEND",
-        env = "WHERETO_LLM",
-        hide_env_values = true
-    )]
+/// What the person chose for the LLM (the `--llm` flags, already parsed by the shell:
+/// `whereto`'s command line converts its clap arguments into this). `None` = not given.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LlmOptions {
+    /// openai | ollama | replay:FILE | record:FILE | off.
     pub llm: Option<LlmChoice>,
-    /// Base URL of the OpenAI-compatible server [env: OPENAI_BASE_URL; default
-    /// https://api.openai.com/v1, or http://127.0.0.1:11434/v1 for ollama].
-    #[arg(long = "llm-base-url", value_name = "URL")]
     pub base_url: Option<String>,
-    /// Model name sent to the server [default gpt-4o-mini; llama3.2 for ollama].
-    #[arg(
-        long = "llm-model",
-        value_name = "MODEL",
-        env = "WHERETO_LLM_MODEL",
-        hide_env_values = true
-    )]
     pub model: Option<String>,
-    /// Read timeout in seconds [default 60; 300 for a server on this machine].
-    #[arg(
-        long = "llm-timeout",
-        value_name = "SECS",
-        env = "WHERETO_LLM_TIMEOUT",
-        hide_env_values = true
-    )]
+    /// Read timeout in seconds (at least 1).
     pub timeout_secs: Option<u64>,
-    /// Connect timeout in seconds [default 10].
-    #[arg(long = "llm-connect-timeout", value_name = "SECS")]
+    /// Connect timeout in seconds (at least 1).
     pub connect_timeout_secs: Option<u64>,
-    /// Retries for HTTP 429 and 5xx [default 3].
-    #[arg(long = "llm-retries", value_name = "N")]
     pub max_retries: Option<u32>,
-    /// Cap on reply tokens (`max_tokens`) [default 4096 for a server on this machine,
-    /// unset otherwise; 0 = never send it].
-    #[arg(long = "llm-max-tokens", value_name = "N")]
+    /// 0 = never send `max_tokens`.
     pub max_tokens: Option<u32>,
-    /// Config file [default: $XDG_CONFIG_HOME/whereto/config.toml].
-    #[arg(
-        long = "llm-config",
-        value_name = "FILE",
-        env = "WHERETO_CONFIG",
-        hide_env_values = true
-    )]
+    /// The config file; `None` = the default one.
     pub config: Option<PathBuf>,
 }
 
@@ -273,7 +256,7 @@ struct ConfigFile {
     max_tokens: Option<u32>,
 }
 
-/// The outcome of resolving [`LlmArgs`]: the choice, the server settings and any
+/// The outcome of resolving [`LlmOptions`]: the choice, the server settings and any
 /// warnings for the person (e.g. a config file holding a key that others can read).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ResolvedLlm {
@@ -287,7 +270,7 @@ pub fn default_config_path() -> Option<PathBuf> {
     dirs::config_dir().map(|d| d.join("whereto").join("config.toml"))
 }
 
-impl LlmArgs {
+impl LlmOptions {
     /// Resolve against the process environment and the default config file.
     pub fn resolve(&self) -> Result<ResolvedLlm, LlmError> {
         self.resolve_with(&|k| std::env::var(k).ok(), default_config_path().as_deref())
@@ -338,7 +321,8 @@ impl LlmArgs {
             Ok(u) if u.scheme() == "http" || u.scheme() == "https" => {}
             _ => {
                 return Err(LlmError::Config(format!(
-                    "base URL {base_url:?} is not an http(s) URL"
+                    "base URL {:?} is not an http(s) URL",
+                    crate::text::sanitize_snippet(&super::redact::url(&base_url), 120)
                 )));
             }
         }
@@ -377,10 +361,16 @@ impl LlmArgs {
         config.model_given = model_given;
         config.api_key = api_key;
         if let Some(s) = self.timeout_secs.or(file.timeout_secs) {
-            config.read_timeout = Duration::from_secs(s.max(1));
+            config.read_timeout = Duration::from_secs(positive_secs(
+                s,
+                "the read timeout (--llm-timeout, WHERETO_LLM_TIMEOUT, timeout_secs)",
+            )?);
         }
         if let Some(s) = self.connect_timeout_secs.or(file.connect_timeout_secs) {
-            config.connect_timeout = Duration::from_secs(s.max(1));
+            config.connect_timeout = Duration::from_secs(positive_secs(
+                s,
+                "the connect timeout (--llm-connect-timeout, connect_timeout_secs)",
+            )?);
         }
         if let Some(n) = self.max_retries.or(file.max_retries) {
             config.max_retries = n.min(10);
@@ -396,15 +386,35 @@ impl LlmArgs {
     }
 }
 
+/// Longest timeout accepted, in seconds (a day).
+pub const MAX_TIMEOUT_SECS: u64 = 86_400;
+
+/// A timeout of 1 s to a day; 0 is refused (it is not "no timeout").
+fn positive_secs(s: u64, what: &str) -> Result<u64, LlmError> {
+    match s {
+        0 => Err(LlmError::Config(format!(
+            "{what} must be at least 1 second; 0 would give up at once (there is no \"no timeout\")"
+        ))),
+        s if s > MAX_TIMEOUT_SECS => Err(LlmError::Config(format!(
+            "{what} must be at most {MAX_TIMEOUT_SECS} seconds, got {s}"
+        ))),
+        s => Ok(s),
+    }
+}
+
+/// Largest config file read.
+pub const MAX_CONFIG_BYTES: u64 = 1024 * 1024;
+
 fn read_config(path: &Path, required: bool) -> Result<ConfigFile, LlmError> {
-    let text = match std::fs::read_to_string(path) {
+    use crate::input::{ReadError, read_text};
+    let text = match read_text(path, MAX_CONFIG_BYTES) {
         Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound && !required => {
+        Err(ReadError::Io(e)) if e.kind() == std::io::ErrorKind::NotFound && !required => {
             return Ok(ConfigFile::default());
         }
         Err(e) => {
             return Err(LlmError::Config(format!(
-                "cannot read {}: {e}",
+                "cannot read the config file {}: {e}",
                 path.display()
             )));
         }
@@ -473,7 +483,9 @@ mod tests {
 
     #[test]
     fn default_is_off_and_keyless() {
-        let r = LlmArgs::default().resolve_with(&env_of(&[]), None).unwrap();
+        let r = LlmOptions::default()
+            .resolve_with(&env_of(&[]), None)
+            .unwrap();
         assert_eq!(r.choice, LlmChoice::Off);
         assert_eq!(r.config.base_url, OPENAI_BASE_URL);
         assert!(r.config.api_key.is_none());
@@ -490,7 +502,7 @@ mod tests {
         )
         .unwrap();
         // File only.
-        let r = LlmArgs::default()
+        let r = LlmOptions::default()
             .resolve_with(&env_of(&[]), Some(&path))
             .unwrap();
         assert_eq!(r.choice, LlmChoice::OpenAi);
@@ -503,11 +515,13 @@ mod tests {
             ("OPENAI_BASE_URL", "http://env.example/v1/"),
             ("OPENAI_API_KEY", "sk-env"),
         ]);
-        let r = LlmArgs::default().resolve_with(&env, Some(&path)).unwrap();
+        let r = LlmOptions::default()
+            .resolve_with(&env, Some(&path))
+            .unwrap();
         assert_eq!(r.config.base_url, "http://env.example/v1");
         assert_eq!(r.config.api_key.as_ref().unwrap().expose(), "sk-env");
         // Flags beat env.
-        let args = LlmArgs {
+        let args = LlmOptions {
             base_url: Some("http://flag.example/v1".into()),
             model: Some("flag-model".into()),
             timeout_secs: Some(3),
@@ -521,7 +535,7 @@ mod tests {
 
     #[test]
     fn ollama_has_no_key_and_its_own_url() {
-        let args = LlmArgs {
+        let args = LlmOptions {
             llm: Some(LlmChoice::Ollama),
             ..Default::default()
         };
@@ -558,14 +572,14 @@ mod tests {
         let path = dir.path().join("config.toml");
         std::fs::write(&path, "api_key = \"sk-file\"\n").unwrap();
         std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o644)).unwrap();
-        let r = LlmArgs::default()
+        let r = LlmOptions::default()
             .resolve_with(&env_of(&[]), Some(&path))
             .unwrap();
         assert_eq!(r.warnings.len(), 1, "{:?}", r.warnings);
         assert!(r.warnings[0].contains("chmod 600"));
         assert!(!r.warnings[0].contains("sk-file"));
         std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o600)).unwrap();
-        let r = LlmArgs::default()
+        let r = LlmOptions::default()
             .resolve_with(&env_of(&[]), Some(&path))
             .unwrap();
         assert!(r.warnings.is_empty());
@@ -576,12 +590,46 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("config.toml");
         std::fs::write(&path, "api_key = \"sk-secret\" nonsense\n").unwrap();
-        let e = LlmArgs::default()
+        let e = LlmOptions::default()
             .resolve_with(&env_of(&[]), Some(&path))
             .unwrap_err();
         let msg = e.to_string();
         assert!(msg.contains("not valid TOML"), "{msg}");
         assert!(!msg.contains("sk-secret"), "{msg}");
+    }
+
+    #[test]
+    fn zero_timeouts_are_refused() {
+        let args = LlmOptions {
+            timeout_secs: Some(0),
+            ..Default::default()
+        };
+        let e = args
+            .resolve_with(&env_of(&[]), None)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("at least 1 second"), "{e}");
+        let args = LlmOptions {
+            connect_timeout_secs: Some(0),
+            ..Default::default()
+        };
+        assert!(args.resolve_with(&env_of(&[]), None).is_err());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn config_must_be_a_regular_file() {
+        for p in ["/dev/zero", "/dev/null"] {
+            let args = LlmOptions {
+                config: Some(p.into()),
+                ..Default::default()
+            };
+            let e = args
+                .resolve_with(&env_of(&[]), None)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("not a regular file"), "{p}: {e}");
+        }
     }
 
     #[test]

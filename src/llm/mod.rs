@@ -7,9 +7,11 @@
 //! runtime and is safe to call from inside another runtime or from a TUI thread.
 //!
 //! Nothing a server returns is trusted: replies are parsed and validated locally,
-//! every string that may reach a terminal goes through [`sanitize`], and the API key is a
-//! [`Secret`] that never prints.
+//! every string that may reach a terminal goes through [`crate::text::sanitize`], the
+//! API key is a [`Secret`] that never prints, and the base URL's user:password and
+//! secret query values never leave [`redact`].
 
+pub mod backend;
 pub mod cache;
 pub mod client;
 pub mod config;
@@ -18,14 +20,14 @@ pub mod intent;
 pub mod json;
 pub mod priors;
 pub mod prompt;
+pub mod redact;
 pub mod replay;
 
-pub use crate::text::{sanitize, sanitize_snippet};
+use crate::text::sanitize_snippet;
+pub use backend::build_backend;
 pub use cache::{MemoryCache, PriorCache, cache_key};
-pub use client::{
-    ChatBackend, ChatMessage, ChatReply, ChatRequest, HttpBackend, build_backend, request_hash,
-};
-pub use config::{LlmArgs, LlmChoice, LlmConfig, ResolvedLlm, Secret};
+pub use client::{ChatBackend, ChatMessage, ChatReply, ChatRequest, HttpBackend, request_hash};
+pub use config::{LlmChoice, LlmConfig, LlmOptions, ResolvedLlm, Secret};
 pub use error::{LlmError, Problem};
 pub use intent::LlmIntent;
 pub use json::{FormatMode, JsonMeta, extract_json, json_request};

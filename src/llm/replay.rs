@@ -39,6 +39,9 @@ struct Line {
     reply: RecordedReply,
 }
 
+/// Largest recording read by [`ReplayBackend::open`].
+pub const MAX_RECORDING_BYTES: u64 = 64 * 1024 * 1024;
+
 /// Answers from a recording. Several recordings of the same request are replayed in
 /// order (the last one repeats).
 pub struct ReplayBackend {
@@ -58,8 +61,8 @@ impl ReplayBackend {
             file: file.clone(),
             detail,
         };
-        let text =
-            std::fs::read_to_string(path).map_err(|e| err(format!("cannot read it: {e}")))?;
+        let text = crate::input::read_text(path, MAX_RECORDING_BYTES)
+            .map_err(|e| err(format!("cannot read it: {e}")))?;
         let mut replies: HashMap<String, Vec<RecordedReply>> = HashMap::new();
         let mut first_model = None;
         for (n, line) in text.lines().enumerate() {
@@ -150,6 +153,21 @@ pub struct RecordingBackend<B> {
 
 impl<B: ChatBackend> RecordingBackend<B> {
     pub fn new(inner: B, path: &Path) -> Result<Self, LlmError> {
+        // Append only to a regular file (or a new one): never to a device, a FIFO or
+        // through a symlink.
+        if let Ok(m) = std::fs::symlink_metadata(path)
+            && !m.is_file()
+        {
+            let kind = if m.file_type().is_symlink() {
+                "a symbolic link"
+            } else {
+                crate::input::kind_of(m.file_type())
+            };
+            return Err(LlmError::Recording {
+                file: path.display().to_string(),
+                detail: format!("it is {kind}, not a regular file"),
+            });
+        }
         // Fail now, not after a paid request, when the file cannot be written.
         std::fs::OpenOptions::new()
             .create(true)

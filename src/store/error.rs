@@ -24,6 +24,34 @@ pub enum StoreError {
         found: i64,
         supported: i64,
     },
+    #[error(
+        "{} is read-only (file permissions), and this command changes it; \
+         the commands that only read (profile list/show/history/export, plan, explain) work on it",
+        path.display()
+    )]
+    ReadOnly { path: PathBuf },
+    #[error(
+        "cannot use database {}: the directory {} is not writable (permissions); \
+         SQLite needs to create the database and its -wal/-shm files there",
+        path.display(),
+        dir.display()
+    )]
+    DirNotWritable { path: PathBuf, dir: PathBuf },
+    #[error("cannot open database {}: {reason}", path.display())]
+    CannotOpen { path: PathBuf, reason: String },
+    #[error(
+        "{} is damaged ({detail}); refusing to write to it, and it was left untouched. \
+         Restore a backup, or recover it with `sqlite3 {} .recover`",
+        path.display(),
+        path.display()
+    )]
+    Damaged { path: PathBuf, detail: String },
+    #[error(
+        "{} has an invalid schema version {found} (a whereto database has 1 or more); \
+         it may be damaged or edited by hand, and it was left untouched",
+        path.display()
+    )]
+    BadSchema { path: PathBuf, found: i64 },
     #[error("no data directory on this platform; pass --db PATH or set WHERETO_DB")]
     NoDataDir,
     #[error("database error: {0}")]
@@ -32,10 +60,11 @@ pub enum StoreError {
     Migration(#[from] rusqlite_migration::Error),
     #[error("{}", unknown_user_message(name, known))]
     UnknownUser { name: String, known: Vec<String> },
-    #[error("invalid user name '{name}': {reason}")]
+    #[error("invalid user name '{}': {reason}", snippet(name))]
     InvalidUserName { name: String, reason: &'static str },
     #[error(
-        "user '{0}' already exists; pass --replace to overwrite it with the file's profile, or --as NAME to import under another name"
+        "user '{}' already exists; pass --replace to overwrite it with the file's profile, or --as NAME to import under another name",
+        snippet(.0)
     )]
     UserExists(String),
     #[error("profile file: {field}: {message}; nothing was imported")]
@@ -47,8 +76,14 @@ pub enum StoreError {
     NoWeights { user: String, answered: usize },
     #[error("nothing to undo for user '{0}'")]
     NothingToUndo(String),
-    #[error("invalid scene id '{0}': must not be empty")]
+    #[error("invalid scene id: {}", whereto_core::text::id_problem(.0))]
     InvalidScope(String),
+    #[error("refusing to record a {kind} event: {field}: {message}")]
+    InvalidEvent {
+        kind: &'static str,
+        field: String,
+        message: String,
+    },
     #[error("corrupt event {id} in the database: {message}")]
     CorruptEvent { id: i64, message: String },
     #[error(transparent)]
@@ -57,12 +92,19 @@ pub enum StoreError {
     Questionnaire(#[from] QuestionnaireError),
 }
 
+/// Untrusted text (a name, an id) quoted in a message: sanitised and cut to 80 characters.
+fn snippet(s: &str) -> String {
+    whereto_core::text::sanitize_snippet(s, 80)
+}
+
 fn unknown_user_message(name: &str, known: &[String]) -> String {
+    let name = snippet(name);
     if known.is_empty() {
         format!(
             "unknown user '{name}': no users yet; create one with whereto questionnaire --user NAME"
         )
     } else {
+        let known: Vec<String> = known.iter().map(|k| snippet(k)).collect();
         format!("unknown user '{name}'; known users: {}", known.join(", "))
     }
 }

@@ -64,6 +64,30 @@ pub struct ImportOptions {
 pub struct Store {
     conn: Connection,
     path: PathBuf,
+    skipped: Skipped,
+}
+
+/// Events that could not be read (a damaged or hand-edited row): skipped, never
+/// deleted, and reported once each through [`Store::take_warnings`].
+#[derive(Debug, Default)]
+struct Skipped {
+    events: std::sync::Mutex<std::collections::BTreeMap<EventId, String>>,
+    reported: std::sync::Mutex<std::collections::BTreeSet<EventId>>,
+}
+
+impl Skipped {
+    fn note(&self, user: &str, e: &StoreError) {
+        if let StoreError::CorruptEvent { id, message } = e {
+            let mut m = self.events.lock().unwrap_or_else(|p| p.into_inner());
+            m.entry(*id).or_insert_with(|| {
+                format!(
+                    "event {id} of user '{}' in the database is damaged ({}); it was skipped and is kept as it is",
+                    crate::text::sanitize_snippet(user, 80),
+                    crate::text::sanitize_snippet(message, 160)
+                )
+            });
+        }
+    }
 }
 
 impl std::fmt::Debug for Store {
@@ -90,6 +114,23 @@ impl Store {
         Ok(Store {
             conn,
             path: path.to_path_buf(),
+            skipped: Skipped::default(),
+        })
+    }
+
+    /// Open the database at `path` for reading only (see [`Store::open`] for writing):
+    /// nothing is created, migrated or written, so it works on a read-only file or in a
+    /// read-only directory. Without a database at `path` the store is empty (and still
+    /// nothing is created). Writes through it fail.
+    pub fn open_read_only(path: &Path) -> Result<Store> {
+        let conn = match open::open_read_only(path)? {
+            Some(conn) => conn,
+            None => open::open_memory()?,
+        };
+        Ok(Store {
+            conn,
+            path: path.to_path_buf(),
+            skipped: Skipped::default(),
         })
     }
 
@@ -98,12 +139,34 @@ impl Store {
         Ok(Store {
             conn: open::open_memory()?,
             path: PathBuf::from(":memory:"),
+            skipped: Skipped::default(),
         })
     }
 
     /// Where the database lives.
     pub fn path(&self) -> &Path {
         &self.path
+    }
+
+    /// Warnings not yet reported: one per damaged event met since the store was opened
+    /// (each names the event id; such events are skipped by history, state, export and
+    /// undo, and stay in the database untouched).
+    pub fn take_warnings(&self) -> Vec<String> {
+        let events = self
+            .skipped
+            .events
+            .lock()
+            .unwrap_or_else(|p| p.into_inner());
+        let mut reported = self
+            .skipped
+            .reported
+            .lock()
+            .unwrap_or_else(|p| p.into_inner());
+        events
+            .iter()
+            .filter(|(id, _)| reported.insert(**id))
+            .map(|(_, w)| w.clone())
+            .collect()
     }
 
     /// All user names, sorted.
@@ -147,7 +210,7 @@ impl Store {
         let mut ids = Vec::with_capacity(events.len());
         for e in events {
             let undoes = match e.change {
-                Change::Undo => match undo_target_in(&tx, uid)? {
+                Change::Undo => match undo_target_in(&tx, uid, user, &self.skipped)? {
                     Some(t) => Some(t),
                     None => return Err(StoreError::NothingToUndo(user.to_string())),
                 },
@@ -170,7 +233,7 @@ impl Store {
     ) -> Result<Option<Event>> {
         let tx = self.conn.unchecked_transaction()?;
         let uid = require_user_in(&tx, user)?;
-        let Some(target) = undo_target_in(&tx, uid)? else {
+        let Some(target) = undo_target_in(&tx, uid, user, &self.skipped)? else {
             return Ok(None);
         };
         let undo = NewEvent::new(Change::Undo, source)
@@ -185,7 +248,7 @@ impl Store {
     /// The user's events, oldest first.
     pub fn history(&self, user: &str) -> Result<Vec<Event>> {
         let uid = self.require_user(user)?;
-        events_of(&self.conn, uid)
+        events_of(&self.conn, uid, user, &self.skipped)
     }
 
     /// The user's current weights, answers and facts for `scene` (`None` = all rooms).
@@ -290,12 +353,13 @@ impl Store {
     }
 
     /// The user's profile file (format `whereto-profile` version 1, with full history).
+    /// A damaged event is left out (with a warning, see [`Store::take_warnings`]), and so
+    /// is an undo of it, so the file always imports.
     pub fn export_profile(&self, user: &str) -> Result<Value> {
-        Ok(profile_file::export(
-            user,
-            &self.history(user)?,
-            &now_rfc3339(),
-        ))
+        let mut events = self.history(user)?;
+        let ids: std::collections::BTreeSet<EventId> = events.iter().map(|e| e.id).collect();
+        events.retain(|e| e.undoes.is_none_or(|t| ids.contains(&t)));
+        Ok(profile_file::export(user, &events, &now_rfc3339()))
     }
 
     /// Import a profile file, all or nothing; returns the user name it was imported as.
@@ -420,13 +484,20 @@ fn insert_event(
     undoes: Option<EventId>,
 ) -> Result<EventId> {
     if let Some(s) = &e.scope
-        && s.trim().is_empty()
+        && !crate::text::is_valid_id(s)
     {
         return Err(StoreError::InvalidScope(s.clone()));
     }
+    // Write only what reads back: the same validation as reading a stored row.
+    let payload = e.change.payload();
+    Change::from_parts(e.change.kind(), &payload).map_err(|err| StoreError::InvalidEvent {
+        kind: e.change.kind(),
+        field: err.field,
+        message: err.message,
+    })?;
     conn.execute(
         "INSERT INTO events (user_id, at, kind, scope, source, words, payload, undoes) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
-        params![uid, at, e.change.kind(), e.scope, e.source.as_str(), e.words, e.change.payload().to_string(), undoes],
+        params![uid, at, e.change.kind(), e.scope, e.source.as_str(), e.words, payload.to_string(), undoes],
     )?;
     Ok(conn.last_insert_rowid())
 }
@@ -477,14 +548,22 @@ fn event_from_row(row: EventRow) -> Result<Event> {
     })
 }
 
-fn events_of(conn: &Connection, uid: UserId) -> Result<Vec<Event>> {
+/// The user's readable events, oldest first; a damaged row is skipped and noted.
+fn events_of(conn: &Connection, uid: UserId, user: &str, skipped: &Skipped) -> Result<Vec<Event>> {
     let mut st = conn.prepare(&format!(
         "SELECT {EVENT_COLUMNS} FROM events WHERE user_id = ?1 ORDER BY id"
     ))?;
     let rows = st
         .query_map([uid], read_row)?
         .collect::<rusqlite::Result<Vec<_>>>()?;
-    rows.into_iter().map(event_from_row).collect()
+    let mut events = Vec::with_capacity(rows.len());
+    for row in rows {
+        match event_from_row(row) {
+            Ok(e) => events.push(e),
+            Err(e) => skipped.note(user, &e),
+        }
+    }
+    Ok(events)
 }
 
 fn event_by_id(conn: &Connection, id: EventId) -> Result<Event> {
@@ -496,8 +575,13 @@ fn event_by_id(conn: &Connection, id: EventId) -> Result<Event> {
     event_from_row(row)
 }
 
-fn undo_target_in(conn: &Connection, uid: UserId) -> Result<Option<EventId>> {
-    Ok(undo_target(&events_of(conn, uid)?))
+fn undo_target_in(
+    conn: &Connection,
+    uid: UserId,
+    user: &str,
+    skipped: &Skipped,
+) -> Result<Option<EventId>> {
+    Ok(undo_target(&events_of(conn, uid, user, skipped)?))
 }
 
 #[cfg(test)]

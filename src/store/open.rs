@@ -13,11 +13,20 @@ pub const BUSY_TIMEOUT: Duration = Duration::from_secs(5);
 
 const SQLITE_MAGIC: &[u8; 16] = b"SQLite format 3\0";
 
-/// Open (creating if needed) and migrate the database at `path`.
+/// Open (creating if needed) and migrate the database at `path`. A damaged database
+/// (`PRAGMA quick_check`), a read-only one and one in a directory whereto cannot write
+/// are refused before anything is written, naming the cause.
 pub(super) fn open_connection(path: &Path) -> Result<Connection> {
-    inspect_existing(path)?;
+    let exists = inspect_existing(path, true)?;
     create_parent(path)?;
-    let mut conn = Connection::open(path)?;
+    check_writable(path, exists)?;
+    let mut conn = Connection::open_with_flags(
+        path,
+        OpenFlags::SQLITE_OPEN_READ_WRITE
+            | OpenFlags::SQLITE_OPEN_CREATE
+            | OpenFlags::SQLITE_OPEN_NO_MUTEX,
+    )
+    .map_err(|e| cannot_open(path, e))?;
     conn.busy_timeout(BUSY_TIMEOUT)?;
     // Another process may have created the file since the read-only look; look again
     // (reads only) before the first write.
@@ -28,6 +37,122 @@ pub(super) fn open_connection(path: &Path) -> Result<Connection> {
     conn.set_transaction_behavior(TransactionBehavior::Immediate);
     migrate(&mut conn, path)?;
     Ok(conn)
+}
+
+/// Open the database at `path` for reading only: nothing is created, migrated or
+/// written, so `profile list`, `profile show` and `plan` work on a read-only file or
+/// directory. `None` when there is no database yet (or an empty file): nobody is stored.
+pub(super) fn open_read_only(path: &Path) -> Result<Option<Connection>> {
+    if !inspect_existing(path, false)? {
+        return Ok(None);
+    }
+    let flags = OpenFlags::SQLITE_OPEN_READ_ONLY
+        | OpenFlags::SQLITE_OPEN_NO_MUTEX
+        | OpenFlags::SQLITE_OPEN_URI;
+    let conn = Connection::open_with_flags(path, flags).map_err(|e| cannot_open(path, e))?;
+    conn.busy_timeout(BUSY_TIMEOUT)?;
+    let readable = conn.query_row("SELECT count(*) FROM sqlite_master", [], |r| {
+        r.get::<_, i64>(0)
+    });
+    let conn = match readable {
+        Ok(_) => conn,
+        // A WAL database whose directory is read-only and has no -shm file cannot be
+        // read the normal way; nothing can be writing to it then, so read it as
+        // immutable.
+        Err(_) => {
+            drop(conn);
+            let uri = format!("file:{}?immutable=1", uri_path(path));
+            let c = Connection::open_with_flags(uri, flags).map_err(|e| cannot_open(path, e))?;
+            c.query_row("SELECT count(*) FROM sqlite_master", [], |r| {
+                r.get::<_, i64>(0)
+            })
+            .map_err(|e| cannot_open(path, e))?;
+            c
+        }
+    };
+    check_schema(&conn, path)?;
+    let version: i64 = conn.pragma_query_value(None, "user_version", |r| r.get(0))?;
+    if version == 0 {
+        return Ok(None);
+    }
+    Ok(Some(conn))
+}
+
+/// `path` for an SQLite URI (`%`, `?` and `#` percent-encoded).
+fn uri_path(path: &Path) -> String {
+    let abs = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    let mut out = String::new();
+    for c in abs.to_string_lossy().chars() {
+        match c {
+            '%' => out.push_str("%25"),
+            '?' => out.push_str("%3f"),
+            '#' => out.push_str("%23"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// Map an SQLite open failure to its cause: permissions, or something else.
+fn cannot_open(path: &Path, e: rusqlite::Error) -> StoreError {
+    let dir = parent_dir(path);
+    if !dir_writable(dir) {
+        return StoreError::DirNotWritable {
+            path: path.to_path_buf(),
+            dir: dir.to_path_buf(),
+        };
+    }
+    StoreError::CannotOpen {
+        path: path.to_path_buf(),
+        reason: e.to_string(),
+    }
+}
+
+fn parent_dir(path: &Path) -> &Path {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    }
+}
+
+#[cfg(unix)]
+fn access(path: &Path, mode: libc::c_int) -> bool {
+    use std::os::unix::ffi::OsStrExt;
+    let Ok(c) = std::ffi::CString::new(path.as_os_str().as_bytes()) else {
+        return false;
+    };
+    // SAFETY: `c` is a valid NUL-terminated path for the duration of the call.
+    unsafe { libc::access(c.as_ptr(), mode) == 0 }
+}
+
+#[cfg(unix)]
+fn dir_writable(dir: &Path) -> bool {
+    access(dir, libc::W_OK | libc::X_OK)
+}
+
+#[cfg(not(unix))]
+fn dir_writable(_dir: &Path) -> bool {
+    true
+}
+
+/// Before writing: the file (when it exists) and its directory (SQLite creates the
+/// `-wal` and `-shm` files there) must be writable.
+fn check_writable(path: &Path, exists: bool) -> Result<()> {
+    #[cfg(unix)]
+    if exists && !access(path, libc::W_OK) {
+        return Err(StoreError::ReadOnly {
+            path: path.to_path_buf(),
+        });
+    }
+    let dir = parent_dir(path);
+    if !dir_writable(dir) {
+        return Err(StoreError::DirNotWritable {
+            path: path.to_path_buf(),
+            dir: dir.to_path_buf(),
+        });
+    }
+    let _ = exists;
+    Ok(())
 }
 
 /// An in-memory database with the full schema (tests, dry runs).
@@ -59,12 +184,13 @@ fn not_whereto(path: &Path, reason: impl Into<String>) -> StoreError {
 }
 
 /// Refuse an existing file that is not a whereto database of a version we know,
-/// without writing to it: first its header bytes, then a read-only SQLite look.
-/// A missing or empty file is a new database.
-fn inspect_existing(path: &Path) -> Result<()> {
+/// without writing to it: first its header bytes, then a read-only SQLite look (with
+/// `PRAGMA quick_check` when the database is about to be written). A missing or empty
+/// file is a new database: returns whether there is a database to open.
+fn inspect_existing(path: &Path, for_writing: bool) -> Result<bool> {
     let meta = match std::fs::metadata(path) {
         Ok(m) => m,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(false),
         Err(source) => {
             return Err(StoreError::Io {
                 path: path.to_path_buf(),
@@ -72,20 +198,57 @@ fn inspect_existing(path: &Path) -> Result<()> {
             });
         }
     };
-    if meta.is_dir() {
-        return Err(not_whereto(path, "it is a directory"));
+    if !meta.is_file() {
+        return Err(not_whereto(
+            path,
+            format!(
+                "it is {}, not a database file",
+                crate::input::kind_of(meta.file_type())
+            ),
+        ));
     }
     if meta.len() == 0 {
-        return Ok(());
+        return Ok(false);
+    }
+    #[cfg(unix)]
+    if !access(path, libc::R_OK) {
+        return Err(StoreError::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::from(std::io::ErrorKind::PermissionDenied),
+        });
     }
     check_header(path)?;
     let ro = Connection::open_with_flags(
         path,
         OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX,
     )
-    .map_err(|e| not_whereto(path, format!("SQLite cannot open it: {e}")))?;
+    .map_err(|e| cannot_open(path, e))?;
     ro.busy_timeout(BUSY_TIMEOUT)?;
-    check_schema(&ro, path)
+    if !for_writing {
+        return Ok(true);
+    }
+    check_schema(&ro, path)?;
+    quick_check(&ro, path)?;
+    Ok(true)
+}
+
+/// `PRAGMA quick_check`: refuse to write into a damaged database.
+fn quick_check(conn: &Connection, path: &Path) -> Result<()> {
+    let damaged = |detail: String| StoreError::Damaged {
+        path: path.to_path_buf(),
+        detail: whereto_core::text::sanitize_snippet(&detail, 200),
+    };
+    let mut st = conn
+        .prepare("PRAGMA quick_check(5)")
+        .map_err(|e| damaged(e.to_string()))?;
+    let rows: Vec<String> = st
+        .query_map([], |r| r.get(0))
+        .and_then(|rows| rows.collect())
+        .map_err(|e| damaged(e.to_string()))?;
+    if rows.len() == 1 && rows[0] == "ok" {
+        return Ok(());
+    }
+    Err(damaged(rows.join("; ")))
 }
 
 /// The 100-byte SQLite header: magic string, and `application_id` (bytes 68..72).
@@ -134,8 +297,23 @@ fn check_schema(conn: &Connection, path: &Path) -> Result<()> {
             [],
             |r| Ok((r.get(0)?, r.get(1)?, r.get(2)?)),
         )
-        .map_err(|e| not_whereto(path, e.to_string()))?;
+        .map_err(|e| match e.sqlite_error_code() {
+            Some(rusqlite::ErrorCode::DatabaseCorrupt) => StoreError::Damaged {
+                path: path.to_path_buf(),
+                detail: e.to_string(),
+            },
+            Some(rusqlite::ErrorCode::CannotOpen | rusqlite::ErrorCode::PermissionDenied) => {
+                cannot_open(path, e)
+            }
+            _ => not_whereto(path, e.to_string()),
+        })?;
     if app_id == i64::from(APPLICATION_ID) {
+        if version < 0 {
+            return Err(StoreError::BadSchema {
+                path: path.to_path_buf(),
+                found: version,
+            });
+        }
         if version > SCHEMA_VERSION {
             return Err(StoreError::TooNew {
                 path: path.to_path_buf(),

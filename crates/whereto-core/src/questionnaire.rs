@@ -112,26 +112,32 @@ pub const LIKERT: [&str; 5] = [
 pub enum QuestionnaireError {
     #[error("no answer given; type a number from 1 (strongly disagree) to 5 (strongly agree)")]
     Empty,
-    #[error("'{0}' is not a number; answer with 1 (strongly disagree) to 5 (strongly agree)")]
+    #[error("'{}' is not a number; answer with 1 (strongly disagree) to 5 (strongly agree)", snip(.0))]
     NotANumber(String),
-    #[error("{0} is outside the scale; answer with 1 (strongly disagree) to 5 (strongly agree)")]
+    #[error("{} is outside the scale; answer with 1 (strongly disagree) to 5 (strongly agree)", snip(.0))]
     OutOfRange(String),
     #[error(
         "expected {expected} answers (one per item, in the order spatial_1..3, habitual_1..3, semantic_1..3, commonsense_1..3), got {got}"
     )]
     WrongCount { expected: usize, got: usize },
-    #[error("answer {position} ('{value}'): {reason}")]
+    #[error("answer {position} ('{}'): {reason}", snip(value))]
     AtPosition {
         position: usize,
         value: String,
         reason: Box<QuestionnaireError>,
     },
     #[error(
-        "unknown questionnaire item '{0}' (expected one of spatial_1..3, habitual_1..3, semantic_1..3, commonsense_1..3)"
+        "unknown questionnaire item '{}' (expected one of spatial_1..3, habitual_1..3, semantic_1..3, commonsense_1..3)",
+        snip(.0)
     )]
     UnknownItem(String),
     #[error("questionnaire incomplete: {answered} of {N_ITEMS} items answered")]
     Incomplete { answered: usize },
+}
+
+/// Untrusted text quoted in an error: sanitised, cut to 80 characters.
+fn snip(s: &str) -> String {
+    crate::text::sanitize_snippet(s, 80)
 }
 
 /// Canonical index (0..12) of the item with this id.

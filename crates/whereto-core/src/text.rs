@@ -82,6 +82,57 @@ pub fn sanitize_line(s: &str) -> String {
         .collect()
 }
 
+/// Longest id (of an object, a receptacle or a scene), in bytes.
+pub const MAX_ID: usize = 64;
+
+/// Is `id` a valid id of a scene, object or receptacle: 1–64 characters from
+/// `[A-Za-z0-9_.-]` (the rule scene files follow)? Ids are what the store and profile
+/// files refer to, so nothing else — no control character, no bidirectional override —
+/// gets in through them.
+pub fn is_valid_id(id: &str) -> bool {
+    !id.is_empty()
+        && id.len() <= MAX_ID
+        && id
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+}
+
+/// Why `id` is not a valid id, quoting it safely (cut to 80 characters).
+pub fn id_problem(id: &str) -> String {
+    format!(
+        "expected an id of 1-{MAX_ID} characters from [A-Za-z0-9_.-], got \"{}\"",
+        sanitize_snippet(&id.escape_debug().to_string(), 80)
+    )
+}
+
+/// A number for a message, never longer than about a dozen characters: plain decimal
+/// (at most 6 decimals, trailing zeros dropped) for ordinary magnitudes, scientific
+/// notation (4 significant digits) for huge or tiny ones — `1e308` prints as `1e308`,
+/// not as 309 digits. Non-finite values print as `NaN`, `inf`, `-inf`.
+pub fn number(x: f64) -> String {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    let a = x.abs();
+    if a == 0.0 || (1e-4..1e9).contains(&a) {
+        let s = format!("{x:.6}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        return if s == "-0" { "0".into() } else { s.to_string() };
+    }
+    let s = format!("{x:.3e}");
+    match s.split_once('e') {
+        Some((mantissa, exp)) => {
+            let mantissa = if mantissa.contains('.') {
+                mantissa.trim_end_matches('0').trim_end_matches('.')
+            } else {
+                mantissa
+            };
+            format!("{mantissa}e{exp}")
+        }
+        None => s,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -105,6 +156,19 @@ mod tests {
         assert_eq!(sanitize("\u{1b}"), "");
         assert_eq!(sanitize("\u{1b}[31"), "");
         assert_eq!(sanitize("\u{1b}cz"), "z");
+    }
+
+    #[test]
+    fn numbers_print_short() {
+        assert_eq!(number(1e308), "1e308");
+        assert_eq!(number(-1.5e300), "-1.5e300");
+        assert_eq!(number(0.25), "0.25");
+        assert_eq!(number(0.1 + 0.2), "0.3");
+        assert_eq!(number(-5.0), "-5");
+        assert_eq!(number(0.0), "0");
+        assert_eq!(number(1.234_567e-7), "1.235e-7");
+        assert_eq!(number(f64::NAN), "NaN");
+        assert!(number(f64::MAX).len() < 16);
     }
 
     #[test]

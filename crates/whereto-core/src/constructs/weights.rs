@@ -58,15 +58,18 @@ impl fmt::Display for Construct {
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum WeightsError {
-    #[error("weight for {0} is not a number")]
+    #[error("weight for {0} is not a finite number")]
     NotANumber(&'static str),
-    #[error("weight for {0} is negative ({1}); weights must be >= 0")]
+    #[error("weight for {0} is negative ({n}); weights must be >= 0", n = crate::text::number(*.1))]
     Negative(&'static str, f64),
     #[error("all weights are zero; at least one construct must matter")]
     AllZero,
     #[error("expected 4 weights (spatial,habitual,semantic,commonsense), got {0}")]
     WrongCount(usize),
-    #[error("weight {position} ('{text}') is not a number")]
+    #[error(
+        "weight {position} ('{}') is not a number",
+        crate::text::sanitize_snippet(text, 40)
+    )]
     Unparsable { position: usize, text: String },
 }
 
@@ -76,6 +79,9 @@ pub struct Weights([f64; 4]);
 
 impl Weights {
     /// Validate and normalise raw weights: rejects NaN/infinite, negative and all-zero.
+    /// Normalising divides by the largest weight first, so huge weights (1e308 each)
+    /// cannot overflow the sum to infinity and turn into zeros; a result that is still
+    /// not finite is refused rather than stored.
     pub fn new(raw: [f64; 4]) -> Result<Weights, WeightsError> {
         for (c, &w) in Construct::ALL.iter().zip(raw.iter()) {
             if !w.is_finite() {
@@ -85,11 +91,22 @@ impl Weights {
                 return Err(WeightsError::Negative(c.key(), w));
             }
         }
-        let sum: f64 = raw.iter().sum();
-        if sum <= 0.0 {
+        let max = raw.iter().copied().fold(0.0, f64::max);
+        if max <= 0.0 {
             return Err(WeightsError::AllZero);
         }
-        Ok(Weights(raw.map(|w| w / sum)))
+        // Each scaled weight is in [0, 1] and the largest is exactly 1, so the sum is in
+        // [1, 4]: no overflow, no division by zero.
+        let scaled = raw.map(|w| w / max);
+        let sum: f64 = scaled.iter().sum();
+        let w = scaled.map(|w| w / sum);
+        if let Some(c) = Construct::ALL.iter().find(|c| !w[c.index()].is_finite()) {
+            return Err(WeightsError::NotANumber(c.key()));
+        }
+        if w.iter().all(|&x| x <= 0.0) {
+            return Err(WeightsError::AllZero);
+        }
+        Ok(Weights(w))
     }
 
     pub fn uniform() -> Weights {
@@ -175,6 +192,26 @@ mod tests {
             Err(WeightsError::Unparsable { position: 2, .. })
         ));
         assert_eq!(Weights::parse_csv("1,1,1,1").unwrap(), Weights::uniform());
+        assert_eq!(
+            Weights::parse_csv("1e308,1e308,1e308,1e308").unwrap(),
+            Weights::uniform(),
+            "huge weights normalise without overflowing"
+        );
+        let w = Weights::parse_csv("1e308,1e308,1,1").unwrap().as_array();
+        assert!(
+            (w[0] - 0.5).abs() < 1e-12 && (w[1] - 0.5).abs() < 1e-12,
+            "{w:?}"
+        );
+        assert_eq!(
+            Weights::parse_csv("1e309,1,1,1"),
+            Err(WeightsError::NotANumber("spatial"))
+        );
+        let tiny = Weights::new([5e-324, 0.0, 0.0, 5e-324]).unwrap().as_array();
+        assert_eq!(tiny, [0.5, 0.0, 0.0, 0.5]);
+        let e = Weights::new([-1e308, 1.0, 1.0, 1.0])
+            .unwrap_err()
+            .to_string();
+        assert!(e.len() < 80, "a huge number prints short: {e}");
         assert_eq!(
             Weights::new([0.37, 0.29, 0.17, 0.17]).unwrap().dominant(),
             Construct::Spatial

@@ -247,7 +247,15 @@ fn parse_answer(payload: &Value) -> Result<Change, ChangeError> {
         .iter()
         .find(|it| it.id == id)
         .map(|it| it.id)
-        .ok_or_else(|| bad("item", format!("unknown questionnaire item '{id}'")))?;
+        .ok_or_else(|| {
+            bad(
+                "item",
+                format!(
+                    "unknown questionnaire item '{}'",
+                    crate::text::sanitize_snippet(id, 80)
+                ),
+            )
+        })?;
     let value = likert_value(&payload["value"]).map_err(|m| bad("value", m))?;
     Ok(Change::Answer { item, value })
 }
@@ -271,7 +279,10 @@ fn parse_imported(payload: &Value) -> Result<Change, ChangeError> {
 pub(crate) fn likert_value(v: &Value) -> Result<u8, String> {
     match v.as_u64() {
         Some(n @ 1..=5) => Ok(n as u8),
-        _ => Err(format!("must be an integer from 1 to 5, got {v}")),
+        _ => Err(format!(
+            "must be an integer from 1 to 5, got {}",
+            crate::text::sanitize_snippet(&v.to_string(), 80)
+        )),
     }
 }
 
@@ -307,9 +318,12 @@ pub(crate) fn weights_from_json(v: &Value) -> Result<Weights, (String, String)> 
     })
 }
 
+/// An object or receptacle id: a non-empty string following the id rule
+/// ([`crate::text::is_valid_id`]), so no control character reaches the store.
 fn text(payload: &Value, field: &'static str) -> Result<String, ChangeError> {
     match payload[field].as_str() {
-        Some(s) if !s.trim().is_empty() => Ok(s.to_string()),
+        Some(s) if crate::text::is_valid_id(s) => Ok(s.to_string()),
+        Some(s) if !s.trim().is_empty() => Err(bad(field, crate::text::id_problem(s))),
         _ => Err(bad(field, "must be a non-empty string")),
     }
 }
@@ -466,6 +480,10 @@ mod tests {
                 .field,
             "receptacle"
         );
+        let e = Change::from_parts("pin", &json!({"object": "mug\u{1b}[2J", "receptacle": "x"}))
+            .unwrap_err();
+        assert_eq!(e.field, "object");
+        assert!(!e.message.contains('\u{1b}'), "{}", e.message);
         assert!(Change::from_parts("undo", &json!([])).is_err());
     }
 

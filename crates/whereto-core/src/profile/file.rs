@@ -108,7 +108,7 @@ pub fn parse(v: &Value) -> Result<ProfileFile, FieldError> {
 fn check_keys(obj: &Map<String, Value>, allowed: &[&str], prefix: &str) -> Result<(), FieldError> {
     match obj.keys().find(|k| !allowed.contains(&k.as_str())) {
         Some(k) => err(
-            format!("{prefix}{k}"),
+            format!("{prefix}{}", crate::text::sanitize_snippet(k, 80)),
             format!("unknown field (allowed: {})", allowed.join(", ")),
         ),
         None => Ok(()),
@@ -118,7 +118,10 @@ fn check_keys(obj: &Map<String, Value>, allowed: &[&str], prefix: &str) -> Resul
 fn check_header(obj: &Map<String, Value>) -> Result<(), FieldError> {
     match obj.get("format") {
         Some(Value::String(f)) if f == FORMAT => {}
-        Some(f) => return err("format", format!("must be \"{FORMAT}\", got {f}")),
+        Some(f) => {
+            let got = crate::text::sanitize_snippet(&f.to_string(), 80);
+            return err("format", format!("must be \"{FORMAT}\", got {got}"));
+        }
         None => return err("format", format!("missing; must be \"{FORMAT}\"")),
     }
     match obj.get("version").map(|v| (v, v.as_u64())) {
@@ -127,7 +130,13 @@ fn check_header(obj: &Map<String, Value>) -> Result<(), FieldError> {
             "version",
             format!("{n} is from a newer whereto; this one reads version {VERSION}"),
         ),
-        Some((v, _)) => err("version", format!("must be {VERSION}, got {v}")),
+        Some((v, _)) => err(
+            "version",
+            format!(
+                "must be {VERSION}, got {}",
+                crate::text::sanitize_snippet(&v.to_string(), 80)
+            ),
+        ),
         None => err("version", format!("missing; must be {VERSION}")),
     }
 }
@@ -145,6 +154,7 @@ fn parse_scope(v: Option<&Value>, field: &str) -> Result<Option<String>, FieldEr
         Some(s) if s.trim().is_empty() => {
             err(field, "must be a scene id or null, not an empty string")
         }
+        Some(s) if !crate::text::is_valid_id(&s) => err(field, crate::text::id_problem(&s)),
         s => Ok(s),
     }
 }
@@ -156,9 +166,12 @@ fn parse_answer_sets(v: &Value) -> Result<BTreeMap<Option<String>, Answers>, Fie
     })?;
     let mut out = BTreeMap::new();
     for (scope, set) in obj {
-        let path = format!("answers.{scope}");
+        let path = format!("answers.{}", crate::text::sanitize_snippet(scope, 80));
         if scope.trim().is_empty() {
             return err(path, "scene id must not be empty");
+        }
+        if !crate::text::is_valid_id(scope) {
+            return err(path, crate::text::id_problem(scope));
         }
         let key = (scope != "general").then(|| scope.clone());
         out.insert(key, parse_answer_set(set, &path)?);

@@ -9,11 +9,13 @@ mod event;
 mod facts;
 pub mod file;
 pub mod time;
+mod words;
 
 pub use derive::{ProfileState, WeightsSource, derive, undo_target, undone_ids};
 pub use event::{Change, ChangeError, Event, EventId, NewEvent, Source};
 pub use facts::{Facts, Preferences};
 pub use file::{FORMAT as PROFILE_FORMAT, FieldError, ProfileFile, VERSION as PROFILE_VERSION};
+pub use words::plain_words;
 
 /// Longest user name, in characters.
 pub const MAX_USER_NAME: usize = 64;

@@ -1,0 +1,24 @@
+//! Choosing the chat backend for a resolved `--llm` choice. Kept apart from
+//! [`super::client`] and [`super::replay`] so neither imports the other's module for it.
+
+use super::LlmError;
+use super::client::{ChatBackend, HttpBackend};
+use super::config::{LlmChoice, ResolvedLlm};
+use super::replay::{RecordingBackend, ReplayBackend};
+
+/// The backend for a resolved `--llm` choice; `None` for `off`.
+pub fn build_backend(resolved: &ResolvedLlm) -> Result<Option<Box<dyn ChatBackend>>, LlmError> {
+    let cfg = &resolved.config;
+    Ok(match &resolved.choice {
+        LlmChoice::Off => None,
+        LlmChoice::OpenAi | LlmChoice::Ollama => Some(Box::new(HttpBackend::new(cfg.clone())?)),
+        LlmChoice::Replay(path) => {
+            let model = cfg.model_given.then_some(cfg.model.as_str());
+            Some(Box::new(ReplayBackend::open(path, model)?))
+        }
+        LlmChoice::Record(path) => Some(Box::new(RecordingBackend::new(
+            HttpBackend::new(cfg.clone())?,
+            path,
+        )?)),
+    })
+}
