@@ -5,6 +5,7 @@ use anyhow::{Result, anyhow};
 use clap::Args;
 use std::path::Path;
 use whereto::dialogue::names::{resolve_object, resolve_receptacle};
+use whereto::text::sanitize_snippet;
 
 #[derive(Args, Debug)]
 pub struct ExplainArgs {
@@ -26,10 +27,23 @@ pub fn run(args: &ExplainArgs, db: &Path) -> Result<()> {
         eprintln!("note: {n}");
     }
     let scene = session.scene();
-    let object = resolve_object(scene, &args.object)
-        .map_err(|e| anyhow!("--object '{}': {e}", args.object))?;
+    // The name given and the resolver's message may be long: quote both cut.
+    let cut = |s: &str| sanitize_snippet(s, 80);
+    let object = resolve_object(scene, &args.object).map_err(|e| {
+        anyhow!(
+            "--object '{}': {}",
+            cut(&args.object),
+            sanitize_snippet(&e.to_string(), 400)
+        )
+    })?;
     let versus = match &args.versus {
-        Some(r) => Some(resolve_receptacle(scene, r).map_err(|e| anyhow!("--versus '{r}': {e}"))?),
+        Some(r) => Some(resolve_receptacle(scene, r).map_err(|e| {
+            anyhow!(
+                "--versus '{}': {}",
+                cut(r),
+                sanitize_snippet(&e.to_string(), 400)
+            )
+        })?),
         None => None,
     };
     let outcome = session.plan(None)?;

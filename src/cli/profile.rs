@@ -193,7 +193,7 @@ fn show(
         writeln!(
             out,
             "{}",
-            serde_json::to_string_pretty(&state_json(name, &st))?
+            whereto::output::json_pretty(&state_json(name, &st))
         )?;
         return Ok(());
     }
@@ -326,7 +326,7 @@ fn history(store: &Store, name: &str, as_json: bool, out: &mut dyn Write) -> any
     let events = store.history(name)?;
     if as_json {
         let list: Vec<Value> = events.iter().map(Event::to_json).collect();
-        writeln!(out, "{}", serde_json::to_string_pretty(&list)?)?;
+        writeln!(out, "{}", whereto::output::json_pretty(&Value::Array(list)))?;
         return Ok(());
     }
     if events.is_empty() {

@@ -39,16 +39,7 @@ pub fn run(args: &QuestionnaireArgs, db: &Path) -> anyhow::Result<()> {
     }
     // Answers for a room are kept under its scene id: the scene must exist.
     let scene_id = match args.scene.as_deref() {
-        Some(s) => Some(
-            whereto::input::load_scene(s)
-                .with_context(|| {
-                    format!(
-                        "--scene '{}': answers for one room need an existing scene",
-                        whereto::text::sanitize_snippet(s, 80)
-                    )
-                })?
-                .id,
-        ),
+        Some(s) => Some(existing_scene_id(s)?),
         None => None,
     };
     let args = &QuestionnaireArgs {
@@ -82,6 +73,19 @@ fn run_with(
     let stdin = std::io::stdin();
     let echo = !stdin.is_terminal();
     ask(store, &args.user, scope, &mut stdin.lock(), &mut out, echo)
+}
+
+/// The id of the scene `--scene` names (a reference scene or a scene file).
+fn existing_scene_id(arg: &str) -> anyhow::Result<String> {
+    let shown = whereto::text::sanitize_snippet(arg, 80);
+    match whereto::input::load_scene(arg) {
+        Ok(scene) => Ok(scene.id),
+        Err(whereto::scene::SceneError::NotFound { known, .. }) => anyhow::bail!(
+            "--scene '{shown}': there is no such scene; answers for one room need an existing scene: {} or the path of a scene file",
+            known.join(", ")
+        ),
+        Err(e) => Err(anyhow::Error::new(e).context(format!("--scene '{shown}'"))),
+    }
 }
 
 fn restart_event(scope: Option<&str>) -> NewEvent {
