@@ -101,9 +101,7 @@ pub fn data_json(v: &Value) -> String {
         }
         other => other.to_string(),
     };
-    raw.replace('`', "\\u0060")
-        .replace('<', "\\u003c")
-        .replace('>', "\\u003e")
+    crate::text::fence_safe_json(&raw)
 }
 
 #[cfg(test)]

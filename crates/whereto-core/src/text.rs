@@ -82,6 +82,16 @@ pub fn sanitize_line(s: &str) -> String {
         .collect()
 }
 
+/// JSON text made safe for a fenced data block of a prompt: every backtick, `<` and
+/// `>` written as a `\u` escape, so no string can close the fence or look like markup.
+/// (In serde_json output these characters only occur inside strings, where the escape
+/// is valid JSON for the same text.)
+pub fn fence_safe_json(json: &str) -> String {
+    json.replace('`', "\\u0060")
+        .replace('<', "\\u003c")
+        .replace('>', "\\u003e")
+}
+
 /// Longest id (of an object, a receptacle or a scene), in bytes.
 pub const MAX_ID: usize = 64;
 

@@ -147,14 +147,17 @@ pub fn intent_schema() -> Value {
 }
 
 /// The prompt for the LLM: the template of `prompts/intent.md` filled with the scene's
-/// objects and receptacles, the schema and the utterance.
+/// objects and receptacles, the schema and the utterance. Names come from scene files
+/// and the utterance from the person: all of it goes in JSON-escaped inside fenced data
+/// blocks ([`crate::text::fence_safe_json`]), as the commonsense prompt does, so nothing
+/// can close a fence or pass for an instruction.
 pub fn intent_prompt(scene: &Scene, utterance: &str) -> String {
     let list = |items: Vec<(&str, &str)>| {
-        items
+        let lines: Vec<String> = items
             .iter()
-            .map(|(id, name)| format!("- {id} ({name})"))
-            .collect::<Vec<_>>()
-            .join("\n")
+            .map(|(id, name)| serde_json::json!({"id": id, "name": name}).to_string())
+            .collect();
+        crate::text::fence_safe_json(&format!("[\n  {}\n]", lines.join(",\n  ")))
     };
     let objects = list(
         scene
@@ -171,6 +174,8 @@ pub fn intent_prompt(scene: &Scene, utterance: &str) -> String {
             .collect(),
     );
     let schema = serde_json::to_string_pretty(&intent_schema()).unwrap_or_default();
+    let message =
+        crate::text::fence_safe_json(&Value::String(crate::text::sanitize(utterance)).to_string());
     let body = INTENT_PROMPT
         .split("<!-- prompt -->")
         .nth(1)
@@ -181,7 +186,7 @@ pub fn intent_prompt(scene: &Scene, utterance: &str) -> String {
             ("objects", &objects),
             ("receptacles", &receptacles),
             ("schema", &schema),
-            ("utterance", &crate::text::sanitize(utterance)),
+            ("utterance", &message),
         ],
     )
 }
