@@ -84,9 +84,47 @@ fn primary_with_secondary_and_trade_off() {
         "Surface cleaner bottle → lower cabinet, mainly for habitual convenience: you use it about once a week, \
          less often than your most-used things, so a less reachable spot suits it and keeps the handiest places \
          free; commonsense appropriateness helps too: cleaning products are \
-         kept away from food. The countertop would be closer to its usual spot (spatial practicality), but that \
-         mattered less to you."
+         kept away from food. The countertop would be closer to its usual spot (spatial practicality), but it \
+         made less of a difference here."
     );
+    // "Mattered less to you" only when that construct's weight really is lower.
+    assert!(
+        text([0.1, 0.5, 0.1, 0.3], CLEANER, &Constraints::default())
+            .ends_with("(spatial practicality), but that mattered less to you."),
+        "{}",
+        text([0.1, 0.5, 0.1, 0.3], CLEANER, &Constraints::default())
+    );
+}
+
+#[test]
+fn balanced_weights_never_say_it_mattered_less_to_you() {
+    let s = tiny();
+    for object in 0..s.n_objects() {
+        let t = text([0.25; 4], object, &Constraints::default());
+        assert!(!t.contains("mattered less to you"), "{t}");
+    }
+}
+
+#[test]
+fn a_daily_item_is_not_called_rarely_used() {
+    // Apples (7 uses a week) in the lower cabinet under habitual-heavy weights: the
+    // evidence says other things are used more often, not "less often than …".
+    let s = tiny();
+    let x = vec![
+        slot_in(&s, "lower_cabinet", 0),
+        slot_in(&s, "countertop", 0),
+        slot_in(&s, "upper_cupboards", 0),
+        slot_in(&s, "bowl_on_kitchen_island", 1),
+    ];
+    let w = Weights::new([0.0, 1.0, 0.0, 0.0]).unwrap();
+    let e = explain_placement(&s, &w, &x, 2, &Constraints::default());
+    if e.primary == whereto::constructs::Construct::Habitual {
+        assert!(
+            !e.text.contains("less often than your most-used"),
+            "{}",
+            e.text
+        );
+    }
 }
 
 #[test]
@@ -213,6 +251,23 @@ fn why_not_a_place_it_cannot_fit() {
     )
     .unwrap_err();
     assert!(matches!(here, ExplainError::AlreadyThere { .. }));
+    assert_eq!(here.to_string(), "the kettle is already on the countertop");
+    // Plural objects agree, and each place has its own in/on.
+    let bowl = s.receptacle_index("bowl_on_kitchen_island").unwrap();
+    let apples = explain_versus(
+        &s,
+        &Weights::uniform(),
+        &x,
+        2,
+        bowl,
+        &Constraints::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert_eq!(
+        apples,
+        "the apples are already on the bowl on the kitchen island"
+    );
 }
 
 #[test]

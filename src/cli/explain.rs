@@ -3,8 +3,10 @@
 use super::common::Target;
 use anyhow::{Result, anyhow};
 use clap::Args;
+use serde_json::json;
 use std::path::Path;
 use whereto::dialogue::names::{resolve_object, resolve_receptacle};
+use whereto::explain::{ExplainError, capitalise};
 use whereto::text::sanitize_snippet;
 
 #[derive(Args, Debug)]
@@ -50,30 +52,63 @@ pub fn run(args: &ExplainArgs, db: &Path) -> Result<()> {
     let arrangement = &outcome.plan.arrangement;
     let e = match versus {
         None => outcome.explanations[object].clone(),
-        Some(r) => whereto::explain::explain_versus(
+        Some(r) => match whereto::explain::explain_versus(
             scene,
             &session.weights(),
             arrangement,
             object,
             r,
             session.constraints(),
-        )?,
+        ) {
+            Ok(e) => e,
+            // "It cannot go there" is an answer to "why not there?", not a failure.
+            Err(
+                why @ (ExplainError::DoesNotFit { .. }
+                | ExplainError::NoRoom { .. }
+                | ExplainError::AlreadyThere { .. }),
+            ) => {
+                let text = whereto::text::sanitize(&capitalise(&format!("{why}.")));
+                if args.json {
+                    let here = scene.slots[arrangement[object]].receptacle;
+                    let v = json!({
+                        "scene": scene.id,
+                        "object": scene.objects[object].id,
+                        "receptacle": scene.receptacles[here].id,
+                        "versus": scene.receptacles[r].id,
+                        "feasible": !matches!(why, ExplainError::DoesNotFit { .. } | ExplainError::NoRoom { .. }),
+                        "already_there": matches!(why, ExplainError::AlreadyThere { .. }),
+                        "explanation": text,
+                        "weights": session.weights().to_json(),
+                    });
+                    println!("{}", whereto::output::json_pretty(&v));
+                } else {
+                    println!("{text}");
+                }
+                return Ok(());
+            }
+            Err(other) => return Err(other.into()),
+        },
     };
     if args.json {
         let mut v = e.to_json(scene);
-        v["scene"] = serde_json::json!(scene.id);
+        v["scene"] = json!(scene.id);
         v["weights"] = session.weights().to_json();
-        v["margin"] = serde_json::json!(e.margin);
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        v["margin"] = json!(e.margin);
+        v["feasible"] = json!(true);
+        if let Some(r) = versus {
+            v["versus"] = json!(scene.receptacles[r].id);
+        }
+        println!("{}", whereto::output::json_pretty(&v));
     } else {
         println!("{}", whereto::text::sanitize(&e.text));
         let c = e.contributions;
+        let against = e.runner_up.as_ref().map_or_else(
+            || "no alternative".to_string(),
+            |a| format!("the {}", scene.receptacles[a.receptacle].name),
+        );
         println!(
             "weighted difference against {}: spatial {:+.4}  habitual {:+.4}  semantic {:+.4}  commonsense {:+.4}  (margin {:+.4})",
-            e.runner_up
-                .as_ref()
-                .map(|a| scene.receptacles[a.receptacle].id.as_str())
-                .unwrap_or("no alternative"),
+            whereto::text::sanitize_line(&against),
             c[0],
             c[1],
             c[2],

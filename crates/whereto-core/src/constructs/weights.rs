@@ -79,9 +79,9 @@ pub struct Weights([f64; 4]);
 
 impl Weights {
     /// Validate and normalise raw weights: rejects NaN/infinite, negative and all-zero.
-    /// Normalising divides by the largest weight first, so huge weights (1e308 each)
-    /// cannot overflow the sum to infinity and turn into zeros; a result that is still
-    /// not finite is refused rather than stored.
+    /// When the sum overflows (1e308 each), normalising divides by the largest weight
+    /// first, so huge weights cannot turn into zeros; a result that is still not finite
+    /// is refused rather than stored.
     pub fn new(raw: [f64; 4]) -> Result<Weights, WeightsError> {
         for (c, &w) in Construct::ALL.iter().zip(raw.iter()) {
             if !w.is_finite() {
@@ -95,11 +95,16 @@ impl Weights {
         if max <= 0.0 {
             return Err(WeightsError::AllZero);
         }
-        // Each scaled weight is in [0, 1] and the largest is exactly 1, so the sum is in
-        // [1, 4]: no overflow, no division by zero.
-        let scaled = raw.map(|w| w / max);
-        let sum: f64 = scaled.iter().sum();
-        let w = scaled.map(|w| w / sum);
+        let sum: f64 = raw.iter().sum();
+        let w = if sum.is_finite() && sum > 0.0 {
+            raw.map(|w| w / sum)
+        } else {
+            // The sum overflowed: each weight scaled by the largest is in [0, 1] and the
+            // largest is exactly 1, so the scaled sum is in [1, 4].
+            let scaled = raw.map(|w| w / max);
+            let sum: f64 = scaled.iter().sum();
+            scaled.map(|w| w / sum)
+        };
         if let Some(c) = Construct::ALL.iter().find(|c| !w[c.index()].is_finite()) {
             return Err(WeightsError::NotANumber(c.key()));
         }

@@ -3,9 +3,12 @@
 //! spatial prior) for the placement X and the alternative X'.
 
 use super::templates::templates;
-use super::{Alternative, Comparison, EPS};
+use super::{Alternative, Comparison, EPS, WEIGHT_TOLERANCE};
 use crate::constructs::{Construct, pair_penalty};
 use crate::scene::Scene;
+
+/// Uses a week from which an object counts as used often (daily).
+const FREQUENT_USE: f64 = 7.0;
 
 /// Two objects closer than this (metres), or in the same receptacle, are "next to" each other.
 pub const NEXT_TO_DISTANCE: f64 = 0.6;
@@ -224,7 +227,7 @@ pub(crate) fn placement_text(
     } else {
         let mut t = headline(&cx, cmp, &ev);
         if let Some(c) = cmp.against {
-            push_sentence(&mut t, tradeoff(&cx, c));
+            push_sentence(&mut t, tradeoff(&cx, c, cmp));
         }
         t
     };
@@ -314,7 +317,7 @@ pub(crate) fn versus_text(
         ];
         parts.push(cx.fill("versus.headline", &ev));
         if let Some(c) = cmp.against {
-            parts.push(tradeoff(&cx, c));
+            parts.push(tradeoff(&cx, c, cmp));
         }
     }
     if let Some(o) = alt.swap_with {
@@ -344,9 +347,20 @@ fn evidence_for(cx: &Ctx<'_>, c: Construct) -> String {
     }
 }
 
-/// The trade-off sentence for a construct that favours X' over X.
-fn tradeoff(cx: &Ctx<'_>, c: Construct) -> String {
-    let against = [("against", c.title().to_string())];
+/// The trade-off sentence for a construct that favours X' over X. It says the construct
+/// "mattered less to you" only when its weight really is lower than the primary's;
+/// otherwise the difference it made was smaller.
+fn tradeoff(cx: &Ctx<'_>, c: Construct, cmp: &Comparison) -> String {
+    let w = cmp.weights;
+    let key = if w[c.index()] < w[cmp.primary.index()] - WEIGHT_TOLERANCE {
+        "but.weight"
+    } else {
+        "but.difference"
+    };
+    let against = [
+        ("against", c.title().to_string()),
+        ("but", templates().get(key).to_string()),
+    ];
     match c {
         Construct::Spatial => cx.fill("tradeoff.spatial", &against),
         Construct::Habitual => {
@@ -424,6 +438,10 @@ fn habitual_evidence(cx: &Ctx<'_>) -> String {
             "evidence.habitual.easier"
         };
         cx.fill(key, &usage)
+    } else if cx.scene.objects[cx.object].usage >= FREQUENT_USE {
+        // "Less often than your most-used things" would read oddly for a daily item:
+        // say what the habitual term weighs, that other things are used more often.
+        cx.fill("evidence.habitual.away_frequent", &usage)
     } else {
         cx.fill("evidence.habitual.away", &usage)
     }

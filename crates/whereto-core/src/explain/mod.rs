@@ -30,6 +30,9 @@ pub const SECONDARY_RATIO: f64 = 0.6;
 pub const AGAINST_RATIO: f64 = 0.1;
 /// Contributions smaller than this in size count as zero (floating-point noise).
 pub const EPS: f64 = 1e-12;
+/// A trade-off "mattered less to you" only when its construct's weight is lower than
+/// the primary's by more than this; otherwise the difference it made was smaller.
+pub const WEIGHT_TOLERANCE: f64 = 0.005;
 
 /// The alternative placement an explanation compares against.
 #[derive(Debug, Clone, PartialEq)]
@@ -100,18 +103,32 @@ pub enum ExplainError {
     NoSuchReceptacle(usize),
     #[error("the arrangement does not match the scene: {0}")]
     BadArrangement(String),
-    #[error("the {object} is already in the {receptacle}")]
-    AlreadyThere { object: String, receptacle: String },
-    #[error("the {object} cannot go in the {receptacle}: {why}")]
+    /// `object` and `receptacle` are names; `at` is the receptacle with its in/on ("on
+    /// the countertop"); `plural` says whether the object reads as a plural.
+    #[error("the {object} {} already {at}", if *plural { "are" } else { "is" })]
+    AlreadyThere {
+        object: String,
+        receptacle: String,
+        at: String,
+        plural: bool,
+    },
+    #[error("the {object} cannot go {at}: {why}")]
     DoesNotFit {
         object: String,
         receptacle: String,
+        at: String,
         why: String,
     },
     #[error(
-        "there is no room for the {object} in the {receptacle}: every spot is taken by things that could not swap with it"
+        "there is no room for the {object} {at}: every spot is taken by things that could not swap with {}",
+        if *plural { "them" } else { "it" }
     )]
-    NoRoom { object: String, receptacle: String },
+    NoRoom {
+        object: String,
+        receptacle: String,
+        at: String,
+        plural: bool,
+    },
 }
 
 /// Template keys the code uses (checked against `prompts/explain.md` by a unit test).
@@ -161,6 +178,9 @@ pub const TEMPLATE_KEYS: &[&str] = &[
     "usage.weekly",
     "usage.rarely",
     "usage.never",
+    "but.weight",
+    "but.difference",
+    "evidence.habitual.away_frequent",
 ];
 
 /// Check that an arrangement places every object of the scene in an existing slot.
@@ -250,15 +270,13 @@ pub fn explain_versus(
     }
     let slot = arrangement[object];
     let current = scene.slots[slot].receptacle;
-    let names = || {
-        (
-            scene.objects[object].name.clone(),
-            scene.receptacles[receptacle].name.clone(),
-        )
-    };
     if current == receptacle {
-        let (object, receptacle) = names();
-        return Err(ExplainError::AlreadyThere { object, receptacle });
+        return Err(ExplainError::AlreadyThere {
+            object: scene.objects[object].name.clone(),
+            receptacle: scene.receptacles[receptacle].name.clone(),
+            at: at_place(scene, receptacle),
+            plural: is_plural(&scene.objects[object]),
+        });
     }
     let alt = versus_alternative(scene, weights, arrangement, object, receptacle)?;
     let pinned = constraints.pinned(object) == Some(current);
@@ -319,6 +337,8 @@ pub(crate) struct Comparison {
     pub against: Option<Construct>,
     /// X' (the arrangement with the move applied).
     pub moved: Vec<usize>,
+    /// The weights compared with (normalised).
+    pub weights: [f64; 4],
 }
 
 impl Comparison {
@@ -335,6 +355,7 @@ impl Comparison {
             secondary: None,
             against: None,
             moved: arrangement.to_vec(),
+            weights: w,
         }
     }
 }
@@ -371,6 +392,7 @@ fn compare(
         secondary,
         against,
         moved,
+        weights: w,
     }
 }
 
@@ -514,6 +536,7 @@ fn versus_alternative(
         return Err(ExplainError::DoesNotFit {
             object: scene.objects[object].name.clone(),
             receptacle: scene.receptacles[receptacle].name.clone(),
+            at: at_place(scene, receptacle),
             why: why_not_fit(scene, object, receptacle),
         });
     }
@@ -524,6 +547,8 @@ fn versus_alternative(
     best_swap(scene, weights, arrangement, object, &fitting).ok_or_else(|| ExplainError::NoRoom {
         object: scene.objects[object].name.clone(),
         receptacle: scene.receptacles[receptacle].name.clone(),
+        at: at_place(scene, receptacle),
+        plural: is_plural(&scene.objects[object]),
     })
 }
 
@@ -553,8 +578,19 @@ fn best_swap(
     best.map(|(a, _)| a)
 }
 
+/// "in the drawers", "on the countertop": a receptacle with its preposition.
+pub fn at_place(scene: &Scene, receptacle: usize) -> String {
+    let r = &scene.receptacles[receptacle];
+    format!("{} the {}", preposition(r), r.name)
+}
+
 /// Why an object fits no slot of a receptacle: too tall, or too big.
 fn why_not_fit(scene: &Scene, object: usize, receptacle: usize) -> String {
+    let it_is = if is_plural(&scene.objects[object]) {
+        "they are"
+    } else {
+        "it is"
+    };
     let [w, d, h] = scene.objects[object].size;
     let rec = &scene.receptacles[receptacle];
     let footprint_fits = |cell: [f64; 2]| {
@@ -567,11 +603,11 @@ fn why_not_fit(scene: &Scene, object: usize, receptacle: usize) -> String {
         .filter(|s| s.receptacle == receptacle && footprint_fits(s.cell))
         .collect();
     if slots.is_empty() {
-        return format!("it is too big ({w:.2} × {d:.2} m) for any spot there");
+        return format!("{it_is} too big ({w:.2} × {d:.2} m) for any spot there");
     }
     let room = slots
         .iter()
         .filter_map(|s| rec.surfaces[s.surface].clearance)
         .fold(0.0, f64::max);
-    format!("it is too tall ({h:.2} m; there is {room:.2} m of room)")
+    format!("{it_is} too tall ({h:.2} m; there is {room:.2} m of room)")
 }
