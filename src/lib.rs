@@ -15,6 +15,7 @@ pub mod chat;
 pub mod http;
 pub mod input;
 pub mod llm;
+pub mod logging;
 pub mod output;
 pub mod report;
 pub mod session;

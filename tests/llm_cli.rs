@@ -263,3 +263,34 @@ fn a_bad_llm_value_is_a_usage_error() {
             "expected openai, ollama, replay:FILE, record:FILE or off",
         ));
 }
+
+#[test]
+fn a_failed_llm_is_reported_once_before_the_marked_fallback() {
+    let home = tempfile::tempdir().unwrap();
+    let out = whereto(home.path())
+        .args([
+            "priors",
+            "--scene",
+            "kitchen",
+            "--llm",
+            "openai",
+            "--llm-base-url",
+            "http://127.0.0.1:9/v1",
+            "--llm-retries",
+            "0",
+            "--llm-connect-timeout",
+            "2",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(err.matches("could not connect").count(), 1, "{err}");
+    assert_eq!(err.matches("error:").count(), 1, "{err}");
+    assert!(
+        err.contains("fallback: the priors shown are the curated priors"),
+        "{err}"
+    );
+    assert!(stdout.contains("FALLBACK, the LLM failed"), "{stdout}");
+}

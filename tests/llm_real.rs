@@ -1,6 +1,7 @@
 //! A real OpenAI-compatible server (set up by `.ci/real_llm.sh`: llama-cpp-python serving
-//! SmolLM2-135M). Runs only when `WHERETO_REAL_LLM_URL` is set; otherwise it says it
-//! skipped. The 135M model has no commonsense to speak of, so this checks shape,
+//! SmolLM2-135M). Every test is `#[ignore]`d, so a plain `cargo test` reports them as
+//! ignored; `.ci/run` runs them with `--ignored` against the server
+//! (`WHERETO_REAL_LLM_URL`), and without the variable they fail saying so. The 135M model has no commonsense to speak of, so this checks shape,
 //! validity, range and the fallbacks — not the quality of the answers.
 
 use assert_cmd::Command;
@@ -12,15 +13,19 @@ fn server() -> Option<(String, String)> {
     let url = std::env::var("WHERETO_REAL_LLM_URL")
         .ok()
         .filter(|u| !u.is_empty());
+    // These tests are #[ignore]d (cargo test lists them as ignored); run on purpose
+    // with --ignored, they need the server and say so instead of passing silently.
     let Some(url) = url else {
-        println!("skipped: WHERETO_REAL_LLM_URL not set");
-        return None;
+        panic!(
+            "WHERETO_REAL_LLM_URL is not set: this test needs a real server (bash .ci/real_llm.sh run cargo test --test llm_real -- --ignored)"
+        );
     };
     let model = std::env::var("WHERETO_REAL_LLM_MODEL").unwrap_or_else(|_| "smollm2".into());
     Some((url, model))
 }
 
 #[test]
+#[ignore = "needs WHERETO_REAL_LLM_URL; .ci/run runs it"]
 fn priors_against_a_real_local_model() {
     let Some((url, model)) = server() else { return };
     let home = tempfile::tempdir().unwrap();
@@ -111,6 +116,7 @@ fn priors_against_a_real_local_model() {
 }
 
 #[test]
+#[ignore = "needs WHERETO_REAL_LLM_URL; .ci/run runs it"]
 fn an_intent_parse_against_a_real_local_model() {
     let Some((url, model)) = server() else { return };
     let mut cfg = LlmConfig::new(&url, &model);

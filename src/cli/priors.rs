@@ -3,7 +3,7 @@
 //! scene file with provenance `llm:<model>`.
 
 use super::llm_args::LlmArgs;
-use anyhow::{Context, bail};
+use anyhow::Context;
 use serde_json::{Value, json};
 use std::io::Write;
 use std::path::PathBuf;
@@ -72,23 +72,25 @@ pub fn run_to(
             PriorSource::Cache => "the cached LLM priors",
             _ => "the curated priors",
         };
+        // The error once, first; then what is shown instead, marked as the fallback.
         writeln!(err, "error: the LLM could not be used: {e}")?;
         writeln!(
             err,
-            "the priors shown are {fallback}; planning would use them too"
+            "fallback: the priors shown are {fallback}, not a new LLM answer; planning would use them too; nothing was written"
         )?;
     }
     if args.json {
         writeln!(
             out,
             "{}",
-            serde_json::to_string_pretty(&to_json(&scene, &outcome))?
+            whereto::output::json_pretty(&to_json(&scene, &outcome))
         )?;
     } else {
         print_table(&scene, &outcome, out)?;
     }
-    if let Some(e) = &outcome.error {
-        bail!("LLM failed ({}); nothing written", sanitize_snippet(e, 200));
+    if outcome.error.is_some() {
+        // Already said above: exit 1 without repeating it.
+        return Err(super::Reported.into());
     }
     if let Some(path) = &args.write {
         write_scene(&scene, &outcome, path)?;
@@ -141,6 +143,13 @@ fn print_table(scene: &Scene, outcome: &PriorsOutcome, out: &mut dyn Write) -> a
             outcome.model,
             outcome.base_url.as_deref().unwrap_or("?"),
             outcome.mode.map(|m| format!(", {m}")).unwrap_or_default()
+        ),
+        PriorSource::Curated if outcome.error.is_some() => {
+            "curated (the scene's own priors) — FALLBACK, the LLM failed".into()
+        }
+        PriorSource::Cache if outcome.error.is_some() => format!(
+            "cache (an earlier answer of {}) — FALLBACK, the LLM failed",
+            outcome.model
         ),
         PriorSource::Cache => format!("cache (an earlier answer of {})", outcome.model),
         PriorSource::Curated => "curated (the scene's own priors)".into(),
@@ -249,9 +258,8 @@ pub fn write_scene(
             "by": "whereto priors",
         }),
     );
-    let text = serde_json::to_string_pretty(&file)?;
-    std::fs::write(path, text + "\n")
-        .with_context(|| format!("cannot write {}", path.display()))?;
+    let text = serde_json::to_string_pretty(&file)? + "\n";
+    whereto::output::write_file(path, text.as_bytes())?;
     whereto::input::scene_file(path)
         .with_context(|| format!("the written scene {} does not load", path.display()))?;
     Ok(())

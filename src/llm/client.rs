@@ -315,6 +315,13 @@ async fn send_with_retries(
     let mut timeouts: u32 = 0;
     loop {
         attempts += 1;
+        tracing::debug!(
+            target: "whereto::llm",
+            server = redactor.shown_url(),
+            model = %config.model,
+            attempt = attempts,
+            "chat completion request"
+        );
         // An overall deadline per attempt, on top of the read timeout (which restarts with
         // every byte): connecting, the headers and the whole body.
         let mut rb = client
@@ -385,6 +392,7 @@ async fn send_with_retries(
                 });
             }
         };
+        tracing::debug!(target: "whereto::llm", status, bytes = text.len(), "reply");
         if (200..300).contains(&status) {
             return parse_completion(&text);
         }

@@ -80,6 +80,7 @@ impl Skipped {
         if let StoreError::CorruptEvent { id, message } = e {
             let mut m = self.events.lock().unwrap_or_else(|p| p.into_inner());
             m.entry(*id).or_insert_with(|| {
+                tracing::warn!(target: "whereto::store", event = id, "skipped a damaged event");
                 format!(
                     "event {id} of user '{}' in the database is damaged ({}); it was skipped and is kept as it is",
                     crate::text::sanitize_snippet(user, 80),
