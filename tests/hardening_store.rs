@@ -67,7 +67,7 @@ fn huge_weights_normalise_instead_of_turning_into_zeros() {
     // A number that is infinite after parsing is refused, printed short.
     let (code, _, err) = output(&db, &["profile", "set-weights", "zed", "1e309,1,1,1"]);
     assert_eq!(code, Some(1));
-    assert!(err.contains("not a finite number"), "{err}");
+    assert!(err.contains("not a number"), "{err}");
     let (code, _, err) = output(&db, &["profile", "set-weights", "zed", "-1e308,1,1,1"]);
     assert_eq!(code, Some(1));
     assert!(err.contains("-1e308") && err.len() < 200, "{err}");

@@ -406,8 +406,8 @@ fn bad_weights_are_refused() {
         .success();
     let cases = [
         ("-0.5,1,1,1", "negative"),
-        ("NaN,1,1,1", "not a finite number"),
-        ("inf,1,1,1", "not a finite number"),
+        ("NaN,1,1,1", "not a number"),
+        ("inf,1,1,1", "not a number"),
         ("0,0,0,0", "all weights are zero"),
         ("1,1,1", "expected 4 weights"),
         ("1,a,1,1", "weight 2 ('a') is not a number"),

@@ -63,10 +63,10 @@ pub fn run(args: &EvalArgs, db: &Path) -> Result<()> {
             .collect();
         println!(
             "{}",
-            serde_json::to_string_pretty(&serde_json::json!({
+            whereto::output::json_pretty(&serde_json::json!({
                 "scene": scene.id, "weights": session.weights().to_json(), "accuracy": accuracy, "jaccard": jaccard,
                 "objects": truth.len(), "not_in_truth": missing, "per_object": per, "reward": outcome.plan.reward,
-            }))?
+            }))
         );
     } else {
         for &(o, r) in &truth {

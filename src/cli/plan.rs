@@ -29,7 +29,7 @@ pub fn run(args: &PlanArgs, db: &Path) -> Result<()> {
     if args.json {
         println!(
             "{}",
-            serde_json::to_string_pretty(&whereto::report::plan_json(&session, &outcome))?
+            whereto::output::json_pretty(&whereto::report::plan_json(&session, &outcome))
         );
     } else {
         print_plan(&session, &outcome, &describe_source(&args.target.weights));

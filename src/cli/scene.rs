@@ -92,7 +92,7 @@ pub fn run(args: &SceneArgs, db: &Path) -> Result<()> {
             if *json {
                 println!(
                     "{}",
-                    serde_json::to_string_pretty(&whereto::report::scene_json(&scene))?
+                    whereto::output::json_pretty(&whereto::report::scene_json(&scene))
                 );
             } else {
                 print_scene(&scene);

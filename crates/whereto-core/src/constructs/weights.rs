@@ -58,7 +58,7 @@ impl fmt::Display for Construct {
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum WeightsError {
-    #[error("weight for {0} is not a finite number")]
+    #[error("weight for {0} is not a number (it must be finite)")]
     NotANumber(&'static str),
     #[error("weight for {0} is negative ({n}); weights must be >= 0", n = crate::text::number(*.1))]
     Negative(&'static str, f64),
