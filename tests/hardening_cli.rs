@@ -84,3 +84,37 @@ fn verbose_logs_go_to_the_log_file_and_stderr_not_stdout() {
     assert!(out.status.success());
     assert!(!quiet.exists());
 }
+
+#[test]
+fn scene_show_escapes_c1_and_bidi_characters() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    let scene = dir.path().join("s.json");
+    let json = r#"{"id": "s", "name": "room\u009b31m\u202eevil", "description": "d\u202ex\u009b2J",
+        "objects": [{"id": "mug", "name": "mug\u202e", "size": [0.1,0.1,0.1], "usage": 1, "spatial_prior": [0,0,0.9], "spatial_anchor": "a\u202eb"}],
+        "receptacles": [{"id": "shelf", "surfaces": [{"center": [0,0,0.9], "extent": [0.6,0.3]}]}],
+        "commonsense": [{"object": "mug", "receptacle": "shelf", "score": 0.5}]}"#;
+    std::fs::write(&scene, json).unwrap();
+    for json in [true, false] {
+        let mut args = vec!["scene", "show", scene.to_str().unwrap()];
+        if json {
+            args.push("--json");
+        }
+        let out = whereto(&db).args(&args).output().unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8(out.stdout).unwrap();
+        assert!(
+            !text.contains('\u{9b}') && !text.contains('\u{202e}'),
+            "{text:?}"
+        );
+        if json {
+            let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+            assert!(v.to_string().contains("evil"), "{v}");
+            assert!(text.contains("\\u202e"), "{text}");
+        }
+    }
+}

@@ -103,9 +103,15 @@ pub fn run(args: &SceneArgs, db: &Path) -> Result<()> {
 }
 
 fn print_scene(scene: &whereto::scene::Scene) {
-    println!("{} ({}) — {}", scene.name, scene.id, scene.source);
+    let clean = whereto::text::sanitize;
+    println!(
+        "{} ({}) — {}",
+        clean(&scene.name),
+        scene.id,
+        clean(&scene.source)
+    );
     if let Some(d) = &scene.description {
-        println!("{d}");
+        println!("{}", clean(d));
     }
     println!("\nobjects (usage per week, spatial prior):");
     for o in &scene.objects {
@@ -118,7 +124,7 @@ fn print_scene(scene: &whereto::scene::Scene) {
             o.spatial_prior.z,
             o.spatial_anchor
                 .as_ref()
-                .map(|a| format!("  [{a}]"))
+                .map(|a| format!("  [{}]", clean(a)))
                 .unwrap_or_default()
         );
     }
