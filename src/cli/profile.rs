@@ -104,30 +104,29 @@ fn read_only(c: &ProfileCommand) -> bool {
 }
 
 fn run_on(store: &Store, args: &ProfileArgs) -> anyhow::Result<()> {
-    let store = store;
     let stdout = std::io::stdout();
     let out = &mut stdout.lock();
     match &args.command {
-        ProfileCommand::List => list(&store, out),
+        ProfileCommand::List => list(store, out),
         ProfileCommand::Show { name, scene, json } => {
-            show(&store, name, scene.as_deref(), *json, out)
+            show(store, name, scene.as_deref(), *json, out)
         }
         ProfileCommand::SetWeights {
             name,
             weights,
             scene,
-        } => set_weights(&store, name, weights, scene.as_deref(), out),
+        } => set_weights(store, name, weights, scene.as_deref(), out),
         ProfileCommand::ResetWeights { name, scene } => {
-            reset_weights(&store, name, scene.as_deref(), out)
+            reset_weights(store, name, scene.as_deref(), out)
         }
-        ProfileCommand::Undo { name } => undo(&store, name, out),
-        ProfileCommand::History { name, json } => history(&store, name, *json, out),
-        ProfileCommand::Export { name, out: file } => export(&store, name, file.as_deref(), out),
+        ProfileCommand::Undo { name } => undo(store, name, out),
+        ProfileCommand::History { name, json } => history(store, name, *json, out),
+        ProfileCommand::Export { name, out: file } => export(store, name, file.as_deref(), out),
         ProfileCommand::Import {
             file,
             rename,
             replace,
-        } => import(&store, file, rename.clone(), *replace, out),
+        } => import(store, file, rename.clone(), *replace, out),
         ProfileCommand::Delete { name } => {
             store.delete_user(name)?;
             writeln!(

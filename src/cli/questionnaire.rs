@@ -59,7 +59,6 @@ fn run_with(
     values: Option<[u8; N_ITEMS]>,
     scope: Option<&str>,
 ) -> anyhow::Result<()> {
-    let store = store;
     store.ensure_user(&args.user)?;
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
