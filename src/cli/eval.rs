@@ -19,7 +19,7 @@ pub struct EvalArgs {
 pub fn run(args: &EvalArgs, db: &Path) -> Result<()> {
     let session = args.target.session(db)?;
     for n in &session.notices {
-        eprintln!("note: {n}");
+        eprintln!("note: {}", whereto::text::sanitize(n));
     }
     let shown = args.truth.display().to_string();
     let text = whereto::input::read_text(&args.truth, whereto::input::MAX_PROFILE_BYTES)

@@ -26,7 +26,7 @@ pub struct ExplainArgs {
 pub fn run(args: &ExplainArgs, db: &Path) -> Result<()> {
     let session = args.target.session(db)?;
     for n in &session.notices {
-        eprintln!("note: {n}");
+        eprintln!("note: {}", whereto::text::sanitize(n));
     }
     let scene = session.scene();
     // The name given and the resolver's message may be long: quote both cut.

@@ -23,7 +23,7 @@ pub fn run(args: &PlanArgs, db: &Path) -> Result<()> {
     let mut session = args.target.session(db)?;
     super::common::apply_llm(&mut session, &args.llm, db)?;
     for n in &session.notices {
-        eprintln!("note: {n}");
+        eprintln!("note: {}", whereto::text::sanitize(n));
     }
     let outcome = plan_with_progress(&session)?;
     if args.json {

@@ -85,7 +85,7 @@ pub fn run(args: &SceneArgs, db: &Path) -> Result<()> {
                 };
                 let (situation, notices) = Situation::new(Arc::new(scene), preferences)?;
                 for n in &notices {
-                    eprintln!("note: {n}");
+                    eprintln!("note: {}", whereto::text::sanitize(n));
                 }
                 scene = situation.scene().clone();
             }

@@ -254,7 +254,15 @@ fn quick_check(conn: &Connection, path: &Path) -> Result<()> {
 /// The 100-byte SQLite header: magic string, and `application_id` (bytes 68..72).
 fn check_header(path: &Path) -> Result<()> {
     let mut header = [0u8; 100];
-    let mut f = std::fs::File::open(path).map_err(|source| StoreError::Io {
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        // Never block in open(2) on a FIFO swapped in after the regular-file check.
+        options.custom_flags(libc::O_NONBLOCK);
+    }
+    let mut f = options.open(path).map_err(|source| StoreError::Io {
         path: path.to_path_buf(),
         source,
     })?;
