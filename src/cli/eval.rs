@@ -19,7 +19,7 @@ pub struct EvalArgs {
 pub fn run(args: &EvalArgs, db: &Path) -> Result<()> {
     let session = args.target.session(db)?;
     for n in &session.notices {
-        eprintln!("note: {n}");
+        eprintln!("note: {}", whereto::text::sanitize(n));
     }
     let shown = args.truth.display().to_string();
     let text = whereto::input::read_text(&args.truth, whereto::input::MAX_PROFILE_BYTES)
@@ -63,10 +63,10 @@ pub fn run(args: &EvalArgs, db: &Path) -> Result<()> {
             .collect();
         println!(
             "{}",
-            serde_json::to_string_pretty(&serde_json::json!({
+            whereto::output::json_pretty(&serde_json::json!({
                 "scene": scene.id, "weights": session.weights().to_json(), "accuracy": accuracy, "jaccard": jaccard,
                 "objects": truth.len(), "not_in_truth": missing, "per_object": per, "reward": outcome.plan.reward,
-            }))?
+            }))
         );
     } else {
         for &(o, r) in &truth {

@@ -13,7 +13,7 @@ pub struct PlanArgs {
     #[command(flatten)]
     pub target: Target,
     #[command(flatten)]
-    pub llm: whereto::llm::LlmArgs,
+    pub llm: super::llm_args::LlmArgs,
     /// Print the plan as JSON (the documented contract).
     #[arg(long)]
     pub json: bool,
@@ -23,13 +23,13 @@ pub fn run(args: &PlanArgs, db: &Path) -> Result<()> {
     let mut session = args.target.session(db)?;
     super::common::apply_llm(&mut session, &args.llm, db)?;
     for n in &session.notices {
-        eprintln!("note: {n}");
+        eprintln!("note: {}", whereto::text::sanitize(n));
     }
     let outcome = plan_with_progress(&session)?;
     if args.json {
         println!(
             "{}",
-            serde_json::to_string_pretty(&whereto::report::plan_json(&session, &outcome))?
+            whereto::output::json_pretty(&whereto::report::plan_json(&session, &outcome))
         );
     } else {
         print_plan(&session, &outcome, &describe_source(&args.target.weights));

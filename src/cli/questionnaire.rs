@@ -34,16 +34,36 @@ pub fn run(args: &QuestionnaireArgs, db: &Path) -> anyhow::Result<()> {
         .as_deref()
         .map(questionnaire::parse_answers_csv)
         .transpose()?;
-    let scope = args.scene.as_deref();
-    if scope.is_some_and(|s| s.trim().is_empty()) {
+    if args.scene.as_deref().is_some_and(|s| s.trim().is_empty()) {
         anyhow::bail!("--scene needs a scene id (leave it out to answer for all rooms)");
     }
-    let store = Store::open(db)?;
+    // Answers for a room are kept under its scene id: the scene must exist.
+    let scene_id = match args.scene.as_deref() {
+        Some(s) => Some(existing_scene_id(s)?),
+        None => None,
+    };
+    let args = &QuestionnaireArgs {
+        scene: scene_id,
+        ..args.clone()
+    };
+    let scope = args.scene.as_deref();
+    let store = super::common::open_store(db)?;
+    let result = run_with(&store, args, values, scope);
+    super::common::print_store_warnings(&store);
+    result
+}
+
+fn run_with(
+    store: &Store,
+    args: &QuestionnaireArgs,
+    values: Option<[u8; N_ITEMS]>,
+    scope: Option<&str>,
+) -> anyhow::Result<()> {
     store.ensure_user(&args.user)?;
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     if let Some(values) = values {
-        store_all(&store, args, values)?;
+        store_all(store, args, values)?;
         return print_summary(&mut out, &store.state(&args.user, scope)?);
     }
     if args.restart {
@@ -51,7 +71,20 @@ pub fn run(args: &QuestionnaireArgs, db: &Path) -> anyhow::Result<()> {
     }
     let stdin = std::io::stdin();
     let echo = !stdin.is_terminal();
-    ask(&store, &args.user, scope, &mut stdin.lock(), &mut out, echo)
+    ask(store, &args.user, scope, &mut stdin.lock(), &mut out, echo)
+}
+
+/// The id of the scene `--scene` names (a reference scene or a scene file).
+fn existing_scene_id(arg: &str) -> anyhow::Result<String> {
+    let shown = whereto::text::sanitize_snippet(arg, 80);
+    match whereto::input::load_scene(arg) {
+        Ok(scene) => Ok(scene.id),
+        Err(whereto::scene::SceneError::NotFound { known, .. }) => anyhow::bail!(
+            "--scene '{shown}': there is no such scene; answers for one room need an existing scene: {} or the path of a scene file",
+            known.join(", ")
+        ),
+        Err(e) => Err(anyhow::Error::new(e).context(format!("--scene '{shown}'"))),
+    }
 }
 
 fn restart_event(scope: Option<&str>) -> NewEvent {
@@ -75,7 +108,7 @@ fn store_all(store: &Store, args: &QuestionnaireArgs, values: [u8; N_ITEMS]) -> 
 /// Where the answers hold, for messages.
 fn scope_label(scope: Option<&str>) -> String {
     match scope {
-        Some(s) => format!("the scene '{s}'"),
+        Some(s) => format!("the scene '{}'", whereto::text::sanitize_snippet(s, 80)),
         None => "all rooms".to_string(),
     }
 }
@@ -161,13 +194,15 @@ fn ask_item(
     loop {
         write!(out, "answer [1-5]: ")?;
         out.flush()?;
-        let mut line = String::new();
-        if input.read_line(&mut line).context("reading the answer")? == 0 {
+        // Invalid UTF-8 reads lossily: an answer not understood, asked again.
+        let Some(line) = whereto::input::read_line_lossy(input, whereto::input::MAX_LINE_BYTES)
+            .context("reading the answer")?
+        else {
             writeln!(out)?;
             return Ok(None);
-        }
+        };
         if echo {
-            writeln!(out, "{}", line.trim_end())?;
+            writeln!(out, "{}", whereto::text::sanitize_line(line.trim_end()))?;
         }
         if matches!(line.trim(), "q" | "quit") {
             return Ok(None);
@@ -203,6 +238,7 @@ fn print_summary(out: &mut dyn Write, st: &ProfileState) -> anyhow::Result<()> {
         Some(w) => {
             writeln!(out, "Weights ({}):", st.weights_source)?;
             write_weight_bars(out, w)?;
+            writeln!(out, "{}", whereto::profile::plain_words(w))?;
         }
         None => writeln!(
             out,

@@ -85,14 +85,14 @@ pub fn run(args: &SceneArgs, db: &Path) -> Result<()> {
                 };
                 let (situation, notices) = Situation::new(Arc::new(scene), preferences)?;
                 for n in &notices {
-                    eprintln!("note: {n}");
+                    eprintln!("note: {}", whereto::text::sanitize(n));
                 }
                 scene = situation.scene().clone();
             }
             if *json {
                 println!(
                     "{}",
-                    serde_json::to_string_pretty(&whereto::report::scene_json(&scene))?
+                    whereto::output::json_pretty(&whereto::report::scene_json(&scene))
                 );
             } else {
                 print_scene(&scene);
@@ -103,9 +103,15 @@ pub fn run(args: &SceneArgs, db: &Path) -> Result<()> {
 }
 
 fn print_scene(scene: &whereto::scene::Scene) {
-    println!("{} ({}) — {}", scene.name, scene.id, scene.source);
+    let clean = whereto::text::sanitize;
+    println!(
+        "{} ({}) — {}",
+        clean(&scene.name),
+        scene.id,
+        clean(&scene.source)
+    );
     if let Some(d) = &scene.description {
-        println!("{d}");
+        println!("{}", clean(d));
     }
     println!("\nobjects (usage per week, spatial prior):");
     for o in &scene.objects {
@@ -118,7 +124,7 @@ fn print_scene(scene: &whereto::scene::Scene) {
             o.spatial_prior.z,
             o.spatial_anchor
                 .as_ref()
-                .map(|a| format!("  [{a}]"))
+                .map(|a| format!("  [{}]", clean(a)))
                 .unwrap_or_default()
         );
     }
