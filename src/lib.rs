@@ -7,6 +7,7 @@ pub mod bench;
 pub mod chat;
 pub mod constructs;
 pub mod dialogue;
+pub mod embed;
 pub mod explain;
 pub mod llm;
 pub mod planner;

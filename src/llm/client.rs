@@ -252,7 +252,7 @@ pub(crate) fn error_detail(body: &str) -> String {
     sanitize_snippet(msg.as_deref().unwrap_or(body), 240)
 }
 
-fn retry_after(headers: &reqwest::header::HeaderMap) -> Option<Duration> {
+pub(crate) fn retry_after(headers: &reqwest::header::HeaderMap) -> Option<Duration> {
     let v = headers.get(reqwest::header::RETRY_AFTER)?.to_str().ok()?;
     let secs: f64 = v.trim().parse().ok()?;
     (secs.is_finite() && secs >= 0.0).then(|| Duration::from_secs_f64(secs.min(3600.0)))
@@ -362,7 +362,7 @@ async fn send_with_retries(
     }
 }
 
-fn connect_detail(e: &reqwest::Error) -> String {
+pub(crate) fn connect_detail(e: &reqwest::Error) -> String {
     let mut source: Option<&dyn std::error::Error> = Some(e);
     let mut last = String::new();
     while let Some(s) = source {

@@ -1,0 +1,201 @@
+//! Caching embeddings by (model id, text): [`CachedEmbedder`] wraps any backend so a
+//! replan computes nothing it has computed before. The SQLite store implements
+//! [`EmbedCache`] (table `embed_cache`, see `store::embed_cache`); [`MemoryEmbedCache`]
+//! is the in-process one.
+
+use super::{EmbedError, Embedder};
+use std::cell::Cell;
+use std::collections::HashMap;
+use std::sync::Mutex;
+
+/// Where vectors are kept. Implementations treat their own failures as misses (a cache
+/// can cost a recomputation, never an error) and must not return a vector of the wrong
+/// length.
+pub trait EmbedCache {
+    /// The stored vectors of `texts` under `model`, `None` for each miss, in order.
+    fn get_many(&self, model: &str, texts: &[&str]) -> Vec<Option<Vec<f32>>>;
+    /// Store (or replace) vectors.
+    fn put_many(&self, model: &str, entries: &[(&str, &[f32])]);
+}
+
+impl<C: EmbedCache + ?Sized> EmbedCache for &C {
+    fn get_many(&self, model: &str, texts: &[&str]) -> Vec<Option<Vec<f32>>> {
+        (**self).get_many(model, texts)
+    }
+    fn put_many(&self, model: &str, entries: &[(&str, &[f32])]) {
+        (**self).put_many(model, entries)
+    }
+}
+
+/// An in-memory [`EmbedCache`].
+#[derive(Debug, Default)]
+pub struct MemoryEmbedCache {
+    entries: Mutex<HashMap<(String, String), Vec<f32>>>,
+}
+
+impl MemoryEmbedCache {
+    pub fn new() -> Self {
+        Self::default()
+    }
+    pub fn len(&self) -> usize {
+        self.entries.lock().unwrap_or_else(|p| p.into_inner()).len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+impl EmbedCache for MemoryEmbedCache {
+    fn get_many(&self, model: &str, texts: &[&str]) -> Vec<Option<Vec<f32>>> {
+        let m = self.entries.lock().unwrap_or_else(|p| p.into_inner());
+        texts
+            .iter()
+            .map(|t| m.get(&(model.to_string(), t.to_string())).cloned())
+            .collect()
+    }
+    fn put_many(&self, model: &str, entries: &[(&str, &[f32])]) {
+        let mut m = self.entries.lock().unwrap_or_else(|p| p.into_inner());
+        for (t, v) in entries {
+            m.insert((model.to_string(), t.to_string()), v.to_vec());
+        }
+    }
+}
+
+/// How many texts were answered from the cache and how many computed.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct CacheStats {
+    pub hits: usize,
+    pub computed: usize,
+}
+
+/// A backend with a cache in front: each distinct text of a call that is not cached is
+/// computed once, in one batch, and stored.
+pub struct CachedEmbedder<E, C> {
+    inner: E,
+    cache: C,
+    hits: Cell<usize>,
+    computed: Cell<usize>,
+}
+
+impl<E: Embedder, C: EmbedCache> CachedEmbedder<E, C> {
+    pub fn new(inner: E, cache: C) -> Self {
+        CachedEmbedder {
+            inner,
+            cache,
+            hits: Cell::new(0),
+            computed: Cell::new(0),
+        }
+    }
+
+    /// Totals since construction.
+    pub fn stats(&self) -> CacheStats {
+        CacheStats {
+            hits: self.hits.get(),
+            computed: self.computed.get(),
+        }
+    }
+
+    pub fn inner(&self) -> &E {
+        &self.inner
+    }
+}
+
+impl<E: Embedder, C: EmbedCache> Embedder for CachedEmbedder<E, C> {
+    fn embed(&self, texts: &[&str]) -> Result<Vec<Vec<f32>>, EmbedError> {
+        let model = self.inner.model_id();
+        let dim = self.inner.dimension();
+        let mut out: Vec<Option<Vec<f32>>> = self.cache.get_many(model, texts);
+        // A cached vector of another length than the backend's is stale: recompute it.
+        for slot in out.iter_mut() {
+            if let (Some(v), Some(d)) = (slot.as_ref(), dim)
+                && v.len() != d
+            {
+                *slot = None;
+            }
+        }
+        let mut missing: Vec<&str> = Vec::new();
+        for (t, slot) in texts.iter().zip(&out) {
+            if slot.is_none() && !missing.contains(t) {
+                missing.push(t);
+            }
+        }
+        self.hits
+            .set(self.hits.get() + out.iter().filter(|s| s.is_some()).count());
+        if !missing.is_empty() {
+            let fresh = self.inner.embed(&missing)?;
+            if fresh.len() != missing.len() {
+                return Err(EmbedError::Config(format!(
+                    "backend {model} returned {} vectors for {} texts",
+                    fresh.len(),
+                    missing.len()
+                )));
+            }
+            self.computed.set(self.computed.get() + missing.len());
+            let entries: Vec<(&str, &[f32])> = missing
+                .iter()
+                .copied()
+                .zip(fresh.iter().map(Vec::as_slice))
+                .collect();
+            self.cache.put_many(model, &entries);
+            let by_text: HashMap<&str, &Vec<f32>> =
+                missing.iter().copied().zip(fresh.iter()).collect();
+            for (t, slot) in texts.iter().zip(out.iter_mut()) {
+                if slot.is_none() {
+                    *slot = by_text.get(t).map(|v| (*v).clone());
+                }
+            }
+        }
+        out.into_iter()
+            .map(|v| v.ok_or_else(|| EmbedError::Config("a vector went missing".into())))
+            .collect()
+    }
+
+    fn model_id(&self) -> &str {
+        self.inner.model_id()
+    }
+
+    fn dimension(&self) -> Option<usize> {
+        self.inner.dimension()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::embed::LexicalEmbedder;
+
+    #[test]
+    fn second_call_computes_nothing() {
+        let cache = MemoryEmbedCache::new();
+        let e = CachedEmbedder::new(LexicalEmbedder, &cache);
+        let a = e.embed(&["kettle", "mug", "kettle"]).unwrap();
+        assert_eq!(
+            e.stats(),
+            CacheStats {
+                hits: 0,
+                computed: 2
+            }
+        );
+        let b = e.embed(&["mug", "kettle"]).unwrap();
+        assert_eq!(
+            e.stats(),
+            CacheStats {
+                hits: 2,
+                computed: 2
+            }
+        );
+        assert_eq!(a[0], b[1]);
+        assert_eq!(a[0], a[2]);
+        assert_eq!(cache.len(), 2);
+    }
+
+    #[test]
+    fn wrong_length_entries_are_recomputed() {
+        let cache = MemoryEmbedCache::new();
+        cache.put_many(LexicalEmbedder.model_id(), &[("kettle", &[1.0, 2.0][..])]);
+        let e = CachedEmbedder::new(LexicalEmbedder, &cache);
+        let v = e.embed(&["kettle"]).unwrap();
+        assert_eq!(v[0].len(), crate::embed::lexical::DIMENSIONS);
+        assert_eq!(e.stats().computed, 1);
+    }
+}
