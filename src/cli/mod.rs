@@ -5,6 +5,7 @@ pub mod chat;
 pub mod common;
 pub mod eval;
 pub mod explain;
+pub mod model;
 pub mod plan;
 pub mod priors;
 pub mod profile;
@@ -52,6 +53,8 @@ pub enum Command {
     Bench(bench::BenchArgs),
     /// The full-screen interface: person, questionnaire, profile, room, plan and chat.
     Tui(tui::TuiArgs),
+    /// The sentence-embedding model: install, status, similarity.
+    Model(model::ModelArgs),
 }
 
 /// Parse the command line, run it, and report errors on stderr.
@@ -89,5 +92,6 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
         Command::Chat(a) => chat::run(a, &db),
         Command::Priors(a) => priors::run(a, &common::open_store(&db)?),
         Command::Tui(a) => tui::run(a, &db),
+        Command::Model(a) => model::run(a, &db),
     }
 }

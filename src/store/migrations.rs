@@ -56,7 +56,20 @@ CREATE TABLE plans (
 CREATE INDEX plans_by_user ON plans(user_id, scene, id);
 "#;
 
-const MIGRATION_LIST: &[M<'static>] = &[M::up(V1)];
+/// Schema version 2: sentence embeddings cached by (model id, text), as little-endian
+/// f32 BLOBs of `dim` values (see store::embed_cache).
+const V2: &str = r#"
+CREATE TABLE embed_cache (
+    model       TEXT NOT NULL,
+    text        TEXT NOT NULL,
+    dim         INTEGER NOT NULL,
+    vector      BLOB NOT NULL,
+    created_at  TEXT NOT NULL,
+    PRIMARY KEY (model, text)
+);
+"#;
+
+const MIGRATION_LIST: &[M<'static>] = &[M::up(V1), M::up(V2)];
 
 /// All migrations, oldest first.
 pub const MIGRATIONS: Migrations<'static> = Migrations::from_slice(MIGRATION_LIST);

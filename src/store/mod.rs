@@ -7,6 +7,7 @@
 //! and undo stand on. Schema: [`migrations`].
 
 mod derive;
+mod embed_cache;
 mod error;
 mod event;
 pub mod migrations;
