@@ -6,6 +6,7 @@
 use safetensors::tensor::{Dtype, TensorView};
 use sha2::{Digest, Sha256};
 use std::collections::HashMap;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use whereto::embed::install::FilePin;
 
@@ -178,12 +179,14 @@ pub fn real_model(test: &str) -> Option<PathBuf> {
             Some(d)
         }
         other => {
-            eprintln!(
-                "SKIPPED: {test}: all-MiniLM-L6-v2 is not installed ({}); run `bash .ci/minilm.sh` and export WHERETO_EMBED_MODEL",
-                other.map_or("no data directory".into(), |d| format!(
-                    "looked in {}",
-                    d.display()
-                ))
+            let place = other.map_or("no data directory".into(), |d| {
+                format!("looked in {}", d.display())
+            });
+            // Straight to the process's stderr, past the test harness's capture, so the
+            // skip shows in the output even though the test then passes.
+            let _ = writeln!(
+                std::io::stderr(),
+                "SKIPPED: {test}: all-MiniLM-L6-v2 is not installed ({place}); run `bash .ci/minilm.sh` and export WHERETO_EMBED_MODEL"
             );
             None
         }
