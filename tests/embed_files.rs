@@ -79,11 +79,7 @@ fn missing_files_say_how_to_install() {
 
 #[test]
 fn damaged_or_foreign_tensors_are_named() {
-    let cases: Vec<(
-        &str,
-        Box<dyn Fn(&str, Vec<usize>) -> Option<(String, Vec<usize>, Dtype)>>,
-        &str,
-    )> = vec![
+    let cases: Vec<(&str, Box<Edit>, &str)> = vec![
         (
             "missing",
             Box::new(|n: &str, s| {

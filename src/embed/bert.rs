@@ -93,7 +93,9 @@ impl BertConfig {
 }
 
 /// Inputs with at most this many tokens use [`few_columns`]; more use matrixmultiply.
-const FEW_COLUMNS: usize = 8;
+/// At least 5 (see [`Linear::apply`]).
+const FEW_COLUMNS: usize = 16;
+const _: () = assert!(FEW_COLUMNS >= 5);
 
 /// `y = W x + b`, with `W` (`out × inp`) kept row-major as in the file (a PyTorch
 /// `Linear` weight).
@@ -107,7 +109,11 @@ struct Linear {
 
 impl Linear {
     fn apply(&self, x: &DMatrix<f32>) -> DMatrix<f32> {
-        let mut y = if x.ncols() <= FEW_COLUMNS {
+        // nalgebra sends a product to matrixmultiply only when every dimension exceeds
+        // 5; below that it loops over matrix-vector products, and those read a strided
+        // view out of bounds (nalgebra 0.35: undefined behaviour, a crash in release).
+        // So the strided view is used only where matrixmultiply takes it.
+        let mut y = if x.ncols() <= FEW_COLUMNS || self.out <= 5 || self.inp <= 5 {
             few_columns(&self.w, self.out, self.inp, x)
         } else {
             // The row-major weights as a strided view (row stride `inp`, column stride 1):
@@ -122,59 +128,40 @@ impl Linear {
     }
 }
 
-/// `W x` for a few columns `x`: one dot product per (row, column), reading each weight
-/// once. A gemm would first copy ("pack") the whole weight matrix, which for a short text
-/// (a name is 3–5 tokens) costs more than the arithmetic.
+/// `W x` for a few columns `x`, reading each weight once: a gemm would first copy
+/// ("pack") the whole weight matrix, which for a short text (a name is 3–5 tokens) costs
+/// more than the arithmetic. AVX2/FMA tiles where the CPU has them ([`super::kernel`]),
+/// else portable dot products.
 fn few_columns(w: &[f32], out: usize, inp: usize, x: &DMatrix<f32>) -> DMatrix<f32> {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-        // SAFETY: the CPU has the features `few_columns_fma` is compiled for (checked
-        // just above); the function itself is ordinary safe code.
-        return unsafe { few_columns_fma(w, out, inp, x) };
+    let n = x.ncols();
+    if let Some(y) = super::kernel::matmul(w, out, inp, x.as_slice(), n) {
+        return DMatrix::from_vec(out, n, y);
     }
-    few_columns_body::<false>(w, out, inp, x)
+    few_columns_portable(w, out, inp, x)
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn few_columns_fma(w: &[f32], out: usize, inp: usize, x: &DMatrix<f32>) -> DMatrix<f32> {
-    few_columns_body::<true>(w, out, inp, x)
-}
-
-#[inline(always)]
-fn few_columns_body<const FMA: bool>(
-    w: &[f32],
-    out: usize,
-    inp: usize,
-    x: &DMatrix<f32>,
-) -> DMatrix<f32> {
+fn few_columns_portable(w: &[f32], out: usize, inp: usize, x: &DMatrix<f32>) -> DMatrix<f32> {
     let n = x.ncols();
     let xs = x.as_slice();
     let mut y = DMatrix::<f32>::zeros(out, n);
     for (o, row) in w.chunks_exact(inp).take(out).enumerate() {
         for (t, col) in xs.chunks_exact(inp).take(n).enumerate() {
-            y[(o, t)] = dot::<FMA>(row, col);
+            y[(o, t)] = dot(row, col);
         }
     }
     y
 }
 
-/// A dot product with 16 independent partial sums (two SIMD registers of FMA chains),
-/// summed in a fixed order. For one short text the products are bound by reading the
-/// weights from memory (≈42 MB per forward pass), not by arithmetic.
-#[inline(always)]
-fn dot<const FMA: bool>(a: &[f32], b: &[f32]) -> f32 {
+/// A dot product with 16 independent partial sums (vectorisable), summed in a fixed
+/// order.
+fn dot(a: &[f32], b: &[f32]) -> f32 {
     const L: usize = 16;
     let mut acc = [0.0f32; L];
     let (ca, cb) = (a.chunks_exact(L), b.chunks_exact(L));
     let (ra, rb) = (ca.remainder(), cb.remainder());
     for (x, y) in ca.zip(cb) {
         for i in 0..L {
-            acc[i] = if FMA {
-                x[i].mul_add(y[i], acc[i])
-            } else {
-                acc[i] + x[i] * y[i]
-            };
+            acc[i] += x[i] * y[i];
         }
     }
     let mut s = 0.0f32;
@@ -512,6 +499,32 @@ mod tests {
         assert!((gelu(1.0) - 0.841_344_7).abs() < 1e-6);
         assert_eq!(gelu(0.0), 0.0);
         assert!(gelu(-10.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn every_product_path_agrees() {
+        let (out, inp) = (12, 40);
+        let w: Vec<f32> = (0..out * inp)
+            .map(|i| ((i * 31 % 97) as f32 - 48.0) / 48.0)
+            .collect();
+        for n in [1, 3, 5, 6, 16, 17, 30] {
+            let x = DMatrix::from_fn(inp, n, |r, c| ((r * 7 + c * 13) % 23) as f32 / 23.0 - 0.5);
+            let plain = DMatrix::from_row_slice(out, inp, &w) * &x;
+            let lin = Linear {
+                w: w.clone(),
+                out,
+                inp,
+                b: DVector::zeros(out),
+            };
+            for (name, y) in [
+                ("apply", lin.apply(&x)),
+                ("few", few_columns(&w, out, inp, &x)),
+                ("portable", few_columns_portable(&w, out, inp, &x)),
+            ] {
+                let d = (&y - &plain).abs().max();
+                assert!(d < 1e-5, "{name} n={n}: {d}");
+            }
+        }
     }
 
     #[test]

@@ -20,6 +20,7 @@ pub mod cache;
 mod error;
 mod http;
 pub mod install;
+mod kernel;
 pub mod lexical;
 pub mod local;
 pub mod openai;

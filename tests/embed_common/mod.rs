@@ -99,11 +99,14 @@ fn values(seed: u64, n: usize) -> Vec<f32> {
         .collect()
 }
 
+/// What becomes of one tensor: its name, shape and dtype, or `None` to leave it out.
+pub type Edited = Option<(String, Vec<usize>, Dtype)>;
+/// A change to the tensors of the tiny model (given each name and shape).
+pub type Edit = dyn Fn(&str, Vec<usize>) -> Edited;
+
 /// The safetensors bytes of the tiny model; `edit` may change a tensor's name, shape,
 /// dtype or drop it (return `None`).
-pub fn safetensors_bytes(
-    edit: &dyn Fn(&str, Vec<usize>) -> Option<(String, Vec<usize>, Dtype)>,
-) -> Vec<u8> {
+pub fn safetensors_bytes(edit: &Edit) -> Vec<u8> {
     let mut data: Vec<(String, Vec<usize>, Dtype, Vec<u8>)> = Vec::new();
     for (k, (name, shape)) in tensor_shapes().into_iter().enumerate() {
         let Some((name, shape, dtype)) = edit(&name, shape) else {
@@ -127,7 +130,7 @@ pub fn safetensors_bytes(
     safetensors::serialize(&views, None).unwrap()
 }
 
-pub fn unchanged(name: &str, shape: Vec<usize>) -> Option<(String, Vec<usize>, Dtype)> {
+pub fn unchanged(name: &str, shape: Vec<usize>) -> Edited {
     Some((name.to_string(), shape, Dtype::F32))
 }
 
