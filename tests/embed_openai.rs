@@ -284,3 +284,52 @@ fn works_from_inside_a_runtime() {
     let v = inner.block_on(async { e.embed(&["apple"]) }).unwrap();
     assert_eq!(v, vec![vec![1.0]]);
 }
+
+#[test]
+fn cli_similarity_through_a_server_with_the_key_from_the_environment() {
+    let (rt, server) = server();
+    rt.block_on(
+        Mock::given(method("POST"))
+            .and(path("/v1/embeddings"))
+            .and(header("authorization", "Bearer sk-cli-embed"))
+            .and(body_json(
+                json!({"model": "cli-embed", "input": ["apple", "banana", "sofa"]}),
+            ))
+            .respond_with(ResponseTemplate::new(200).set_body_json(reply(&[
+                (0, json!([1.0, 0.0])),
+                (1, json!([1.0, 1.0])),
+                (2, json!([0.0, 1.0])),
+            ])))
+            .expect(1)
+            .mount(&server),
+    );
+    let home = tempfile::tempdir().unwrap();
+    let run = || {
+        assert_cmd::cargo::cargo_bin_cmd!("whereto")
+            .env("XDG_DATA_HOME", home.path().join("data"))
+            .env("XDG_CONFIG_HOME", home.path().join("config"))
+            .env("WHERETO_DB", home.path().join("whereto.db"))
+            .env("OPENAI_API_KEY", "sk-cli-embed")
+            .env_remove("OPENAI_BASE_URL")
+            .env_remove("WHERETO_CONFIG")
+            .env_remove("WHERETO_EMBED_MODEL")
+            .env("WHERETO_EMBED", "openai")
+            .args(["model", "similarity", "apple", "banana", "sofa", "--json"])
+            .args(["--embed-model", "cli-embed", "--embed-base-url"])
+            .arg(format!("{}/v1", server.uri()))
+            .output()
+            .unwrap()
+    };
+    let out = run();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(!stderr.contains("sk-cli-embed"));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let s = v["similarities"].as_array().unwrap();
+    assert!((s[0]["cosine"].as_f64().unwrap() - std::f64::consts::FRAC_1_SQRT_2).abs() < 1e-6);
+    assert!(s[1]["cosine"].as_f64().unwrap().abs() < 1e-6);
+    // The second run is answered from the database: the server is asked once (expect(1)).
+    let again: Value = serde_json::from_slice(&run().stdout).unwrap();
+    assert_eq!(again["computed"], 0);
+    assert_eq!(again["similarities"], v["similarities"]);
+}

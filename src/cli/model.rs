@@ -13,7 +13,7 @@ use whereto::embed::{
     CachedEmbedder, EmbedChoice, EmbedSettings, Embedder, MODEL_DIR_ENV, MODEL_NAME,
     build_embedder, cosine, default_model_dir,
 };
-use whereto::llm::{LlmArgs, sanitize};
+use whereto::llm::sanitize;
 
 /// Which embedding backend to use (for `#[command(flatten)]`).
 #[derive(clap::Args, Debug, Clone, Default, PartialEq)]
@@ -37,11 +37,8 @@ impl EmbedArgs {
         EmbedSettings {
             choice: self.embed,
             model: self.embed_model.clone(),
-            llm: LlmArgs {
-                base_url: self.embed_base_url.clone(),
-                config,
-                ..LlmArgs::default()
-            },
+            base_url: self.embed_base_url.clone(),
+            config,
         }
     }
 }

@@ -67,8 +67,12 @@ pub struct EmbedSettings {
     pub choice: Option<EmbedChoice>,
     /// `--embed-model` (openai/ollama).
     pub model: Option<String>,
-    /// The LLM server flags, for the base URL, timeouts, retries and config file.
-    pub llm: LlmArgs,
+    /// `--embed-base-url` (openai; else `OPENAI_BASE_URL`, the config's `base_url`, the
+    /// OpenAI API).
+    pub base_url: Option<String>,
+    /// The config file named on the command line (`--llm-config` / `WHERETO_CONFIG`);
+    /// `None` reads the default one if it exists.
+    pub config: Option<PathBuf>,
 }
 
 /// The outcome of [`EmbedSettings::resolve`].
@@ -104,12 +108,11 @@ impl EmbedSettings {
         default_config: Option<&Path>,
     ) -> Result<ResolvedEmbed, EmbedError> {
         let config_path = self
-            .llm
             .config
             .clone()
             .or_else(|| default_config.map(Path::to_path_buf));
         let keys = match &config_path {
-            Some(p) => read_keys(p, self.llm.config.is_some())?,
+            Some(p) => read_keys(p, self.config.is_some())?,
             None => ConfigKeys::default(),
         };
         let from_env = env(EMBED_ENV).filter(|v| !v.trim().is_empty());
@@ -136,13 +139,16 @@ impl EmbedSettings {
         let http = match choice {
             EmbedChoice::OpenAi | EmbedChoice::Ollama => {
                 let ollama = choice == EmbedChoice::Ollama;
+                // The chat client's resolution (flag > OPENAI_* > config file > default).
                 let args = LlmArgs {
                     llm: Some(if ollama {
                         LlmChoice::Ollama
                     } else {
                         LlmChoice::OpenAi
                     }),
-                    ..self.llm.clone()
+                    base_url: self.base_url.clone(),
+                    config: self.config.clone(),
+                    ..LlmArgs::default()
                 };
                 let r = args
                     .resolve_with(env, default_config)
