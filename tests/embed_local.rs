@@ -256,6 +256,14 @@ fn install_from_a_mock_hub_and_verify() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    // Installed and verified: a second install downloads nothing (the mock hub expects
+    // each file once).
+    let again = cmd()
+        .args(["model", "install", "--hub-url", &server.uri()])
+        .output()
+        .unwrap();
+    assert!(again.status.success());
+    assert!(String::from_utf8_lossy(&again.stdout).contains("already installed and verified"));
     let out = cmd()
         .args(["model", "status", "--verify", "--json"])
         .output()

@@ -71,6 +71,9 @@ pub struct InstallArgs {
     /// Install into DIR [default: $WHERETO_EMBED_MODEL, else $XDG_DATA_HOME/whereto/models/all-MiniLM-L6-v2].
     #[arg(long, value_name = "DIR")]
     pub dir: Option<PathBuf>,
+    /// Install again even when a verified install is there.
+    #[arg(long)]
+    pub force: bool,
 }
 
 #[derive(clap::Args, Debug)]
@@ -154,6 +157,17 @@ fn install_cmd(a: &InstallArgs, out: &mut dyn Write, err: &mut dyn Write) -> Res
             Ok(p) if p.scheme() == "http" || p.scheme() == "https" => {}
             _ => bail!("--hub-url {u:?} is not an http(s) URL"),
         }
+    }
+    if !a.force
+        && install::status(&dir, &install::pinned(), false).verification
+            == Verification::VerifiedAtInstall
+    {
+        writeln!(
+            out,
+            "{MODEL_NAME} is already installed and verified in {} (--force installs it again)",
+            dir.display()
+        )?;
+        return Ok(());
     }
     let started = Instant::now();
     let mut progress = |line: &str| {

@@ -32,11 +32,12 @@ pub enum EmbedError {
     /// Installing the model failed; nothing was installed.
     #[error("model install: {0}; nothing was installed")]
     Install(String),
-    /// A file operation failed.
-    #[error("{}: {source}", path.display())]
+    /// A file operation failed. (`cause` is part of the message, not a `source`, so a
+    /// `{:#}` chain does not repeat it.)
+    #[error("{}: {cause}", path.display())]
     Io {
         path: PathBuf,
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// A bad `--embed` choice or config key.
     #[error("embedding configuration: {0}")]
@@ -44,10 +45,10 @@ pub enum EmbedError {
 }
 
 impl EmbedError {
-    pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+    pub(crate) fn io(path: impl Into<PathBuf>, cause: std::io::Error) -> Self {
         EmbedError::Io {
             path: path.into(),
-            source,
+            cause,
         }
     }
 
