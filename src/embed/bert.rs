@@ -110,9 +110,10 @@ struct Linear {
 impl Linear {
     fn apply(&self, x: &DMatrix<f32>) -> DMatrix<f32> {
         // nalgebra sends a product to matrixmultiply only when every dimension exceeds
-        // 5; below that it loops over matrix-vector products, and those read a strided
-        // view out of bounds (nalgebra 0.35: undefined behaviour, a crash in release).
-        // So the strided view is used only where matrixmultiply takes it.
+        // 5; below that it loops over axpy, which on a strided view runs past the end of
+        // its slices (nalgebra 0.35.0, dimforge/nalgebra#1616: undefined behaviour, a
+        // segfault here in release). So the strided view goes only where matrixmultiply
+        // takes it.
         let mut y = if x.ncols() <= FEW_COLUMNS || self.out <= 5 || self.inp <= 5 {
             few_columns(&self.w, self.out, self.inp, x)
         } else {
