@@ -12,6 +12,7 @@ pub use whereto_core::{
 
 pub mod bench;
 pub mod chat;
+pub mod embed;
 pub mod http;
 pub mod input;
 pub mod llm;

@@ -6,6 +6,7 @@ pub mod common;
 pub mod eval;
 pub mod explain;
 pub mod llm_args;
+pub mod model;
 pub mod plan;
 pub mod priors;
 pub mod profile;
@@ -72,6 +73,8 @@ pub enum Command {
     },
     /// Print the manual page (roff), e.g. `whereto man > whereto.1; man ./whereto.1`.
     Man,
+    /// The sentence-embedding model: install, status, similarity.
+    Model(model::ModelArgs),
 }
 
 /// An error that the command has already reported on stderr: exit 1, say nothing more.
@@ -136,6 +139,7 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
         Command::Priors(a) => priors::run(a, &common::open_store(&db)?),
         Command::Tui(a) => tui::run(a, &db),
         Command::Completions { .. } | Command::Man => Ok(()),
+        Command::Model(a) => model::run(a, &db),
     }
 }
 

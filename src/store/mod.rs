@@ -7,6 +7,7 @@
 //! and undo stand on. Schema: [`migrations`].
 
 mod clock;
+mod embed_cache;
 mod error;
 pub mod migrations;
 mod open;

@@ -1,0 +1,229 @@
+//! Demonstrations: how a person arranges (part of) a room — the study's Task 1. A file
+//! `{"scene": "kitchen", "placements": [{"object": "apples", "receptacle":
+//! "fridge_interior", "position": [x, y, z]?}, …]}` may be partial; objects and
+//! receptacles are named by id or by name (case-insensitive), and a name that is not in
+//! the scene is a clear error suggesting the nearest names.
+
+use crate::dialogue::names::{Kind, nearest};
+use crate::scene::Scene;
+use nalgebra::Vector3;
+use serde_json::Value;
+
+/// One object the person put somewhere.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Placement {
+    pub object: usize,
+    pub receptacle: usize,
+    /// Where exactly, when the person said (room frame, metres).
+    pub position: Option<Vector3<f64>>,
+}
+
+/// A person's (partial) arrangement of one room.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Demonstration {
+    pub placements: Vec<Placement>,
+    /// Where it came from (a file, `stored`, `tui`), for provenance.
+    pub source: String,
+}
+
+/// Why a demonstration could not be read.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{source_name}: {field}: {problem}")]
+pub struct DemoError {
+    pub source_name: String,
+    pub field: String,
+    pub problem: String,
+}
+
+/// Largest number of placements a demonstration may hold.
+pub const MAX_PLACEMENTS: usize = 5000;
+
+fn lookup(scene: &Scene, kind: Kind, text: &str) -> Option<usize> {
+    let t = text.trim();
+    let lower = t.to_lowercase();
+    match kind {
+        Kind::Object => scene
+            .objects
+            .iter()
+            .position(|o| o.id == t || o.name.to_lowercase() == lower),
+        Kind::Receptacle => scene
+            .receptacles
+            .iter()
+            .position(|r| r.id == t || r.name.to_lowercase() == lower),
+    }
+}
+
+impl Demonstration {
+    /// Read a demonstration of `scene` from JSON text; `source` names it in errors.
+    pub fn parse(text: &str, scene: &Scene, source: &str) -> Result<Demonstration, DemoError> {
+        let err = |field: &str, problem: String| DemoError {
+            source_name: source.to_string(),
+            field: field.to_string(),
+            problem,
+        };
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let v: Value = serde_json::from_str(text)
+            .map_err(|e| err("(file)", format!("not JSON: {e}")))?;
+        let obj = v
+            .as_object()
+            .ok_or_else(|| err("(file)", "expected a JSON object with \"placements\"".into()))?;
+        for key in obj.keys() {
+            if !matches!(key.as_str(), "scene" | "placements" | "description" | "person") {
+                return Err(err(
+                    key,
+                    "unknown field (expected scene, placements, description, person)".into(),
+                ));
+            }
+        }
+        if let Some(s) = obj.get("scene") {
+            let s = s
+                .as_str()
+                .ok_or_else(|| err("scene", "expected the scene id as a string".into()))?;
+            if s != scene.id {
+                return Err(err(
+                    "scene",
+                    format!(
+                        "this demonstration is of the scene '{}', not '{}'",
+                        crate::text::sanitize_snippet(s, 80),
+                        scene.id
+                    ),
+                ));
+            }
+        }
+        let list = obj
+            .get("placements")
+            .and_then(Value::as_array)
+            .ok_or_else(|| err("placements", "expected an array of placements".into()))?;
+        if list.len() > MAX_PLACEMENTS {
+            return Err(err(
+                "placements",
+                format!("{} placements; at most {MAX_PLACEMENTS}", list.len()),
+            ));
+        }
+        let mut placements: Vec<Placement> = Vec::with_capacity(list.len());
+        for (k, p) in list.iter().enumerate() {
+            let field = |f: &str| format!("placements[{k}].{f}");
+            let name = |f: &str| -> Result<&str, DemoError> {
+                p.get(f)
+                    .and_then(Value::as_str)
+                    .ok_or_else(|| err(&field(f), "expected a name or id (a string)".into()))
+            };
+            let o_text = name("object")?;
+            let object = lookup(scene, Kind::Object, o_text).ok_or_else(|| {
+                err(
+                    &field("object"),
+                    format!(
+                        "no object '{}' in {}; the nearest are: {}",
+                        crate::text::sanitize_snippet(o_text, 80),
+                        scene.id,
+                        nearest(scene, Kind::Object, o_text, 3).join(", ")
+                    ),
+                )
+            })?;
+            let r_text = name("receptacle")?;
+            let receptacle = lookup(scene, Kind::Receptacle, r_text).ok_or_else(|| {
+                err(
+                    &field("receptacle"),
+                    format!(
+                        "no receptacle '{}' in {}; the nearest are: {}",
+                        crate::text::sanitize_snippet(r_text, 80),
+                        scene.id,
+                        nearest(scene, Kind::Receptacle, r_text, 3).join(", ")
+                    ),
+                )
+            })?;
+            let position = match p.get("position") {
+                None | Some(Value::Null) => None,
+                Some(v) => {
+                    let a: [f64; 3] = serde_json::from_value(v.clone()).map_err(|_| {
+                        err(&field("position"), "expected [x, y, z] in metres".into())
+                    })?;
+                    if a.iter().any(|x| !x.is_finite() || x.abs() > 1e4) {
+                        return Err(err(
+                            &field("position"),
+                            "expected finite coordinates within 10 km".into(),
+                        ));
+                    }
+                    Some(Vector3::new(a[0], a[1], a[2]))
+                }
+            };
+            for f in p.as_object().map(|m| m.keys().cloned().collect::<Vec<_>>()).unwrap_or_default() {
+                if !matches!(f.as_str(), "object" | "receptacle" | "position") {
+                    return Err(err(
+                        &field(&f),
+                        "unknown field (expected object, receptacle, position)".into(),
+                    ));
+                }
+            }
+            if placements.iter().any(|q| q.object == object) {
+                return Err(err(
+                    &field("object"),
+                    format!(
+                        "the {} is placed twice; a demonstration puts each object in one place",
+                        scene.objects[object].name
+                    ),
+                ));
+            }
+            placements.push(Placement {
+                object,
+                receptacle,
+                position,
+            });
+        }
+        Ok(Demonstration {
+            placements,
+            source: source.to_string(),
+        })
+    }
+
+    /// The JSON form (ids), as stored and exported.
+    pub fn to_json(&self, scene: &Scene) -> Value {
+        let placements: Vec<Value> = self
+            .placements
+            .iter()
+            .map(|p| {
+                let mut v = serde_json::json!({
+                    "object": scene.objects[p.object].id,
+                    "receptacle": scene.receptacles[p.receptacle].id,
+                });
+                if let Some(x) = p.position {
+                    v["position"] = serde_json::json!([x.x, x.y, x.z]);
+                }
+                v
+            })
+            .collect();
+        serde_json::json!({"scene": scene.id, "placements": placements})
+    }
+
+    /// Several demonstrations as one: a later one's placement of an object replaces an
+    /// earlier one's.
+    pub fn merge(demos: &[Demonstration]) -> Demonstration {
+        let mut out = Demonstration {
+            placements: Vec::new(),
+            source: demos
+                .iter()
+                .map(|d| d.source.as_str())
+                .collect::<Vec<_>>()
+                .join(" + "),
+        };
+        for d in demos {
+            for p in &d.placements {
+                out.placements.retain(|q| q.object != p.object);
+                out.placements.push(p.clone());
+            }
+        }
+        out.placements.sort_by_key(|p| p.object);
+        out
+    }
+
+    /// The receptacle each object was put in (`None` for objects not shown).
+    pub fn receptacle_of(&self, n_objects: usize) -> Vec<Option<usize>> {
+        let mut out = vec![None; n_objects];
+        for p in &self.placements {
+            if p.object < n_objects {
+                out[p.object] = Some(p.receptacle);
+            }
+        }
+        out
+    }
+}
