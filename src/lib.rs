@@ -3,10 +3,11 @@
 //! The shells around the pure core ([`whereto_core`], re-exported here under the same
 //! module names): [`input`] (bounded reads of untrusted files), [`store`] (SQLite),
 //! [`llm`] (OpenAI-compatible chat), [`session`] and [`chat`] (what the CLI and the TUI
-//! both drive), [`report`] (JSON), [`bench`] and [`tui`].
+//! both drive, built by [`session_build`]), [`report`] (JSON), [`svg`] (the picture of a
+//! plan) and [`safe_write`] (writing files a person named), [`bench`] and [`tui`].
 
 pub use whereto_core::{
-    constructs, dialogue, explain, planner, profile, profiles, questionnaire, scene, text,
+    constructs, dialogue, explain, picture, planner, profile, profiles, questionnaire, scene, text,
 };
 
 pub mod bench;
@@ -15,6 +16,9 @@ pub mod http;
 pub mod input;
 pub mod llm;
 pub mod report;
+pub mod safe_write;
 pub mod session;
+pub mod session_build;
 pub mod store;
+pub mod svg;
 pub mod tui;

@@ -6,6 +6,7 @@ use std::path::Path;
 use whereto::constructs::Weights;
 use whereto::planner::{Budget, PlannerKind};
 use whereto::session::{PlannerConfig, Session};
+use whereto::session_build::{self, Whose};
 use whereto::store::Store;
 
 /// Where the weights come from (exactly one).
@@ -109,7 +110,7 @@ pub fn session_for(scene_arg: &str, w: &WeightArgs, db: &Path, require: bool) ->
     let scene = whereto::input::load_scene(scene_arg)?;
     if let Some(user) = &w.user {
         let store = open_store(db)?;
-        return Ok(Session::for_user(scene, &store, user)?);
+        return Ok(session_build::from_scene(scene, Whose::User(&store, user))?);
     }
     let weights = if let Some(text) = &w.weights {
         Weights::parse_csv(text).with_context(|| format!("--weights '{text}'"))?
@@ -120,7 +121,7 @@ pub fn session_for(scene_arg: &str, w: &WeightArgs, db: &Path, require: bool) ->
     } else {
         Weights::uniform()
     };
-    Ok(Session::new(scene, weights))
+    Ok(session_build::from_scene(scene, Whose::Weights(weights))?)
 }
 
 /// Resolve `--llm`: with a model configured, derive the scene's commonsense priors
@@ -138,12 +139,6 @@ pub fn apply_llm(
         return Ok(None);
     };
     let store = open_store(db)?;
-    let opts = whereto::llm::PriorsOptions {
-        refresh: false,
-        arrangement: None,
-    };
-    let outcome =
-        whereto::llm::derive_priors(&session.priors_scene, Some(backend.as_ref()), &store, &opts);
-    session.apply_priors(&outcome);
+    session_build::apply_llm_priors(session, backend.as_ref(), &store);
     Ok(Some(backend))
 }

@@ -1,10 +1,11 @@
-//! `whereto plan`: plan an arrangement and print it (table or `--json`).
+//! `whereto plan`: plan an arrangement and print it (table or `--json`), and draw it
+//! (`--svg FILE|-`).
 
 use super::common::{Target, describe_source};
-use anyhow::Result;
+use anyhow::{Result, bail};
 use clap::Args;
-use std::io::IsTerminal;
-use std::path::Path;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
 use whereto::planner::Progress;
 use whereto::session::{PlanOutcome, Session};
 
@@ -17,15 +18,32 @@ pub struct PlanArgs {
     /// Print the plan as JSON (the documented contract).
     #[arg(long)]
     pub json: bool,
+    /// Also draw the plan as an SVG picture (floor plan, elevation, weights, reasons) into
+    /// FILE (a regular file or a new one), or onto stdout with `-` (then nothing else is).
+    #[arg(long, value_name = "FILE|-")]
+    pub svg: Option<PathBuf>,
 }
 
 pub fn run(args: &PlanArgs, db: &Path) -> Result<()> {
+    let svg_to_stdout = args.svg.as_deref() == Some(Path::new("-"));
+    if svg_to_stdout && args.json {
+        bail!("--svg - and --json both write to stdout: give --svg a file name");
+    }
     let mut session = args.target.session(db, false)?;
     super::common::apply_llm(&mut session, &args.llm, db)?;
     for n in &session.notices {
         eprintln!("note: {n}");
     }
     let outcome = plan_with_progress(&session)?;
+    if let Some(path) = &args.svg {
+        let svg = whereto::svg::plan_svg(&session, &outcome, None);
+        if svg_to_stdout {
+            std::io::stdout().write_all(svg.as_bytes())?;
+            return Ok(());
+        }
+        whereto::safe_write::write_file(path, svg.as_bytes())?;
+        eprintln!("drew the plan in {}", path.display());
+    }
     if args.json {
         println!(
             "{}",

@@ -12,11 +12,13 @@
 //! - [`planner`] (MCTS, exact, greedy), [`profile`] (the event model of a person's
 //!   preferences and facts), [`profiles`] (the paper's Table 3);
 //! - [`explain`] (faithful explanations from the score decomposition);
-//! - [`dialogue`] (understanding what the person says, and the conversation machine).
+//! - [`dialogue`] (understanding what the person says, and the conversation machine),
+//!   [`picture`] (the floor plan, the elevation and the SVG of a plan).
 
 pub mod constructs;
 pub mod dialogue;
 pub mod explain;
+pub mod picture;
 pub mod planner;
 pub mod profile;
 pub mod profiles;
