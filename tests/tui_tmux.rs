@@ -97,7 +97,10 @@ fn tmux_new_user_twelve_keys_to_a_plan_and_q_exits_0() {
             wait_for(&name, &want, |s| s.contains(&want));
         }
     }
-    let profile = wait_for(&name, "the profile", |s| s.contains("What matters to NEW"));
+    // The whole profile frame (a capture can fall between two partial writes).
+    let profile = wait_for(&name, "the profile", |s| {
+        s.contains("What matters to NEW") && s.contains("Enter: plan the room")
+    });
     assert!(profile.contains("first"), "{profile}");
     tmux(&["send-keys", "-t", &name, "Enter"]).unwrap();
     // The whole frame (a capture can fall between two partial writes: wait for all).

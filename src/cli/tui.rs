@@ -91,27 +91,15 @@ pub fn run(args: &TuiArgs, db: &Path) -> Result<()> {
     }
     if resolved.choice != whereto::llm::LlmChoice::Off {
         // With a model: commonsense priors (through the store's cache) and LLM intents.
-        opts.backend = Box::new(move |mut session, db: &Path, progress| {
+        opts.conversation = Box::new(move |mut session, db: &Path, progress| {
             let backend = whereto::llm::build_backend(&resolved).map_err(|e| e.to_string())?;
             let store = whereto::store::Store::open(db).map_err(|e| e.to_string())?;
             let intents = backend.map(|b| {
-                let outcome = whereto::llm::derive_priors(
-                    &session.priors_scene,
-                    Some(b.as_ref()),
-                    &store,
-                    &whereto::llm::PriorsOptions {
-                        refresh: false,
-                        arrangement: None,
-                    },
-                );
-                session.apply_priors(&outcome);
+                whereto::session_build::apply_llm_priors(&mut session, b.as_ref(), &store);
                 Box::new(whereto::llm::LlmIntent::new(b)) as Box<dyn whereto::chat::IntentModel>
             });
             let store = session.user.as_ref().map(|_| store);
-            let mut driver = whereto::chat::ChatDriver::new(session, store, intents)
-                .map_err(|e| e.to_string())?;
-            driver.set_progress(Some(progress));
-            Ok(Box::new(driver) as Box<dyn whereto::tui::ChatBackend>)
+            tui::worker::conversation(session, store, intents, progress)
         });
     }
     let mut runtime = Runtime::new(opts, tx.clone())

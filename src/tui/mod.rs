@@ -1,272 +1,38 @@
 //! The full-screen terminal interface (`whereto tui`): choose a person, answer the
 //! questionnaire, see the profile, choose a scene, and look at / talk about the plan.
 //!
-//! Structure:
-//! - [`app::App`] is a pure state machine: [`app::App::on_key`] returns
-//!   [`app::AppCommand`]s, results come back through `on_*` methods. No IO.
-//! - [`Runtime`] carries the commands out: the [`Store`] on this thread, planning and the
-//!   conversation on the [`worker`] thread (so replanning never blocks drawing).
-//! - [`run`] is the loop, generic over the ratatui [`Backend`] so tests draw into a
-//!   `TestBackend` and feed key events through the same channel the terminal uses.
-//! - [`ui::draw`] draws a frame; [`term`] sets the terminal up and restores it.
+//! Structure (each module uses only those listed before it):
+//! - [`text`], [`theme`], [`log`]: text fitting and sanitising, styles, the log file;
+//! - [`input`]: one-line text inputs; [`model`]: what the worker reports and the plan
+//!   screen draws ([`model::PlanView`], with its [`crate::picture::Picture`]);
+//! - [`screens`]: one component per screen, each owning its state, its key handling
+//!   (key → [`screens::Action`]) and its drawing;
+//! - [`app::App`]: routes keys to the screen on show and turns actions into
+//!   [`app::AppCommand`]s; results come back through `on_*` methods. No IO.
+//! - [`ui::draw`]: the frame around the screen (title, help bar, error pop-up);
+//! - [`worker`]: the thread that plans and converses ([`worker::ConversationPort`]);
+//! - [`runtime`]: carries the commands out and runs the loop, generic over the ratatui
+//!   `Backend` so tests draw into a `TestBackend`; [`term`] sets the terminal up and
+//!   restores it.
 //!
 //! Everything the planner, the explanations and the conversation do is the library's
 //! own ([`crate::session::Session`], [`crate::explain`], [`crate::dialogue`]).
 
 pub mod app;
+pub mod input;
 pub mod log;
+pub mod model;
+pub mod runtime;
 pub mod screens;
 pub mod term;
+pub mod text;
+pub mod theme;
 pub mod ui;
 pub mod worker;
 
-pub use app::{App, AppCommand, AppOptions, SceneChoice};
-pub use worker::{ChatBackend, ChatOutput, PlanView, WorkerMsg};
-
-use crate::session::{PlannerConfig, Session};
-use crate::store::Store;
-use crossterm::event::KeyEvent;
-use ratatui::Terminal;
-use ratatui::backend::Backend;
-use std::path::{Path, PathBuf};
-use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender};
-use std::time::Duration;
-
-/// Errors of the terminal interface.
-#[derive(Debug, thiserror::Error)]
-pub enum TuiError {
-    #[error("drawing to the terminal failed: {0}")]
-    Draw(String),
-    #[error("terminal: {0}")]
-    Io(#[from] std::io::Error),
-    #[error(transparent)]
-    Store(#[from] crate::store::StoreError),
-    #[error("the planning thread stopped unexpectedly: {0}")]
-    Worker(String),
-}
-
-/// Everything the loop reacts to, from one channel: keys and resizes from the terminal's
-/// input thread (or a test), and messages from the worker thread.
-#[derive(Debug)]
-pub enum LoopEvent {
-    Key(KeyEvent),
-    Resize(u16, u16),
-    Worker(WorkerMsg),
-}
-
-/// Remove control characters and terminal escape sequences from text that came from a
-/// scene file, the store or a language model, before it is drawn (see
-/// [`crate::text::sanitize`]). Tabs become spaces; newlines are kept when `keep_newlines`.
-pub fn sanitize_text(s: &str, keep_newlines: bool) -> String {
-    if keep_newlines {
-        crate::text::sanitize(s).replace('\t', " ")
-    } else {
-        crate::text::sanitize_line(s)
-    }
-}
-
-/// [`sanitize_text`] for one line (newlines become spaces).
-pub fn sanitize_line(s: &str) -> String {
-    crate::text::sanitize_line(s)
-}
-
-/// How sessions and chat back-ends are made for the worker.
-pub type BackendFactory = Box<
-    dyn Fn(Session, &Path, worker::ProgressSink) -> Result<Box<dyn ChatBackend>, String>
-        + Send
-        + 'static,
->;
-
-/// Settings of a [`Runtime`].
-pub struct RuntimeOptions {
-    /// The database file.
-    pub db: PathBuf,
-    /// Planner settings for every plan of this run.
-    pub config: PlannerConfig,
-    /// Where `s` saves plans (the file name is chosen there).
-    pub save_dir: PathBuf,
-    /// Makes the conversation back-end for a session ([`worker::default_backend`]).
-    pub backend: BackendFactory,
-}
-
-impl RuntimeOptions {
-    pub fn new(db: PathBuf) -> RuntimeOptions {
-        RuntimeOptions {
-            db,
-            config: PlannerConfig::default(),
-            save_dir: PathBuf::from("."),
-            backend: Box::new(worker::default_backend),
-        }
-    }
-}
-
-/// Carries out [`AppCommand`]s: store access here, planning on the worker thread.
-pub struct Runtime {
-    store: Store,
-    db: PathBuf,
-    config: PlannerConfig,
-    worker: worker::Worker,
-}
-
-impl Runtime {
-    /// Open the store and start the worker; worker messages arrive on `events`.
-    pub fn new(opts: RuntimeOptions, events: Sender<LoopEvent>) -> Result<Runtime, TuiError> {
-        let store = Store::open(&opts.db)?;
-        let worker = worker::Worker::spawn(events, opts.backend, opts.db.clone(), opts.save_dir);
-        Ok(Runtime {
-            store,
-            db: opts.db,
-            config: opts.config,
-            worker,
-        })
-    }
-
-    /// The people in the store, for the first screen.
-    pub fn users(&self) -> Result<Vec<String>, TuiError> {
-        Ok(self.store.users()?)
-    }
-
-    /// Carry out commands, reporting results to `app` (which may produce more).
-    pub fn execute(&mut self, app: &mut App, cmds: Vec<AppCommand>) {
-        let mut queue = std::collections::VecDeque::from(cmds);
-        while let Some(cmd) = queue.pop_front() {
-            log::line(&format!("command: {}", cmd.describe()));
-            let for_worker = matches!(
-                cmd,
-                AppCommand::Plan { .. } | AppCommand::Chat(_) | AppCommand::Save(_)
-            );
-            let more = match self.execute_one(app, cmd) {
-                Ok(more) => more,
-                Err(e) => {
-                    log::line(&format!("error: {e}"));
-                    if for_worker {
-                        // It never reached the worker: finish it here.
-                        app.on_worker(WorkerMsg::Failed(e));
-                        app.on_worker(WorkerMsg::Done);
-                    } else {
-                        app.on_error(&e);
-                    }
-                    Vec::new()
-                }
-            };
-            queue.extend(more);
-        }
-    }
-
-    fn execute_one(&mut self, app: &mut App, cmd: AppCommand) -> Result<Vec<AppCommand>, String> {
-        match cmd {
-            AppCommand::OpenUser(name) => {
-                let name = crate::store::validate_user_name(&name)
-                    .map_err(|why| format!("that name {why}"))?;
-                self.store.ensure_user(&name).map_err(|e| e.to_string())?;
-                let st = self.store.state(&name, None).map_err(|e| e.to_string())?;
-                Ok(app.on_user_loaded(&name, *st.own_answers(), st.weights))
-            }
-            AppCommand::RecordAnswer { user, item, value } => {
-                let ev = crate::store::NewEvent::new(
-                    crate::store::Change::Answer { item, value },
-                    crate::store::Source::Questionnaire,
-                )
-                .scoped(None);
-                self.store.record(&user, ev).map_err(|e| e.to_string())?;
-                let st = self.store.state(&user, None).map_err(|e| e.to_string())?;
-                app.on_answer_saved(st.weights);
-                Ok(Vec::new())
-            }
-            AppCommand::Plan { user, scene } => {
-                let session = self.session_for(user.as_deref(), &scene)?;
-                self.worker
-                    .send(worker::WorkerCmd::Start(Box::new(session)))?;
-                Ok(Vec::new())
-            }
-            AppCommand::Chat(line) => {
-                self.worker.send(worker::WorkerCmd::Chat(line))?;
-                Ok(Vec::new())
-            }
-            AppCommand::Save(path) => {
-                self.worker.send(worker::WorkerCmd::Save(path))?;
-                Ok(Vec::new())
-            }
-        }
-    }
-
-    /// The session for a stored person (their weights for the scene, usage, pins and
-    /// bans), as `whereto plan --user` builds it.
-    fn session_for(&self, user: Option<&str>, scene_arg: &str) -> Result<Session, String> {
-        let scene = crate::input::load_scene(scene_arg).map_err(|e| e.to_string())?;
-        let mut session = match user {
-            Some(user) => Session::for_user(scene, &self.store, user).map_err(|e| e.to_string())?,
-            None => Session::new(scene, crate::constructs::Weights::uniform()),
-        };
-        session.config = self.config;
-        Ok(session)
-    }
-
-    /// The database file.
-    pub fn db(&self) -> &Path {
-        &self.db
-    }
-
-    /// React to one loop event (what [`run`] does per event; tests call it directly).
-    pub fn handle(&mut self, app: &mut App, ev: LoopEvent) {
-        let cmds = match ev {
-            LoopEvent::Key(k) => app.on_key(k),
-            LoopEvent::Resize(..) => Vec::new(),
-            LoopEvent::Worker(m) => app.on_worker(m),
-        };
-        self.execute(app, cmds);
-    }
-}
-
-/// The loop: draw, wait for an event (keys, resizes, worker messages), update, until the
-/// app quits. Generic over the backend so tests can use ratatui's `TestBackend`.
-pub fn run<B: Backend>(
-    terminal: &mut Terminal<B>,
-    app: &mut App,
-    runtime: &mut Runtime,
-    events: &Receiver<LoopEvent>,
-) -> Result<(), TuiError> {
-    let cmds = app.start();
-    runtime.execute(app, cmds);
-    loop {
-        terminal
-            .draw(|f| ui::draw(f, app))
-            .map_err(|e| TuiError::Draw(e.to_string()))?;
-        if app.quit {
-            return Ok(());
-        }
-        if let Some(why) = app.fatal.take() {
-            return Err(TuiError::Worker(why));
-        }
-        // A timeout redraws (the elapsed time of a running plan keeps moving).
-        let ev = match events.recv_timeout(Duration::from_millis(250)) {
-            Ok(ev) => ev,
-            Err(RecvTimeoutError::Timeout) => continue,
-            Err(RecvTimeoutError::Disconnected) => return Ok(()),
-        };
-        runtime.handle(app, ev);
-        // Take whatever else is already queued before drawing again.
-        while !app.quit {
-            match events.try_recv() {
-                Ok(ev) => runtime.handle(app, ev),
-                Err(_) => break,
-            }
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn sanitize_removes_escape_sequences() {
-        assert_eq!(sanitize_text("a\u{1b}[31mred\u{1b}[0m", false), "ared");
-        assert_eq!(sanitize_text("x\u{1b}]0;title\u{7}y", false), "xy");
-        assert_eq!(sanitize_text("x\u{1b}]8;;http://e\u{1b}\\y", false), "xy");
-        // ESC c is dropped; U+009B is the one-character CSI, so it swallows its final byte.
-        assert_eq!(sanitize_text("a\u{1b}cb\u{9b}c", false), "ab");
-        assert_eq!(sanitize_text("a\tb\nc\u{7}\u{202e}d", true), "a b\ncd");
-        assert_eq!(sanitize_line("a\nb"), "a b");
-    }
-}
+pub use app::{App, AppCommand, AppOptions};
+pub use model::{PlanView, WorkerMsg};
+pub use runtime::{LoopEvent, Runtime, RuntimeOptions, TuiError, run};
+pub use screens::SceneChoice;
+pub use text::{sanitize_line, sanitize_text};
+pub use worker::{ChatOutput, ConversationFactory, ConversationPort};

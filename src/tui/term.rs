@@ -3,7 +3,9 @@
 //! events into the loop's channel, and [`run_terminal`], which restores the terminal on
 //! every way out (quit, Ctrl-C, an error; a panic via the hook).
 
-use super::{App, LoopEvent, Runtime, TuiError, log};
+use super::app::App;
+use super::log;
+use super::runtime::{LoopEvent, Runtime, TuiError, run};
 use crossterm::event::{self, Event};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -73,7 +75,7 @@ pub fn run_terminal(
     let mut terminal = ratatui::try_init()?;
     let result = match InputThread::spawn(tx) {
         Ok(input) => {
-            let r = super::run(&mut terminal, app, runtime, rx);
+            let r = run(&mut terminal, app, runtime, rx);
             drop(input);
             r
         }

@@ -1,12 +1,13 @@
-//! Drawing: the title line, the screen on show, the help bar, error pop-ups, and the
-//! "terminal too small" note. Colours only when the app has them (`NO_COLOR` honoured);
-//! emphasis is otherwise bold / reverse video.
+//! The frame around the screen on show: the title line, the help bar, the error pop-up
+//! and the "terminal too small" note. The screen itself draws the body
+//! ([`super::screens::Component::draw`]).
 
-use super::app::{App, Screen};
-use super::screens;
+use super::app::App;
+use super::screens::{KeyHelp, Screen};
+use super::text::wrap;
+use super::theme::Theme;
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
-use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Clear, Paragraph, Wrap};
 
@@ -14,64 +15,11 @@ use ratatui::widgets::{Block, Borders, Clear, Paragraph, Wrap};
 pub const MIN_WIDTH: u16 = 60;
 pub const MIN_HEIGHT: u16 = 16;
 
-/// Styles, with or without colour.
-#[derive(Debug, Clone, Copy)]
-pub struct Theme {
-    pub color: bool,
-}
-
-impl Theme {
-    fn pick(&self, colored: Style, plain: Style) -> Style {
-        if self.color { colored } else { plain }
-    }
-    pub fn accent(&self) -> Style {
-        self.pick(
-            Style::new().fg(Color::Cyan).add_modifier(Modifier::BOLD),
-            Style::new().add_modifier(Modifier::BOLD),
-        )
-    }
-    pub fn selected(&self) -> Style {
-        self.pick(
-            Style::new()
-                .fg(Color::Black)
-                .bg(Color::Cyan)
-                .add_modifier(Modifier::BOLD),
-            Style::new().add_modifier(Modifier::REVERSED),
-        )
-    }
-    pub fn moved(&self) -> Style {
-        self.pick(
-            Style::new().fg(Color::Yellow).add_modifier(Modifier::BOLD),
-            Style::new().add_modifier(Modifier::BOLD | Modifier::UNDERLINED),
-        )
-    }
-    pub fn dim(&self) -> Style {
-        self.pick(Style::new().fg(Color::DarkGray), Style::new())
-    }
-    pub fn error(&self) -> Style {
-        self.pick(
-            Style::new().fg(Color::Red).add_modifier(Modifier::BOLD),
-            Style::new().add_modifier(Modifier::BOLD),
-        )
-    }
-    pub fn key(&self) -> Style {
-        self.pick(
-            Style::new().fg(Color::Black).bg(Color::Gray),
-            Style::new().add_modifier(Modifier::REVERSED),
-        )
-    }
-    pub fn focused_border(&self) -> Style {
-        self.pick(
-            Style::new().fg(Color::Cyan),
-            Style::new().add_modifier(Modifier::BOLD),
-        )
-    }
-}
-
 /// Draw one frame.
 pub fn draw(f: &mut Frame, app: &App) {
     let area = f.area();
-    let theme = Theme { color: app.color };
+    let cx = app.context();
+    let theme = cx.theme;
     if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
         too_small(f, area);
         return;
@@ -83,14 +31,8 @@ pub fn draw(f: &mut Frame, app: &App) {
     ])
     .areas(area);
     draw_title(f, title, app, theme);
-    match app.screen {
-        Screen::User => screens::user::draw(f, body, app, theme),
-        Screen::Questionnaire => screens::questionnaire::draw(f, body, app, theme),
-        Screen::Profile => screens::profile::draw(f, body, app, theme),
-        Screen::Scenes => screens::scenes::draw(f, body, app, theme),
-        Screen::Plan => screens::plan::draw(f, body, app, theme),
-    }
-    draw_help(f, help, app, theme);
+    app.current().draw(f, body, &cx);
+    draw_help(f, help, &app.help(), theme);
     if let Some(e) = &app.error {
         draw_error(f, body, e, theme);
     }
@@ -105,32 +47,34 @@ fn too_small(f: &mut Frame, area: Rect) {
 }
 
 fn draw_title(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
-    let screen = match app.screen {
-        Screen::User => "who is it?",
-        Screen::Questionnaire => "questionnaire",
-        Screen::Profile => "profile",
-        Screen::Scenes => "choose a room",
-        Screen::Plan => "plan",
-    };
     let mut spans = vec![
         Span::styled(" whereto ", theme.key()),
         Span::raw(" "),
-        Span::styled(screen, theme.accent()),
+        Span::styled(app.current().title(), theme.accent()),
     ];
-    if let Some(u) = &app.user {
+    if let Some(u) = app.user() {
         spans.push(Span::raw(format!("  ·  {u}")));
     }
-    if let Some(p) = app.plan.as_ref().filter(|_| app.screen == Screen::Plan) {
+    if let Some(p) = app.plan().filter(|_| app.screen() == Screen::Plan) {
         spans.push(Span::raw(format!("  ·  {}", p.scene_name)));
     }
     f.render_widget(Paragraph::new(Line::from(spans)), area);
 }
 
-fn draw_help(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
+/// The help bar: the keys in order, leaving out those that do not fit.
+fn draw_help(f: &mut Frame, area: Rect, keys: &[KeyHelp], theme: Theme) {
     let mut spans = Vec::new();
-    for (k, what) in app.help() {
-        spans.push(Span::styled(format!(" {k} "), theme.key()));
-        spans.push(Span::raw(format!(" {what}  ")));
+    let mut used = 0usize;
+    for (k, what) in keys {
+        let key = format!(" {k} ");
+        let text = format!(" {what}  ");
+        let w = key.chars().count() + text.chars().count();
+        if used + w > area.width as usize + 2 {
+            continue;
+        }
+        used += w;
+        spans.push(Span::styled(key, theme.key()));
+        spans.push(Span::raw(text));
     }
     f.render_widget(Paragraph::new(Line::from(spans)), area);
 }
@@ -162,67 +106,4 @@ fn draw_error(f: &mut Frame, area: Rect, msg: &str, theme: Theme) {
         ),
         r,
     );
-}
-
-/// Word-wrap `text` to `width` columns (characters; long words are cut).
-pub fn wrap(text: &str, width: usize) -> Vec<String> {
-    let width = width.max(1);
-    let mut out = Vec::new();
-    for para in text.split('\n') {
-        let mut line = String::new();
-        let mut len = 0;
-        for word in para.split_whitespace() {
-            let mut word: String = word.to_string();
-            let mut wl = word.chars().count();
-            while wl > width {
-                if len > 0 {
-                    out.push(std::mem::take(&mut line));
-                    len = 0;
-                }
-                let head: String = word.chars().take(width).collect();
-                out.push(head);
-                word = word.chars().skip(width).collect();
-                wl = word.chars().count();
-            }
-            if wl == 0 {
-                continue;
-            }
-            if len > 0 && len + 1 + wl > width {
-                out.push(std::mem::take(&mut line));
-                len = 0;
-            }
-            if len > 0 {
-                line.push(' ');
-                len += 1;
-            }
-            line.push_str(&word);
-            len += wl;
-        }
-        out.push(line);
-    }
-    out
-}
-
-/// Cut `s` to `width` characters, ending in "…" when cut.
-pub fn truncate(s: &str, width: usize) -> String {
-    if s.chars().count() <= width {
-        return s.to_string();
-    }
-    if width == 0 {
-        return String::new();
-    }
-    let mut t: String = s.chars().take(width - 1).collect();
-    t.push('…');
-    t
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn wrap_and_truncate() {
-        assert_eq!(super::wrap("aa bb cc", 5), vec!["aa bb", "cc"]);
-        assert_eq!(super::wrap("abcdefg", 3), vec!["abc", "def", "g"]);
-        assert_eq!(super::truncate("kitchen", 4), "kit…");
-        assert_eq!(super::truncate("kit", 4), "kit");
-    }
 }

@@ -1,28 +1,35 @@
 //! The background thread that plans and runs the conversation, so that drawing and keys
 //! never wait for the planner. Commands arrive over a channel ([`WorkerCmd`]); results,
-//! progress and chat text go back as [`WorkerMsg`]s on the loop's event channel.
+//! progress and chat text go back as [`WorkerMsg`]s through a [`MsgSink`].
 //!
 //! The conversation is the shared [`ChatDriver`] (the same as `whereto chat`), reached
-//! through the small [`ChatBackend`] trait so tests can put something else behind it.
+//! through the small [`ConversationPort`] trait so tests can put something else behind
+//! it. (Not to be confused with [`crate::llm::ChatBackend`], a language model's chat
+//! completion API.)
 
-use super::{LoopEvent, log, sanitize_line, sanitize_text};
-use crate::chat::ChatDriver;
+use super::log;
+use super::model::{PlanView, Saved, WorkerMsg, default_save_name, save_paths};
+use super::text::sanitize_text;
 pub use crate::chat::ChatOutput;
-use crate::constructs::Weights;
-use crate::explain::{self, Explanation};
+use crate::chat::{ChatDriver, IntentModel};
 use crate::planner::Progress;
 use crate::session::{PlanOutcome, Session};
 use crate::store::Store;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::sync::mpsc::{self, Sender};
 
 /// Where planner progress goes.
 pub type ProgressSink = Box<dyn FnMut(Progress) + Send>;
 
-/// What the plan view needs of a conversation driver: it owns the session, executes the
-/// conversation's effects (replan, persist, ask a language model) and reports what
-/// happened. [`ChatDriver`] is the one implementation `whereto tui` uses.
-pub trait ChatBackend: Send {
+/// Where the worker's messages go (the loop's event channel).
+pub type MsgSink = Arc<dyn Fn(WorkerMsg) + Send + Sync>;
+
+/// The port through which the plan worker drives a conversation about a plan: it owns
+/// the session, carries out the conversation's effects (replan, persist, ask a language
+/// model) and reports what happened. [`ChatDriver`] is the one implementation `whereto
+/// tui` uses.
+pub trait ConversationPort: Send {
     /// The greeting and the first plan.
     fn start(&mut self) -> Vec<ChatOutput>;
     /// One line the person typed.
@@ -33,7 +40,7 @@ pub trait ChatBackend: Send {
     fn outcome(&self) -> Option<&PlanOutcome>;
 }
 
-impl ChatBackend for ChatDriver {
+impl ConversationPort for ChatDriver {
     fn start(&mut self) -> Vec<ChatOutput> {
         ChatDriver::start(self)
     }
@@ -48,112 +55,39 @@ impl ChatBackend for ChatDriver {
     }
 }
 
-/// The back-end `whereto tui` uses: the shared [`ChatDriver`], storing every change of a
-/// stored person in the database at `db` (no language model: the built-in rules).
-pub fn default_backend(
+/// How the worker makes the conversation for a session.
+pub type ConversationFactory = Box<
+    dyn Fn(Session, &Path, ProgressSink) -> Result<Box<dyn ConversationPort>, String>
+        + Send
+        + 'static,
+>;
+
+/// The conversation for `session`: the shared [`ChatDriver`], storing every change of a
+/// stored person in `store`, understanding the person with `intents` (a language model)
+/// or, without one, the built-in rules; planner progress goes to `progress`.
+pub fn conversation(
     session: Session,
-    db: &Path,
+    store: Option<Store>,
+    intents: Option<Box<dyn IntentModel>>,
     progress: ProgressSink,
-) -> Result<Box<dyn ChatBackend>, String> {
-    let store = match &session.user {
-        Some(_) => Some(Store::open(db).map_err(|e| e.to_string())?),
-        None => None,
-    };
-    let mut driver = ChatDriver::new(session, store, None).map_err(|e| e.to_string())?;
+) -> Result<Box<dyn ConversationPort>, String> {
+    let mut driver = ChatDriver::new(session, store, intents).map_err(|e| e.to_string())?;
     driver.set_progress(Some(progress));
     Ok(Box::new(driver))
 }
 
-/// A plan as the plan view shows it: names already sanitized, explanations computed.
-#[derive(Debug, Clone)]
-pub struct PlanView {
-    pub scene_id: String,
-    pub scene_name: String,
-    pub user: Option<String>,
-    pub weights: Weights,
-    /// The weights before the change that led to this plan (None for the first plan).
-    pub weights_before: Option<Weights>,
-    pub objects: Vec<String>,
-    pub receptacles: Vec<String>,
-    /// Receptacle centres (x, y) in the room frame (mean of the surface centres).
-    pub receptacle_xy: Vec<(f64, f64)>,
-    /// Receptacle of each object.
-    pub placement: Vec<usize>,
-    pub pinned: Vec<bool>,
-    pub moved: Vec<usize>,
-    pub explanations: Vec<Explanation>,
-    pub scores: [f64; 4],
-    pub reward: f64,
-    pub notices: Vec<String>,
-    pub planner: String,
-}
-
-impl PlanView {
-    pub fn new(
-        session: &Session,
-        outcome: &PlanOutcome,
-        moved: Vec<usize>,
-        weights_before: Option<Weights>,
-    ) -> PlanView {
-        let scene = &session.scene;
-        let arrangement = &outcome.plan.arrangement;
-        let placement: Vec<usize> = arrangement
-            .iter()
-            .map(|&s| scene.slots.get(s).map_or(0, |sl| sl.receptacle))
-            .collect();
-        let explanations = match explain::check_arrangement(scene, arrangement) {
-            Ok(()) => {
-                explain::explain_all(scene, &session.weights, arrangement, &session.constraints)
-                    .into_iter()
-                    .map(|mut e| {
-                        e.text = sanitize_text(&e.text, true);
-                        e.evidence = sanitize_line(&e.evidence);
-                        e
-                    })
-                    .collect()
-            }
-            Err(_) => Vec::new(),
-        };
-        let receptacle_xy = scene
-            .receptacles
-            .iter()
-            .map(|r| {
-                let n = r.surfaces.len().max(1) as f64;
-                let x = r.surfaces.iter().map(|s| s.center.x).sum::<f64>() / n;
-                let y = r.surfaces.iter().map(|s| s.center.y).sum::<f64>() / n;
-                (x, y)
-            })
-            .collect();
-        let st = &outcome.plan.stats;
-        PlanView {
-            scene_id: sanitize_line(&scene.id),
-            scene_name: sanitize_line(&scene.name),
-            user: session.user.as_deref().map(sanitize_line),
-            weights: session.weights,
-            weights_before,
-            objects: scene
-                .objects
-                .iter()
-                .map(|o| sanitize_line(&o.name))
-                .collect(),
-            receptacles: scene
-                .receptacles
-                .iter()
-                .map(|r| sanitize_line(&r.name))
-                .collect(),
-            receptacle_xy,
-            pinned: (0..scene.n_objects())
-                .map(|i| session.constraints.pinned(i).is_some())
-                .collect(),
-            placement,
-            moved,
-            explanations,
-            scores: outcome.plan.scores.0,
-            reward: outcome.plan.reward,
-            notices: session.notices.iter().map(|n| sanitize_line(n)).collect(),
-            planner: format!("{}, {} iterations", st.planner.name(), st.iterations),
-        }
-    }
+/// The conversation `whereto tui` uses without a language model: the database at `db`
+/// holds a stored person's changes.
+pub fn default_conversation(
+    session: Session,
+    db: &Path,
+    progress: ProgressSink,
+) -> Result<Box<dyn ConversationPort>, String> {
+    let store = match &session.user {
+        Some(_) => Some(Store::open(db).map_err(|e| e.to_string())?),
+        None => None,
+    };
+    conversation(session, store, None, progress)
 }
 
 /// Commands for the worker.
@@ -162,26 +96,9 @@ pub enum WorkerCmd {
     /// A new session: make its conversation and the first plan.
     Start(Box<Session>),
     Chat(String),
-    /// Write the current plan as `plan --json` (to this file, or a fresh name).
+    /// Write the current plan as `plan --json` and its picture as `plan --svg` (to this
+    /// file, or a fresh name).
     Save(Option<PathBuf>),
-}
-
-/// What the worker reports.
-#[derive(Debug, Clone)]
-pub enum WorkerMsg {
-    Progress(Progress),
-    Planned(Box<PlanView>),
-    /// Conversation text (sanitized).
-    Text(String),
-    Saved(PathBuf),
-    /// A command failed (the message says why).
-    Failed(String),
-    /// The conversation asked to end.
-    Quit,
-    /// One command is finished.
-    Done,
-    /// The worker thread panicked.
-    Crashed(String),
 }
 
 /// Handle of the worker thread.
@@ -189,23 +106,32 @@ pub struct Worker {
     tx: Sender<WorkerCmd>,
 }
 
-struct CrashGuard(Sender<LoopEvent>);
+struct CrashGuard<'a>(&'a MsgSink);
 
-impl Drop for CrashGuard {
+impl Drop for CrashGuard<'_> {
     fn drop(&mut self) {
         if std::thread::panicking() {
-            let _ = self.0.send(LoopEvent::Worker(WorkerMsg::Crashed(
+            (self.0)(WorkerMsg::Crashed(
                 "a panic in the planning thread (see the log)".into(),
-            )));
+            ));
         }
     }
 }
 
+/// The conversation of the current session, and the last plan's moves (for pictures).
+struct Current {
+    port: Box<dyn ConversationPort>,
+    /// The arrangement of the last plan reported.
+    last: Option<Vec<usize>>,
+    /// The arrangement before it, and what moved.
+    moves: Option<(Vec<usize>, Vec<usize>)>,
+}
+
 impl Worker {
-    /// Start the thread.
+    /// Start the thread; everything it reports goes to `send`.
     pub fn spawn(
-        events: Sender<LoopEvent>,
-        factory: super::BackendFactory,
+        send: MsgSink,
+        factory: ConversationFactory,
         db: PathBuf,
         save_dir: PathBuf,
     ) -> Worker {
@@ -213,39 +139,38 @@ impl Worker {
         std::thread::Builder::new()
             .name("whereto-planner".into())
             .spawn(move || {
-                let _guard = CrashGuard(events.clone());
-                let mut backend: Option<Box<dyn ChatBackend>> = None;
-                let send = |m: WorkerMsg| {
-                    let _ = events.send(LoopEvent::Worker(m));
-                };
+                let _guard = CrashGuard(&send);
+                let mut current: Option<Current> = None;
                 for cmd in rx {
                     match cmd {
-                        WorkerCmd::Start(session) => {
-                            let sink = events.clone();
-                            let progress: ProgressSink = Box::new(move |p| {
-                                let _ = sink.send(LoopEvent::Worker(WorkerMsg::Progress(p)));
-                            });
-                            match factory(*session, &db, progress) {
-                                Ok(mut b) => {
-                                    let outs = b.start();
-                                    forward(&*b, outs, &send);
-                                    backend = Some(b);
-                                }
-                                Err(e) => send(WorkerMsg::Failed(e)),
+                        WorkerCmd::Start(session) => match factory(*session, &db, {
+                            let send = send.clone();
+                            Box::new(move |p| send(WorkerMsg::Progress(p)))
+                        }) {
+                            Ok(port) => {
+                                let mut c = Current {
+                                    port,
+                                    last: None,
+                                    moves: None,
+                                };
+                                let outs = c.port.start();
+                                forward(&mut c, outs, &send);
+                                current = Some(c);
                             }
-                        }
-                        WorkerCmd::Chat(line) => match backend.as_mut() {
-                            Some(b) => {
-                                let outs = b.send(&line);
-                                forward(&**b, outs, &send);
+                            Err(e) => send(WorkerMsg::Failed(e)),
+                        },
+                        WorkerCmd::Chat(line) => match current.as_mut() {
+                            Some(c) => {
+                                let outs = c.port.send(&line);
+                                forward(c, outs, &send);
                             }
                             None => send(WorkerMsg::Failed(
                                 "there is no plan to talk about yet".into(),
                             )),
                         },
-                        WorkerCmd::Save(path) => match backend.as_deref() {
-                            Some(b) => match save(b, path, &save_dir) {
-                                Ok(p) => send(WorkerMsg::Saved(p)),
+                        WorkerCmd::Save(path) => match current.as_ref() {
+                            Some(c) => match save(c, path, &save_dir) {
+                                Ok(saved) => send(WorkerMsg::Saved(saved)),
                                 Err(e) => send(WorkerMsg::Failed(e)),
                             },
                             None => send(WorkerMsg::Failed("there is no plan to save yet".into())),
@@ -266,7 +191,7 @@ impl Worker {
     }
 }
 
-fn forward(b: &dyn ChatBackend, outs: Vec<ChatOutput>, send: &dyn Fn(WorkerMsg)) {
+fn forward(c: &mut Current, outs: Vec<ChatOutput>, send: &MsgSink) {
     for o in outs {
         match o {
             ChatOutput::Text(s) => send(WorkerMsg::Text(sanitize_text(&s, true))),
@@ -276,44 +201,44 @@ fn forward(b: &dyn ChatBackend, outs: Vec<ChatOutput>, send: &dyn Fn(WorkerMsg))
                 weights_before,
                 weights_after,
             } => {
-                let session = b.session();
                 let before = (weights_before != weights_after || !moved.is_empty())
                     .then_some(weights_before);
-                send(WorkerMsg::Planned(Box::new(PlanView::new(
-                    session, &outcome, moved, before,
-                ))));
+                let previous = c.last.take();
+                let view = PlanView::new(
+                    c.port.session(),
+                    &outcome,
+                    moved.clone(),
+                    before,
+                    previous.as_deref(),
+                );
+                c.moves = previous.map(|p| (p, moved));
+                c.last = Some(outcome.plan.arrangement.clone());
+                send(WorkerMsg::Planned(Box::new(view)));
             }
             ChatOutput::Quit => send(WorkerMsg::Quit),
         }
     }
 }
 
-/// The default file name for a saved plan: `whereto-plan-<scene>-<timestamp>.json`.
-pub fn default_save_name(scene_id: &str) -> String {
-    let stamp: String = crate::store::now_rfc3339()
-        .chars()
-        .filter(|c| c.is_ascii_alphanumeric())
-        .collect();
-    let scene: String = scene_id
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '_' || c == '-' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    format!("whereto-plan-{scene}-{stamp}.json")
-}
-
-fn save(b: &dyn ChatBackend, path: Option<PathBuf>, dir: &Path) -> Result<PathBuf, String> {
-    let outcome = b.outcome().ok_or("there is no plan to save yet")?;
-    let session = b.session();
+fn save(c: &Current, path: Option<PathBuf>, dir: &Path) -> Result<Saved, String> {
+    let outcome = c.port.outcome().ok_or("there is no plan to save yet")?;
+    let session = c.port.session();
     let path = path.unwrap_or_else(|| dir.join(default_save_name(&session.scene.id)));
+    let to = save_paths(&path);
     let json = crate::report::plan_json(session, outcome);
-    let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?;
-    std::fs::write(&path, text + "\n").map_err(|e| format!("writing {}: {e}", path.display()))?;
-    log::line(&format!("saved the plan to {}", path.display()));
-    Ok(path)
+    let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())? + "\n";
+    let moves = c
+        .moves
+        .as_ref()
+        .map(|(previous, moved)| crate::svg::Moves { previous, moved });
+    let svg = crate::svg::plan_svg(session, outcome, moves);
+    for (p, bytes) in [(&to.json, text.as_bytes()), (&to.svg, svg.as_bytes())] {
+        crate::safe_write::write_file(p, bytes).map_err(|e| e.to_string())?;
+    }
+    log::line(&format!(
+        "saved the plan to {} and {}",
+        to.json.display(),
+        to.svg.display()
+    ));
+    Ok(to)
 }

@@ -1,0 +1,221 @@
+//! The runtime: carries out the app's [`AppCommand`]s (the store on this thread,
+//! planning and the conversation on the [`worker`](super::worker) thread) and runs the
+//! loop — draw, wait for an event, update — generic over the ratatui [`Backend`] so tests
+//! draw into a `TestBackend` and feed keys through the same channel the terminal uses.
+
+use super::app::{App, AppCommand};
+use super::log;
+use super::model::WorkerMsg;
+use super::ui;
+use super::worker::{self, ConversationFactory, MsgSink, WorkerCmd};
+use crate::session::{PlannerConfig, Session};
+use crate::session_build::{self, Whose};
+use crate::store::Store;
+use crossterm::event::KeyEvent;
+use ratatui::Terminal;
+use ratatui::backend::Backend;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender};
+use std::time::Duration;
+
+/// Errors of the terminal interface.
+#[derive(Debug, thiserror::Error)]
+pub enum TuiError {
+    #[error("drawing to the terminal failed: {0}")]
+    Draw(String),
+    #[error("terminal: {0}")]
+    Io(#[from] std::io::Error),
+    #[error(transparent)]
+    Store(#[from] crate::store::StoreError),
+    #[error("the planning thread stopped unexpectedly: {0}")]
+    Worker(String),
+}
+
+/// Everything the loop reacts to, from one channel: keys and resizes from the terminal's
+/// input thread (or a test), and messages from the worker thread.
+#[derive(Debug)]
+pub enum LoopEvent {
+    Key(KeyEvent),
+    Resize(u16, u16),
+    Worker(WorkerMsg),
+}
+
+/// Settings of a [`Runtime`].
+pub struct RuntimeOptions {
+    /// The database file.
+    pub db: PathBuf,
+    /// Planner settings for every plan of this run.
+    pub config: PlannerConfig,
+    /// Where `s` saves plans (the file name is chosen there).
+    pub save_dir: PathBuf,
+    /// Makes the conversation for a session ([`worker::default_conversation`]).
+    pub conversation: ConversationFactory,
+}
+
+impl RuntimeOptions {
+    pub fn new(db: PathBuf) -> RuntimeOptions {
+        RuntimeOptions {
+            db,
+            config: PlannerConfig::default(),
+            save_dir: PathBuf::from("."),
+            conversation: Box::new(worker::default_conversation),
+        }
+    }
+}
+
+/// Carries out [`AppCommand`]s: store access here, planning on the worker thread.
+pub struct Runtime {
+    store: Store,
+    db: PathBuf,
+    config: PlannerConfig,
+    worker: worker::Worker,
+}
+
+impl Runtime {
+    /// Open the store and start the worker; worker messages arrive on `events`.
+    pub fn new(opts: RuntimeOptions, events: Sender<LoopEvent>) -> Result<Runtime, TuiError> {
+        let store = Store::open(&opts.db)?;
+        let send: MsgSink = Arc::new(move |m| {
+            let _ = events.send(LoopEvent::Worker(m));
+        });
+        let worker = worker::Worker::spawn(send, opts.conversation, opts.db.clone(), opts.save_dir);
+        Ok(Runtime {
+            store,
+            db: opts.db,
+            config: opts.config,
+            worker,
+        })
+    }
+
+    /// The people in the store, for the first screen.
+    pub fn users(&self) -> Result<Vec<String>, TuiError> {
+        Ok(self.store.users()?)
+    }
+
+    /// Carry out commands, reporting results to `app` (which may produce more).
+    pub fn execute(&mut self, app: &mut App, cmds: Vec<AppCommand>) {
+        let mut queue = std::collections::VecDeque::from(cmds);
+        while let Some(cmd) = queue.pop_front() {
+            log::line(&format!("command: {}", cmd.describe()));
+            let for_worker = matches!(
+                cmd,
+                AppCommand::Plan { .. } | AppCommand::Chat(_) | AppCommand::Save(_)
+            );
+            let more = match self.execute_one(app, cmd) {
+                Ok(more) => more,
+                Err(e) => {
+                    log::line(&format!("error: {e}"));
+                    if for_worker {
+                        // It never reached the worker: finish it here.
+                        app.on_worker(WorkerMsg::Failed(e));
+                        app.on_worker(WorkerMsg::Done);
+                    } else {
+                        app.on_error(&e);
+                    }
+                    Vec::new()
+                }
+            };
+            queue.extend(more);
+        }
+    }
+
+    fn execute_one(&mut self, app: &mut App, cmd: AppCommand) -> Result<Vec<AppCommand>, String> {
+        match cmd {
+            AppCommand::OpenUser(name) => {
+                let name = crate::store::validate_user_name(&name)
+                    .map_err(|why| format!("that name {why}"))?;
+                self.store.ensure_user(&name).map_err(|e| e.to_string())?;
+                let st = self.store.state(&name, None).map_err(|e| e.to_string())?;
+                Ok(app.on_user_loaded(&name, *st.own_answers(), st.weights))
+            }
+            AppCommand::RecordAnswer { user, item, value } => {
+                let ev = crate::store::NewEvent::new(
+                    crate::store::Change::Answer { item, value },
+                    crate::store::Source::Questionnaire,
+                )
+                .scoped(None);
+                self.store.record(&user, ev).map_err(|e| e.to_string())?;
+                let st = self.store.state(&user, None).map_err(|e| e.to_string())?;
+                app.on_answer_saved(st.weights);
+                Ok(Vec::new())
+            }
+            AppCommand::Plan { user, scene } => {
+                let session = self.session_for(user.as_deref(), &scene)?;
+                self.worker.send(WorkerCmd::Start(Box::new(session)))?;
+                Ok(Vec::new())
+            }
+            AppCommand::Chat(line) => {
+                self.worker.send(WorkerCmd::Chat(line))?;
+                Ok(Vec::new())
+            }
+            AppCommand::Save(path) => {
+                self.worker.send(WorkerCmd::Save(path))?;
+                Ok(Vec::new())
+            }
+        }
+    }
+
+    /// The session for a stored person (their weights for the scene, usage, pins and
+    /// bans), built as `whereto plan --user` builds it ([`session_build`]); balanced
+    /// weights for nobody in particular.
+    fn session_for(&self, user: Option<&str>, scene_arg: &str) -> Result<Session, String> {
+        let whose = match user {
+            Some(user) => Whose::User(&self.store, user),
+            None => Whose::Weights(crate::constructs::Weights::uniform()),
+        };
+        session_build::session(scene_arg, whose, self.config).map_err(|e| e.to_string())
+    }
+
+    /// The database file.
+    pub fn db(&self) -> &Path {
+        &self.db
+    }
+
+    /// React to one loop event (what [`run`] does per event; tests call it directly).
+    pub fn handle(&mut self, app: &mut App, ev: LoopEvent) {
+        let cmds = match ev {
+            LoopEvent::Key(k) => app.on_key(k),
+            LoopEvent::Resize(..) => Vec::new(),
+            LoopEvent::Worker(m) => app.on_worker(m),
+        };
+        self.execute(app, cmds);
+    }
+}
+
+/// The loop: draw, wait for an event (keys, resizes, worker messages), update, until the
+/// app quits. Generic over the backend so tests can use ratatui's `TestBackend`.
+pub fn run<B: Backend>(
+    terminal: &mut Terminal<B>,
+    app: &mut App,
+    runtime: &mut Runtime,
+    events: &Receiver<LoopEvent>,
+) -> Result<(), TuiError> {
+    let cmds = app.start();
+    runtime.execute(app, cmds);
+    loop {
+        terminal
+            .draw(|f| ui::draw(f, app))
+            .map_err(|e| TuiError::Draw(e.to_string()))?;
+        if app.quit {
+            return Ok(());
+        }
+        if let Some(why) = app.fatal.take() {
+            return Err(TuiError::Worker(why));
+        }
+        // A timeout redraws (the elapsed time of a running plan keeps moving).
+        let ev = match events.recv_timeout(Duration::from_millis(250)) {
+            Ok(ev) => ev,
+            Err(RecvTimeoutError::Timeout) => continue,
+            Err(RecvTimeoutError::Disconnected) => return Ok(()),
+        };
+        runtime.handle(app, ev);
+        // Take whatever else is already queued before drawing again.
+        while !app.quit {
+            match events.try_recv() {
+                Ok(ev) => runtime.handle(app, ev),
+                Err(_) => break,
+            }
+        }
+    }
+}
