@@ -3,11 +3,12 @@
 //! The shells around the pure core ([`whereto_core`], re-exported here under the same
 //! module names): [`input`] (bounded reads of untrusted files), [`store`] (SQLite),
 //! [`llm`] (OpenAI-compatible chat), [`session`] and [`chat`] (what the CLI and the TUI
-//! both drive), [`report`] (JSON), [`bench`] and [`tui`].
+//! both drive, built by [`session_build`]), [`report`] (JSON), [`svg`] (the picture of a
+//! plan) and [`safe_write`] (writing files a person named), [`bench`] and [`tui`].
 
 pub use whereto_core::{
-    constructs, dialogue, explain, planner, profile, profiles, questionnaire, scene, situation,
-    text,
+    constructs, dialogue, explain, picture, planner, profile, profiles, questionnaire, scene,
+    situation, text,
 };
 
 pub mod bench;
@@ -21,4 +22,5 @@ pub mod output;
 pub mod report;
 pub mod session;
 pub mod store;
+pub mod svg;
 pub mod tui;

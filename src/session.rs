@@ -162,6 +162,19 @@ impl Session {
         }
     }
 
+    /// Replace the commonsense priors with the language model's (asked once per scene
+    /// and model; answers are cached in `store`), with a notice when it could not be used
+    /// and what was used instead: the same step for `plan --llm`, `chat --llm` and
+    /// `tui --llm`.
+    pub fn derive_llm_priors(&mut self, backend: &dyn crate::llm::ChatBackend, store: &Store) {
+        let opts = crate::llm::PriorsOptions {
+            refresh: false,
+            arrangement: None,
+        };
+        let outcome = crate::llm::derive_priors(self.priors_scene(), Some(backend), store, &opts);
+        self.apply_priors(&outcome);
+    }
+
     /// The planning problem for the current state.
     pub fn problem(&self) -> Result<Problem<'_>, PlanError> {
         self.situation.problem()

@@ -174,16 +174,6 @@ pub fn apply_llm(
         return Ok(None);
     };
     let store = open_store(db)?;
-    let opts = whereto::llm::PriorsOptions {
-        refresh: false,
-        arrangement: None,
-    };
-    let outcome = whereto::llm::derive_priors(
-        session.priors_scene(),
-        Some(backend.as_ref()),
-        &store,
-        &opts,
-    );
-    session.apply_priors(&outcome);
+    session.derive_llm_priors(backend.as_ref(), &store);
     Ok(Some(backend))
 }
