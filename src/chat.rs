@@ -10,7 +10,10 @@
 //! in-memory store, so undo works the same way there.
 
 use crate::constructs::Weights;
-use crate::dialogue::{Conversation, Effect, Event, IntentModel, Undone, describe_change};
+use crate::dialogue::{
+    Conversation, Effect, Embeddings, Event, IntentModel, Undone, VectorKind, describe_change,
+};
+use crate::embed::{CachedEmbedder, Embedder, SharedEmbedder};
 use crate::profile::{NewEvent, Preferences, Source};
 use crate::questionnaire::weights_from_answers;
 use crate::session::{PlanOutcome, Session};
@@ -62,6 +65,17 @@ pub struct ChatDriver {
     progress: Option<Box<dyn FnMut(crate::planner::Progress) + Send>>,
     /// Lines for the log (how the LLM and the rules read each utterance).
     log: Vec<String>,
+    /// Sentence embeddings for understanding what the person says (none: grammar only).
+    embedder: Option<SharedEmbedder>,
+}
+
+/// How far vectors from this backend can be trusted (see `dialogue::semantic`).
+pub fn vector_kind(e: &dyn Embedder) -> VectorKind {
+    if e.model_id().starts_with("lexical") {
+        VectorKind::Lexical
+    } else {
+        VectorKind::Model
+    }
 }
 
 impl ChatDriver {
@@ -101,7 +115,35 @@ impl ChatDriver {
             weights_before,
             progress: None,
             log: Vec::new(),
+            embedder: None,
         })
+    }
+
+    /// Understand with sentence embeddings from `embedder` (cached in the store by model
+    /// and text, so a replan or a repeated phrase embeds nothing).
+    pub fn with_embedder(mut self, embedder: SharedEmbedder) -> ChatDriver {
+        let kind = vector_kind(embedder.as_ref());
+        self.conversation =
+            std::mem::take(&mut self.conversation).with_vectors(Embeddings::new(kind));
+        self.embedder = Some(embedder);
+        self
+    }
+
+    /// Embed `texts` (through the cache) and hand the vectors to the conversation; a
+    /// failure is logged and the conversation goes on with the grammar alone.
+    fn learn(&mut self, texts: Vec<String>) {
+        let Some(embedder) = self.embedder.as_deref() else {
+            return;
+        };
+        if texts.is_empty() {
+            return;
+        }
+        let cached = CachedEmbedder::new(embedder, &self.keeper.store);
+        let refs: Vec<&str> = texts.iter().map(String::as_str).collect();
+        match cached.embed(&refs) {
+            Ok(vectors) => self.conversation.learn(texts.into_iter().zip(vectors)),
+            Err(e) => self.log.push(format!("embeddings unavailable: {e}")),
+        }
     }
 
     /// Report planner progress of every replan to `sink` (about every 50 ms).
@@ -133,6 +175,8 @@ impl ChatDriver {
             .iter()
             .map(|n| ChatOutput::Text(format!("Note: {}", sanitize(n))))
             .collect();
+        let vocabulary = self.conversation.vocabulary(&self.session.situation);
+        self.learn(vocabulary);
         let effects = self.conversation.start(&self.session.situation);
         out.extend(self.run(effects));
         out
@@ -145,6 +189,16 @@ impl ChatDriver {
             return Vec::new();
         }
         self.weights_before = self.session.weights();
+        // The spans the parser asks about, a few rounds (a settled span can lead on).
+        for _ in 0..3 {
+            let wanted = self
+                .conversation
+                .texts_to_embed(&self.session.situation, line);
+            if wanted.is_empty() || self.embedder.is_none() {
+                break;
+            }
+            self.learn(wanted);
+        }
         self.feed(Event::Line(line.to_string()))
     }
 

@@ -327,27 +327,85 @@ fn no_vectors_never_misread() {
     assert_eq!(s.misread, 0, "misread with no vectors");
 }
 
+fn lexical(texts: &[String]) -> Vec<Vec<f32>> {
+    use whereto::embed::Embedder;
+    let e = whereto::embed::LexicalEmbedder::new();
+    let refs: Vec<&str> = texts.iter().map(String::as_str).collect();
+    e.embed(&refs).expect("lexical vectors")
+}
+
+/// The local model, when installed (`WHERETO_EMBED_MODEL` or the default place).
+fn local_model() -> Option<whereto::embed::LocalEmbedder> {
+    let dir = whereto::embed::model_dir(&|k| std::env::var(k).ok())?;
+    whereto::embed::LocalEmbedder::load(&dir).ok()
+}
+
+#[test]
+fn lexical_vectors_never_misread() {
+    let (s, notes) = score("phrasings.txt", VectorKind::Lexical, Some(&lexical));
+    report("lexical", &s, &notes);
+    assert_eq!(s.misread, 0, "misread with the lexical fallback");
+}
+
+#[test]
+fn local_model_understands_the_whole_corpus() {
+    use whereto::embed::Embedder;
+    let Some(model) = local_model() else {
+        eprintln!(
+            "SKIPPED: all-MiniLM-L6-v2 is not installed (set WHERETO_EMBED_MODEL; .ci/minilm.sh installs it)"
+        );
+        println!("SKIPPED: the local model is not installed");
+        return;
+    };
+    let embed = |texts: &[String]| -> Vec<Vec<f32>> {
+        let refs: Vec<&str> = texts.iter().map(String::as_str).collect();
+        model.embed(&refs).expect("local vectors")
+    };
+    let (s, notes) = score("phrasings.txt", VectorKind::Model, Some(&embed));
+    report("local all-MiniLM-L6-v2", &s, &notes);
+    assert_eq!(s.misread, 0, "misread with the local model");
+    assert_eq!(s.understood, s.total(), "every phrasing of the corpus");
+}
+
 #[test]
 #[ignore = "development aid: scores the independent sets; run with --ignored --nocapture"]
 fn independent_sets() {
+    use whereto::embed::Embedder;
+    let model = local_model();
+    let local = |texts: &[String]| -> Vec<Vec<f32>> {
+        let refs: Vec<&str> = texts.iter().map(String::as_str).collect();
+        model
+            .as_ref()
+            .expect("checked")
+            .embed(&refs)
+            .expect("local vectors")
+    };
     for file in [
         "heldout_a.txt",
         "heldout_b.txt",
         "heldout_c.txt",
         "heldout_d.txt",
     ] {
-        let (s, notes) = score(file, VectorKind::None, None);
-        // Only the development set's misses are listed; the held-out set is scored only.
-        if matches!(file, "heldout_a.txt" | "heldout_b.txt" | "heldout_c.txt")
-            || std::env::var_os("WHERETO_SHOW_HELDOUT").is_some()
-        {
-            report(file, &s, &notes);
-        } else {
-            let misread: Vec<String> = notes
-                .into_iter()
-                .filter(|n| n.contains("misread"))
-                .collect();
-            report(file, &s, &misread);
+        let mut modes: Vec<(&str, VectorKind, Option<Embed>)> = vec![
+            ("no vectors", VectorKind::None, None),
+            ("lexical", VectorKind::Lexical, Some(&lexical)),
+        ];
+        if model.is_some() {
+            modes.push(("local", VectorKind::Model, Some(&local)));
+        }
+        for (mode, kind, embed) in modes {
+            let (s, notes) = score(file, kind, embed);
+            let label = format!("{file} / {mode}");
+            // The last set is held out: only its misreads are listed.
+            if file != "heldout_d.txt" || std::env::var_os("WHERETO_SHOW_HELDOUT").is_some() {
+                report(&label, &s, &notes);
+            } else {
+                let misread: Vec<String> = notes
+                    .into_iter()
+                    .filter(|n| n.contains("misread"))
+                    .collect();
+                report(&label, &s, &misread);
+            }
         }
     }
 }

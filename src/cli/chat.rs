@@ -15,6 +15,8 @@ pub struct ChatArgs {
     pub target: Target,
     #[command(flatten)]
     pub llm: super::llm_args::LlmArgs,
+    #[command(flatten)]
+    pub embed: super::model::EmbedArgs,
 }
 
 pub fn run(args: &ChatArgs, db: &Path) -> Result<()> {
@@ -33,7 +35,8 @@ pub fn run(args: &ChatArgs, db: &Path) -> Result<()> {
         Some(_) => Some(open_store(db)?),
         None => None,
     };
-    let mut driver = ChatDriver::new(session, store, llm)?;
+    let embedder = super::common::embedder(&mut session, &args.embed, &args.llm)?;
+    let mut driver = ChatDriver::new(session, store, llm)?.with_embedder(embedder);
     let interactive = std::io::stdin().is_terminal();
     let mut stdout = std::io::stdout().lock();
     let first = driver.start();

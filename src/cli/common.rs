@@ -177,3 +177,17 @@ pub fn apply_llm(
     session.derive_llm_priors(backend.as_ref(), &store);
     Ok(Some(backend))
 }
+
+/// The sentence-embedding backend for understanding what people say (`--embed`; the
+/// default falls back to the lexical one, with a notice, when the model is not
+/// installed).
+pub fn embedder(
+    session: &mut Session,
+    embed: &super::model::EmbedArgs,
+    llm: &super::llm_args::LlmArgs,
+) -> Result<whereto::embed::SharedEmbedder> {
+    let resolved = embed.settings(llm.config.clone()).resolve()?;
+    let (embedder, notices) = whereto::embed::build_embedder(&resolved)?;
+    session.notices.extend(notices);
+    Ok(embedder)
+}

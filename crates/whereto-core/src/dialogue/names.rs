@@ -138,7 +138,36 @@ const SYNONYMS: &[&[&str]] = &[
     &["lower", "bottom", "low", "base"],
     &["kettle", "teakettle"],
     &["oven", "stove", "cooker"],
+    &["puzzle", "jigsaw", "jigsaws"],
+    &["magazine", "mag", "magazines"],
 ];
+
+/// Names people use for a whole thing ("bags for life" are reusable shopping bags).
+const PHRASES: &[(&str, &str)] = &[
+    ("bags for life", "reusable shopping bags"),
+    ("bag for life", "reusable shopping bags"),
+    ("knives and forks", "cutlery"),
+    ("knives forks", "cutlery"),
+    ("pots and pans", "cookware"),
+    ("tea towels", "tea towel"),
+    ("dish towel", "tea towel"),
+    ("phone charger", "charging cable"),
+];
+
+/// `text` with the whole-thing names of [`PHRASES`] replaced.
+fn with_phrases(text: &str) -> String {
+    let mut t = format!(
+        " {} ",
+        text.to_lowercase()
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ")
+    );
+    for (from, to) in PHRASES {
+        t = t.replace(&format!(" {from} "), &format!(" {to} "));
+    }
+    t.trim().to_string()
+}
 
 /// Same word by the synonym table.
 pub fn word_synonym(a: &str, b: &str) -> bool {
@@ -215,7 +244,7 @@ fn entities(scene: &Scene, kind: Kind) -> Vec<(&str, &str)> {
 
 /// Resolve a span of text to an entity of `kind`.
 pub fn resolve(scene: &Scene, kind: Kind, text: &str) -> Result<usize, NameError> {
-    let span = content_words(text);
+    let span = content_words(&with_phrases(text));
     let all = entities(scene, kind);
     let unknown = || NameError::Unknown {
         kind,

@@ -46,15 +46,15 @@ impl VectorKind {
     pub fn thresholds(self) -> Thresholds {
         match self {
             VectorKind::Model => Thresholds {
-                name_floor: 0.42,
-                name_margin: 0.08,
-                construct_floor: 0.40,
-                construct_margin: 0.05,
+                name_floor: 0.55,
+                name_margin: 0.10,
+                construct_floor: 0.55,
+                construct_margin: 0.08,
             },
             VectorKind::Lexical | VectorKind::None => Thresholds {
                 name_floor: 0.50,
                 name_margin: 0.15,
-                construct_floor: 0.50,
+                construct_floor: 0.60,
                 construct_margin: 0.15,
             },
         }

@@ -129,7 +129,12 @@ pub fn not_understood(e: &NotUnderstood, after_llm: bool) -> String {
         .reason
         .strip_prefix("I didn't understand that; ")
         .unwrap_or(&e.reason);
-    let mut text = format!("{lead}: {reason}.");
+    let stop = if reason.ends_with(['.', '?', '!']) {
+        ""
+    } else {
+        "."
+    };
+    let mut text = format!("{lead}: {reason}{stop}");
     if !e.suggestions.is_empty() {
         let shown: Vec<String> = e
             .suggestions

@@ -120,6 +120,9 @@ pub(super) const LEXICON: &[(&[&str], &[Construct])] = &[
     (&["sorting"], &[Semantic]),
     (&["belong", "together"], &[Semantic]),
     (&["go", "together"], &[Semantic]),
+    (&["where", "they", "belong"], &[Semantic, Commonsense]),
+    (&["where", "it", "belongs"], &[Semantic, Commonsense]),
+    (&["where", "things", "belong"], &[Semantic, Commonsense]),
     (&["like", "with", "like"], &[Semantic]),
     (&["same", "kind"], &[Semantic]),
     (&["by", "kind"], &[Semantic]),
@@ -276,7 +279,8 @@ pub(super) fn mentions(w: &[&str], used: &mut [bool]) -> Vec<Mention> {
 /// two that are too close to choose between; `None` when nothing is similar enough (or
 /// there are no vectors).
 pub(super) fn described(cx: &Context, words: &[&str]) -> Option<Vec<Construct>> {
-    if words.is_empty() {
+    // One stray word ("think", "showroom") is no description.
+    if words.len() < 2 {
         return None;
     }
     let text = join(words);

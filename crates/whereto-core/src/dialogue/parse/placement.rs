@@ -37,6 +37,12 @@ const BAN_LEADS: &[&[&str]] = &[
     &["i", "never", "want"],
     &["i", "never", "keep"],
     &["i", "never", "put"],
+    &["i", "would", "rather", "not", "have"],
+    &["i", "would", "rather", "you", "did", "not", "put"],
+    &["i", "would", "rather", "you", "did", "not", "keep"],
+    &["i", "would", "prefer", "not", "to", "have"],
+    &["i", "would", "prefer", "you", "did", "not", "put"],
+    &["please", "do", "not", "put"],
     &["ban"],
     &["no"],
 ];
@@ -92,7 +98,13 @@ const PIN_LEADS: &[&[&str]] = &[
     &["move"],
     &["pin"],
     &["hang"],
+    &["keeping"],
+    &["putting"],
+    &["leaving"],
+    &["storing"],
+    &["hanging"],
     &["make", "sure"],
+    &["i", "would", "prefer"],
 ];
 
 const PIN_VERBS: &[&[&str]] = &[
@@ -118,6 +130,13 @@ const PIN_VERBS: &[&[&str]] = &[
     &["must", "stay"],
     &["is", "always"],
     &["are", "always"],
+    &["could", "always"],
+    &["can", "always"],
+    &["would", "always"],
+    &["always", "hang"],
+    &["always", "sit"],
+    &["hangs"],
+    &["hang"],
     &["goes"],
     &["go"],
     &["belongs"],
@@ -141,6 +160,9 @@ const UNBAN_VERBS: &[&[&str]] = &[
     &["are", "fine"],
     &["is", "ok"],
     &["are", "ok"],
+    &["would", "be", "allowed"],
+    &["be", "allowed"],
+    &["can", "now", "go"],
 ];
 
 const UNBAN_LEADS: &[&[&str]] = &[
@@ -203,8 +225,15 @@ pub(super) fn placement(w: &[&str], cx: &Context) -> Option<Reading> {
             return Some(r);
         }
     }
-    let rest = lead(w, PIN_LEADS)?;
-    split_rule(rest, cx, Rule::Pin)
+    if let Some(r) = only_there(w, cx) {
+        return Some(r);
+    }
+    if let Some(rest) = lead(w, PIN_LEADS)
+        && let Some(r) = split_rule(rest, cx, Rule::Pin)
+    {
+        return Some(r);
+    }
+    verbless(w, cx)
 }
 
 /// The words after one of the leads, if the utterance starts with it.
@@ -217,10 +246,156 @@ fn split_rule(rest: &[&str], cx: &Context, kind: Rule) -> Option<Reading> {
     let rest: Vec<&str> = rest
         .iter()
         .copied()
-        .filter(|t| !matches!(*t, "that" | "back" | "always"))
+        .filter(|t| {
+            !matches!(
+                *t,
+                "that" | "back" | "always" | "lying" | "sitting" | "left" | "was" | "were"
+            )
+        })
         .collect();
     let (x, _, y) = split_prep(&rest)?;
-    rule(cx, x, y, kind)
+    // "I'd prefer the magazine was never left on the settee": a pin said with a "never".
+    let kind = if kind == Rule::Pin && x.iter().any(|t| matches!(*t, "never" | "not")) {
+        Rule::Ban
+    } else {
+        kind
+    };
+    let x: Vec<&str> = x
+        .iter()
+        .copied()
+        .filter(|t| !matches!(*t, "never" | "about" | "around"))
+        .collect();
+    rule(cx, &x, y, kind)
+}
+
+/// "I don't want the bananas anywhere but the fruit bowl": only there, a pin.
+fn only_there(w: &[&str], cx: &Context) -> Option<Reading> {
+    const ONLY: &[&[&str]] = &[
+        &["anywhere", "but"],
+        &["anywhere", "other", "than"],
+        &["anywhere", "except"],
+        &["anywhere", "apart", "from"],
+        &["nowhere", "but"],
+        &["nowhere", "except"],
+        &["nowhere", "other", "than"],
+    ];
+    let (at, len) = ONLY.iter().find_map(|p| find(w, p).map(|i| (i, p.len())))?;
+    let head = &w[..at];
+    let x: Vec<&str> = content(head)
+        .into_iter()
+        .filter(|t| {
+            !matches!(
+                *t,
+                "i" | "want"
+                    | "wanted"
+                    | "would"
+                    | "like"
+                    | "need"
+                    | "never"
+                    | "ever"
+                    | "goes"
+                    | "go"
+            )
+        })
+        .collect();
+    let y: Vec<&str> = w[at + len..]
+        .iter()
+        .copied()
+        .filter(|t| !matches!(*t, "in" | "on" | "at"))
+        .collect();
+    rule(cx, &x, &y, Rule::Pin)
+}
+
+/// "knives and forks in the drawer, always", "Cleaning spray: bottom cupboard",
+/// "legos NOT on the mantel", "not on the metal rack" (the object last talked about): a
+/// rule said without a verb.
+fn verbless(w: &[&str], cx: &Context) -> Option<Reading> {
+    let w: Vec<&str> = w
+        .iter()
+        .copied()
+        .filter(|t| {
+            !matches!(
+                *t,
+                "always" | "please" | "thanks" | "every" | "time" | "ever" | ","
+            )
+        })
+        .collect();
+    // "Never the blanket on the mantelpiece", "not the puzzle box on the mantel": a ban.
+    if let Some(first) = w.first()
+        && matches!(*first, "never" | "not" | "no")
+        && w.len() > 2
+    {
+        let (x, _, y) = split_prep(&w[1..])?;
+        let y: Vec<&str> = y.split(|t| *t == "it").next().unwrap_or(y).to_vec();
+        return rule(cx, x, &y, Rule::Ban);
+    }
+    // "tea towel on the island is allowed now": an unban.
+    let allowed = w
+        .iter()
+        .any(|t| matches!(*t, "allowed" | "fine" | "ok" | "okay"));
+    // Anything else with a negation, a modal or a verb is not a plain rule.
+    if w.iter().any(|t| {
+        matches!(
+            *t,
+            "never"
+                | "possibly"
+                | "should"
+                | "must"
+                | "could"
+                | "would"
+                | "can"
+                | "may"
+                | "might"
+                | "put"
+                | "keep"
+                | "want"
+                | "like"
+                | "prefer"
+                | "think"
+                | "is"
+                | "are"
+                | "was"
+        )
+    }) && !allowed
+    {
+        return None;
+    }
+    if let Some(k) = w.iter().position(|t| *t == ":") {
+        return rule(cx, &w[..k], &w[k + 1..], Rule::Pin);
+    }
+    let (x, p, y) = split_prep(&w)?;
+    if !matches!(
+        p.as_str(),
+        "in" | "on" | "into" | "onto" | "inside" | "under"
+    ) {
+        return None;
+    }
+    if allowed {
+        let y: Vec<&str> = y
+            .iter()
+            .copied()
+            .take_while(|t| !matches!(*t, "is" | "are" | "allowed" | "fine" | "ok" | "okay"))
+            .collect();
+        return rule(cx, x, &y, Rule::Unban);
+    }
+    let negated = x.last().is_some_and(|t| matches!(*t, "not" | "never"));
+    let x: Vec<&str> = x
+        .iter()
+        .copied()
+        .filter(|t| !matches!(*t, "not" | "never"))
+        .collect();
+    let kind = if negated { Rule::Ban } else { Rule::Pin };
+    if x.is_empty() {
+        return match cx.last_object {
+            Some(_) if negated => rule(cx, &["it"], y, kind),
+            _ => None,
+        };
+    }
+    // Only a plain "<object> <prep> <place>": every word of the object part names it.
+    if x.len() > 5 {
+        return None;
+    }
+    rule(cx, &x, y, kind)
 }
 
 /// "X <verb> <prep> Y" (e.g. "the kettle goes on the island").
@@ -298,6 +473,27 @@ fn rule(cx: &Context, x: &[&str], y: &[&str], kind: Rule) -> Option<Reading> {
             &[],
         )));
     }
+    // "I put the kettle on twice a day": the words after "on" say how often, not where.
+    if matches!(super::spans::place_of(cx, &y), Found::No(_))
+        && y.iter().any(|t| {
+            matches!(
+                *t,
+                "day"
+                    | "week"
+                    | "daily"
+                    | "weekly"
+                    | "times"
+                    | "once"
+                    | "twice"
+                    | "morning"
+                    | "evening"
+                    | "night"
+                    | "month"
+            )
+        })
+    {
+        return None;
+    }
     Some(with_pair(cx, &x, &y, &|object, receptacle| match kind {
         Rule::Pin => Intent::Pin { object, receptacle },
         Rule::Ban => Intent::Ban { object, receptacle },
@@ -322,6 +518,9 @@ fn unpin(w: &[&str], cx: &Context) -> Option<Reading> {
         &["remove", "the", "pin", "on"],
         &["remove", "the", "pin", "for"],
         &["remove", "the", "pin", "from"],
+        &["you", "can", "put"],
+        &["you", "may", "put"],
+        &["feel", "free", "to", "put"],
         &["stop", "forcing"],
         &["stop", "making"],
         &["stop", "keeping"],
@@ -337,7 +536,19 @@ fn unpin(w: &[&str], cx: &Context) -> Option<Reading> {
         if starts(w, &["let"]) && !rest.iter().any(|t| matches!(*t, "move" | "go" | "free")) {
             return None;
         }
-        let forced = starts(w, &["stop"]) || starts(w, &["no", "need"]) || starts(w, &["you"]);
+        let forced = starts(w, &["stop"])
+            || starts(w, &["no", "need"])
+            || (starts(w, &["you"])
+                && !starts(w, &["you", "can", "put"])
+                && !starts(w, &["you", "may", "put"]));
+        // "you can put the apples wherever": only with wherever/anywhere is that an unpin.
+        if (starts(w, &["you", "can", "put"])
+            || starts(w, &["you", "may", "put"])
+            || starts(w, &["feel", "free", "to", "put"]))
+            && !rest.iter().any(|t| matches!(*t, "wherever" | "anywhere"))
+        {
+            return None;
+        }
         if !forced
             && split_prep(rest).is_some_and(|(_, p, y)| p != "to" || !y.is_empty())
             && !rest.contains(&"again")

@@ -55,7 +55,9 @@ pub(super) enum Found {
     No(NotUnderstood),
 }
 
-const PRONOUNS: &[&str] = &["it", "them", "that", "this", "the", "one", "those", "these"];
+const PRONOUNS: &[&str] = &[
+    "it", "them", "they", "that", "this", "the", "one", "those", "these",
+];
 
 fn entity_count(cx: &Context, kind: Kind) -> usize {
     match kind {
@@ -75,11 +77,18 @@ fn texts(cx: &Context, kind: Kind, k: usize) -> Vec<String> {
 fn by_similarity(cx: &Context, kind: Kind, text: &str) -> Option<Found> {
     let t = cx.vectors.thresholds();
     cx.vectors.get(text)?;
+    // The name decides; a description with tags counts a little less (tags are shared
+    // by many things: "cleaning" is the cleaner's and the tea towel's).
     let scored: Vec<(usize, f32)> = (0..entity_count(cx, kind))
         .filter_map(|k| {
             texts(cx, kind, k)
                 .iter()
-                .filter_map(|d| cx.vectors.similarity(text, d))
+                .enumerate()
+                .filter_map(|(n, d)| {
+                    cx.vectors
+                        .similarity(text, d)
+                        .map(|s| if n == 0 { s } else { s - 0.1 })
+                })
                 .reduce(f32::max)
                 .map(|s| (k, s))
         })
@@ -121,21 +130,46 @@ pub(super) fn find(cx: &Context, kind: Kind, w: &[&str]) -> Found {
             .into(),
         );
     }
+    // Tags ("the fruit", "the cleaning stuff"): one tagged thing is it; several are told
+    // apart by similarity when the vectors clearly prefer one, else asked about.
+    let tagged = by_tag(cx.scene, kind, &text);
+    match tagged.as_slice() {
+        [one] => return Found::One(*one),
+        [_, _, ..] => {
+            return match by_similarity_among(cx, kind, &text, &tagged) {
+                Some(best) => Found::One(best),
+                None => Found::Either(tagged),
+            };
+        }
+        [] => {}
+    }
     if let Some(found) = by_similarity(cx, kind, &text) {
         return found;
     }
-    let tagged = by_tag(cx.scene, kind, &text);
-    match tagged.as_slice() {
-        [one] => Found::One(*one),
-        [_, _, ..] => Found::Either(tagged),
-        [] => Found::No(
-            NameError::Unknown {
-                kind,
-                text: text.clone(),
-                known: nearest(cx.scene, kind, &text, 8),
-            }
-            .into(),
-        ),
+    Found::No(
+        NameError::Unknown {
+            kind,
+            text: text.clone(),
+            known: nearest(cx.scene, kind, &text, 8),
+        }
+        .into(),
+    )
+}
+
+/// The one of `among` the vectors clearly prefer for `text` (by the name margin).
+fn by_similarity_among(cx: &Context, kind: Kind, text: &str, among: &[usize]) -> Option<usize> {
+    cx.vectors.get(text)?;
+    let scored: Vec<(usize, f32)> = among
+        .iter()
+        .filter_map(|&k| {
+            let name = texts(cx, kind, k).into_iter().next()?;
+            cx.vectors.similarity(text, &name).map(|s| (k, s))
+        })
+        .collect();
+    let ranked = ranked(scored);
+    match ranked.as_slice() {
+        [(best, a), (_, b), ..] if a - b >= cx.vectors.thresholds().name_margin => Some(*best),
+        _ => None,
     }
 }
 

@@ -399,7 +399,9 @@ pub(super) fn usage(w: &[&str], cx: &Context, original: &str) -> Option<Reading>
         .find(|s| !matches!(super::spans::object_of(cx, s), super::spans::Found::No(_)))
         .unwrap_or(first)
         .clone();
-    if verb.is_none()
+    // No object named: with no verb of using, or a construct named ("convenience matters
+    // less, I have all day"), it is not a usage fact for the rules to refuse.
+    if (verb.is_none() || wish || !real_verb)
         && matches!(
             super::spans::object_of(cx, &span),
             super::spans::Found::No(_)

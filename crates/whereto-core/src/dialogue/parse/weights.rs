@@ -15,6 +15,48 @@ use super::{Context, NotUnderstood, Reading, refuse_with};
 use crate::constructs::Construct;
 use crate::dialogue::intent::{Direction, Intent};
 
+/// Openings of a double negative that means yes ("it's not that I don't care …").
+const RHETORICAL: &[&[&str]] = &[
+    &["it", "is", "not", "that"],
+    &["it", "is", "not", "as", "though"],
+    &["it", "is", "not", "as", "if"],
+    &["it", "is", "not", "like"],
+    &["not", "that"],
+    &["i", "would", "not", "say"],
+    &["i", "would", "not", "say", "that"],
+    &["i", "am", "not", "saying"],
+];
+
+/// "It isn't as though keeping related things together doesn't matter; it should count
+/// for more": the rhetorical part up to the next break keeps only the constructs it
+/// names (no direction), so that the rest of the sentence says which way.
+fn unsay_rhetoric<'a>(w: &[&'a str]) -> Vec<&'a str> {
+    let Some((at, lead)) = (0..w.len()).find_map(|k| {
+        RHETORICAL
+            .iter()
+            .find(|l| super::words::starts(&w[k..], l))
+            .map(|l| (k, l.len()))
+            .filter(|_| k == 0 || w[k - 1] == ",")
+    }) else {
+        return w.to_vec();
+    };
+    let end = (at + lead..w.len())
+        .find(|&k| w[k] == ",")
+        .unwrap_or(w.len());
+    let span = &w[at + lead..end];
+    let mut used = vec![false; span.len()];
+    let named = mentions(span, &mut used);
+    let mut out: Vec<&str> = w[..at].to_vec();
+    for (k, t) in span.iter().enumerate() {
+        if used[k] && named.iter().any(|m| m.start <= k) {
+            out.push(t);
+        }
+    }
+    out.push(",");
+    out.extend_from_slice(&w[end..]);
+    out
+}
+
 /// Words that may sit inside a phrase without changing it ("where I actually use
 /// them").
 const TRANSPARENT: &[&str] = &["actually", "usually", "basically", "generally", "mostly"];
@@ -25,6 +67,7 @@ pub(super) fn weights(w: &[&str], cx: &Context) -> Option<Reading> {
         .copied()
         .filter(|t| !TRANSPARENT.contains(t))
         .collect();
+    let kept = unsay_rhetoric(&kept);
     let w = kept.as_slice();
     let mut all_used = vec![false; w.len()];
     let named = mentions(w, &mut all_used);
@@ -313,19 +356,54 @@ fn clause(c: &[&str], cx: &Context) -> Result<ClauseReading, NotUnderstood> {
             .any(|(k, t)| matches!(*t, "not" | "never") && !used[k]);
     // "less mess", "more clutter": words against a construct turn the direction round.
     let against = !named.is_empty() && named.iter().all(|m| NEGATIVE.contains(&c[m.start]));
+    // Only a real direction lets similarity read a description: "have", "keep", "make"
+    // or "put" alone say too little ("that's how I've always kept a kitchen").
+    let directed = zero
+        || less
+        || strong_more
+        || top
+        || bottom
+        || unsure
+        || (more
+            && c.iter().any(|t| {
+                matches!(
+                    *t,
+                    "want"
+                        | "like"
+                        | "care"
+                        | "prefer"
+                        | "important"
+                        | "matters"
+                        | "priority"
+                        | "value"
+                        | "need"
+                        | "should"
+                        | "ought"
+                        | "rather"
+                        | "love"
+                )
+            }));
+    // "It's not that I don't care what visitors think": the negation is rhetorical; the
+    // clause names what, and another says how.
+    if RHETORICAL.iter().any(|lead| super::words::starts(c, lead)) {
+        return Ok(if named.is_empty() {
+            None
+        } else {
+            Some((named.into_iter().map(|m| m.constructs).collect(), None))
+        });
+    }
     let slots: Vec<Vec<Construct>> = if named.is_empty() {
-        match described(cx, &descriptive(c, &used)) {
+        // A description read by similarity only where the clause itself says which way.
+        let description = if directed {
+            described(cx, &descriptive(c, &used))
+        } else {
+            None
+        };
+        match description {
             Some(slot) => vec![slot],
-            None if zero || less || more || top || bottom => {
-                let how = if top {
-                    How::Top
-                } else if bottom {
-                    How::Bottom
-                } else {
-                    return Err(more_or_less_of_what());
-                };
-                return Ok(Some((Vec::new(), Some(how))));
-            }
+            // How, but not what ("…, and that's how I'd like it"): lent to a clause that
+            // names the construct.
+            None if zero || less || more || top || bottom || unsure => Vec::new(),
             None => return Ok(None),
         }
     } else {
@@ -341,8 +419,9 @@ fn clause(c: &[&str], cx: &Context) -> Result<ClauseReading, NotUnderstood> {
     // real "more" does not.
     let more = more && (strong_more || !(less || zero));
     if strong_more && (less || zero) && !any_more {
-        let name = slots[0]
+        let name = slots
             .first()
+            .and_then(|s| s.first())
             .map(|c| c.title())
             .unwrap_or("that construct");
         return Err(refuse_with(

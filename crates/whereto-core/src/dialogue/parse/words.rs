@@ -7,6 +7,7 @@ pub fn normalize(text: &str) -> Vec<String> {
     let mut s = crate::text::sanitize(text)
         .to_lowercase()
         .replace(['’', '‘', '`'], "'");
+    s.push(' ');
     for (a, b) in [
         ("can't", "can not"),
         ("cannot", "can not"),
@@ -26,7 +27,18 @@ pub fn normalize(text: &str) -> Vec<String> {
         ("there's", "there is"),
         ("who's", "who is"),
         ("how's", "how is"),
-        // A possessive: "people's expectations" → "people expectations".
+        // "the tea towel's not allowed": 's as "is" before these words…
+        ("'s not ", " is not "),
+        ("'s never ", " is never "),
+        ("'s always ", " is always "),
+        ("'s allowed ", " is allowed "),
+        ("'s fine ", " is fine "),
+        ("'s ok ", " is ok "),
+        ("'s okay ", " is okay "),
+        ("'s the ", " is the "),
+        ("'s more ", " is more "),
+        ("'s less ", " is less "),
+        // …else a possessive: "people's expectations" → "people expectations".
         ("'s ", " "),
     ] {
         s = s.replace(a, b);
@@ -181,6 +193,8 @@ pub(super) const POLITE_LEADS: &[&[&str]] = &[
     &["by", "the", "way"],
     &["one", "more", "thing"],
     &["on", "reflection"],
+    &["possibly"],
+    &["kindly"],
     &["i", "suppose"],
     &["i", "reckon"],
     &["i", "guess"],
@@ -256,10 +270,13 @@ pub(super) fn strip_politeness<'a, 'b>(mut w: &'b [&'a str]) -> &'b [&'a str] {
             }
         }
         while let Some(last) = w.last() {
+            // ("now and then" keeps its "then")
+            let after_and = w.len() > 1 && w[w.len() - 2] == "and";
             if matches!(
                 *last,
                 "please" | "thanks" | "now" | "," | "ok" | "then" | "anyway" | "thx" | "cheers"
             ) && w.len() > 1
+                && !after_and
             {
                 w = &w[..w.len() - 1];
             } else {
