@@ -13,13 +13,14 @@ use crate::constructs::Weights;
 use crate::dialogue::{
     Conversation, Effect, Embeddings, Event, IntentModel, Undone, VectorKind, describe_change,
 };
-use crate::embed::{CachedEmbedder, Embedder, SharedEmbedder};
+use crate::embed::{CachedEmbedder, Embedder};
 use crate::profile::{NewEvent, Preferences, Source};
 use crate::questionnaire::weights_from_answers;
 use crate::session::{PlanOutcome, Session};
 use crate::store::Store;
 use crate::text::sanitize;
 use std::collections::VecDeque;
+use std::sync::Arc;
 
 /// The name events of a chat without a stored person are kept under (in memory only).
 const GUEST: &str = "guest";
@@ -66,8 +67,11 @@ pub struct ChatDriver {
     /// Lines for the log (how the LLM and the rules read each utterance).
     log: Vec<String>,
     /// Sentence embeddings for understanding what the person says (none: grammar only).
-    embedder: Option<SharedEmbedder>,
+    embedder: Option<SharedVectors>,
 }
+
+/// An embedding backend shared by the conversations of one process.
+pub type SharedVectors = Arc<dyn Embedder + Send + Sync>;
 
 /// How far vectors from this backend can be trusted (see `dialogue::semantic`).
 pub fn vector_kind(e: &dyn Embedder) -> VectorKind {
@@ -121,7 +125,7 @@ impl ChatDriver {
 
     /// Understand with sentence embeddings from `embedder` (cached in the store by model
     /// and text, so a replan or a repeated phrase embeds nothing).
-    pub fn with_embedder(mut self, embedder: SharedEmbedder) -> ChatDriver {
+    pub fn with_embedder(mut self, embedder: SharedVectors) -> ChatDriver {
         let kind = vector_kind(embedder.as_ref());
         self.conversation =
             std::mem::take(&mut self.conversation).with_vectors(Embeddings::new(kind));

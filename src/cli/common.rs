@@ -185,9 +185,18 @@ pub fn embedder(
     session: &mut Session,
     embed: &super::model::EmbedArgs,
     llm: &super::llm_args::LlmArgs,
-) -> Result<whereto::embed::SharedEmbedder> {
-    let resolved = embed.settings(llm.config.clone()).resolve()?;
-    let (embedder, notices) = whereto::embed::build_embedder(&resolved)?;
+) -> Result<whereto::chat::SharedVectors> {
+    let (embedder, notices) = embedder_alone(embed, llm)?;
     session.notices.extend(notices);
     Ok(embedder)
+}
+
+/// The sentence-embedding backend and what to tell the person about it.
+pub fn embedder_alone(
+    embed: &super::model::EmbedArgs,
+    llm: &super::llm_args::LlmArgs,
+) -> Result<(whereto::chat::SharedVectors, Vec<String>)> {
+    let resolved = embed.settings(llm.config.clone()).resolve()?;
+    let (embedder, notices) = whereto::embed::build_embedder(&resolved)?;
+    Ok((std::sync::Arc::from(embedder), notices))
 }

@@ -23,6 +23,8 @@ pub struct TuiArgs {
     pub planner: PlannerArgs,
     #[command(flatten)]
     pub llm: super::llm_args::LlmArgs,
+    #[command(flatten)]
+    pub embed: super::model::EmbedArgs,
 }
 
 impl Default for PlannerArgs {
@@ -89,19 +91,28 @@ pub fn run(args: &TuiArgs, db: &Path) -> Result<()> {
     for w in &resolved.warnings {
         tui::log::line(&format!("llm: {w}"));
     }
-    if resolved.choice != whereto::llm::LlmChoice::Off {
-        // With a model: commonsense priors (through the store's cache) and LLM intents.
-        opts.conversation = Box::new(move |mut session, db: &Path, progress| {
+    // Sentence embeddings for the chat pane (the default falls back to the lexical ones).
+    let (embedder, notices) = super::common::embedder_alone(&args.embed, &args.llm)?;
+    for n in &notices {
+        tui::log::line(&format!("embed: {n}"));
+    }
+    let with_llm = resolved.choice != whereto::llm::LlmChoice::Off;
+    opts.conversation = Box::new(move |mut session, db: &Path, progress| {
+        session.notices.extend(notices.iter().cloned());
+        let store = whereto::store::Store::open(db).map_err(|e| e.to_string())?;
+        let intents = if with_llm {
+            // With a model: commonsense priors (through the store's cache) and LLM intents.
             let backend = whereto::llm::build_backend(&resolved).map_err(|e| e.to_string())?;
-            let store = whereto::store::Store::open(db).map_err(|e| e.to_string())?;
-            let intents = backend.map(|b| {
+            backend.map(|b| {
                 session.derive_llm_priors(b.as_ref(), &store);
                 Box::new(whereto::llm::LlmIntent::new(b)) as Box<dyn whereto::dialogue::IntentModel>
-            });
-            let store = session.user.as_ref().map(|_| store);
-            tui::worker::conversation(session, store, intents, progress)
-        });
-    }
+            })
+        } else {
+            None
+        };
+        let store = session.user.as_ref().map(|_| store);
+        tui::worker::conversation(session, store, intents, Some(embedder.clone()), progress)
+    });
     let mut runtime = Runtime::new(opts, tx.clone())
         .with_context(|| format!("opening the whereto database {}", db.display()))?;
     let mut app = App::new(AppOptions {

@@ -70,9 +70,13 @@ pub fn conversation(
     session: Session,
     store: Option<Store>,
     intents: Option<Box<dyn IntentModel>>,
+    embedder: Option<crate::chat::SharedVectors>,
     progress: ProgressSink,
 ) -> Result<Box<dyn ConversationPort>, String> {
     let mut driver = ChatDriver::new(session, store, intents).map_err(|e| e.to_string())?;
+    if let Some(e) = embedder {
+        driver = driver.with_embedder(e);
+    }
     driver.set_progress(Some(progress));
     Ok(Box::new(driver))
 }
@@ -88,7 +92,7 @@ pub fn default_conversation(
         Some(_) => Some(Store::open(db).map_err(|e| e.to_string())?),
         None => None,
     };
-    conversation(session, store, None, progress)
+    conversation(session, store, None, None, progress)
 }
 
 /// Commands for the worker.
