@@ -19,6 +19,7 @@
 pub mod constructs;
 pub mod dialogue;
 pub mod explain;
+pub mod learn;
 pub mod picture;
 pub mod planner;
 pub mod profile;

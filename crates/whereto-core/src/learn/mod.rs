@@ -1,0 +1,10 @@
+//! Learning from how the person arranges things — the paper's Task-1 estimation: a
+//! [`demo::Demonstration`] is where they put (some of) the room's objects; [`personal`]
+//! turns it into personal priors blended with the population's, and [`weights`] infers
+//! the weights under which their arrangement is closest to optimal. [`housekeep`] is the
+//! population evidence for rooms given as a list of names.
+
+pub mod demo;
+pub mod housekeep;
+
+pub use demo::{DemoError, Demonstration, Placement};
