@@ -1,11 +1,22 @@
 //! `whereto bench`: planner quality and speed on the reference scenes and on synthetic
-//! scenes of N = 10, 20, 50, 100 objects. Figures are measured in one run, so compare
-//! them as ratios (these machines are noisy).
+//! scenes of N = 10, 30, 100, 300, 1,000 objects (M = N/5 receptacles). Figures are
+//! measured in one run, so compare them as ratios (these machines are noisy).
+//!
+//! Per synthetic N: the time to the first feasible plan (building the problem finds one),
+//! MCTS R at 10 ms / 100 ms / 1 s as a fraction of the best R known (the best of every run
+//! here), the upper bound on R and the certified gap (bound − R) / bound, iterations per
+//! second, greedy time and ratio, the exact solver with a time limit, a replan after a
+//! re-weight, how far each time-budgeted run went over its budget, and the peak resident
+//! memory of this process while the row ran (Linux: VmHWM after resetting it through
+//! /proc/self/clear_refs; elsewhere the process's lifetime peak, ru_maxrss).
 
 use crate::constructs::Weights;
 use crate::planner::mcts::{Actions, MctsConfig, Rollout, mcts};
-use crate::planner::{Budget, Constraints, Problem, greedy, solve_exact};
-use crate::scene::{self, Scene, synthetic::synthetic};
+use crate::planner::{
+    Budget, Constraints, Plan, PlanOptions, PlannerKind, Problem, greedy, greedy_until, replan,
+    solve_exact,
+};
+use crate::scene::{self, Scene, synthetic::synthetic, synthetic::synthetic_with};
 use serde_json::{Value, json};
 use std::time::{Duration, Instant};
 
@@ -17,15 +28,50 @@ pub const PROFILES: [(&str, [f64; 4]); 4] = [
     ("semantic-dominant", [0.26, 0.21, 0.30, 0.23]),
 ];
 
-/// Options: `quick` shrinks budgets (for CI smoke runs).
+/// Options: `quick` shrinks budgets and sizes (for CI smoke runs).
 #[derive(Debug, Clone, Copy)]
 pub struct BenchOptions {
     pub quick: bool,
     pub seeds: u64,
+    /// Only the synthetic row of this N (M = N/5), nothing else.
+    pub only: Option<usize>,
 }
 
 fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1000.0
+}
+
+/// Peak resident memory of this process.
+mod memory {
+    /// Reset the peak (Linux: writing 5 to clear_refs resets VmHWM). Whether it worked.
+    pub fn reset() -> bool {
+        std::fs::write("/proc/self/clear_refs", "5").is_ok()
+    }
+
+    /// Peak resident set in MiB, and what was measured.
+    pub fn peak(reset_worked: bool) -> (Option<f64>, &'static str) {
+        if reset_worked
+            && let Ok(status) = std::fs::read_to_string("/proc/self/status")
+            && let Some(kib) = status
+                .lines()
+                .find_map(|l| l.strip_prefix("VmHWM:"))
+                .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<f64>().ok())
+        {
+            return (Some(kib / 1024.0), "VmHWM since the row began");
+        }
+        // SAFETY: getrusage only writes the struct it is given.
+        let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+        let ok = unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut usage) } == 0;
+        if ok {
+            // ru_maxrss is in KiB on Linux.
+            (
+                Some(usage.ru_maxrss as f64 / 1024.0),
+                "ru_maxrss: process lifetime peak",
+            )
+        } else {
+            (None, "unavailable")
+        }
+    }
 }
 
 /// One reference-scene × profile row.
@@ -92,66 +138,179 @@ fn throughput(p: &Problem, iterations: u64) -> Value {
     Value::Object(out)
 }
 
-/// A synthetic-scene row: MCTS at several time budgets against the best known R.
-fn synthetic_row(n: usize, m: usize, opts: BenchOptions) -> Value {
-    let scene = scene::from_scene_file(synthetic(n, m, 1), "synthetic")
+/// MCTS with a time budget on a fresh copy of the problem (no bound or shortlist cached
+/// from an earlier run), and its wall time.
+fn timed_mcts(p: &Problem, budget_ms: u64, seed: u64) -> (Plan, f64) {
+    let fresh = p.with_weights(p.weights);
+    let cfg = MctsConfig {
+        seed,
+        budget: Budget::time(Duration::from_millis(budget_ms)),
+        ..MctsConfig::default()
+    };
+    let t = Instant::now();
+    let plan = mcts(&fresh, &cfg, None);
+    (plan, ms(t.elapsed()))
+}
+
+/// A synthetic-scene row (see the module comment).
+fn scale_row(n: usize, m: usize, big: f64, opts: BenchOptions) -> Value {
+    let reset = memory::reset();
+    let scene = scene::from_scene_file(synthetic_with(n, m, 1, big), "synthetic")
         .expect("synthetic scenes are valid");
     let weights = Weights::uniform();
+    let t = Instant::now();
     let p = Problem::new(&scene, weights, Constraints::default())
         .expect("synthetic scenes are satisfiable");
+    let problem_ms = ms(t.elapsed());
+    let mut best_known = p.eval.reward(p.feasible());
+    let mut bound = f64::INFINITY;
+    let note = |plan: &Plan, best_known: &mut f64, bound: &mut f64| {
+        *best_known = best_known.max(plan.reward);
+        if let Some(b) = plan.stats.bound {
+            *bound = bound.min(b);
+        }
+    };
+    // Greedy (and greedy held to 10 ms). Every run gets a fresh copy of the problem
+    // (dropped after it), so no run profits from tables an earlier one built.
+    let (g, greedy_ms) = {
+        let fresh = p.with_weights(weights);
+        let t = Instant::now();
+        let g = greedy(&fresh);
+        (g, ms(t.elapsed()))
+    };
+    note(&g, &mut best_known, &mut bound);
+    let (g10, greedy10_ms) = {
+        let fresh = p.with_weights(weights);
+        let t = Instant::now();
+        let g = greedy_until(&fresh, Some(Instant::now() + Duration::from_millis(10)));
+        (g, ms(t.elapsed()))
+    };
+    note(&g10, &mut best_known, &mut bound);
+    // The first complete plan from MCTS: one iteration.
+    let (one, one_ms) = {
+        let fresh = p.with_weights(weights);
+        let t = Instant::now();
+        let one = mcts(
+            &fresh,
+            &MctsConfig {
+                seed: 1,
+                budget: Budget::iterations(1),
+                ..MctsConfig::default()
+            },
+            None,
+        );
+        (one, ms(t.elapsed()))
+    };
+    note(&one, &mut best_known, &mut bound);
+    // MCTS at time budgets.
     let budgets: &[u64] = if opts.quick {
         &[10, 100]
     } else {
         &[10, 100, 1000]
     };
     let mut runs = Vec::new();
-    let mut best_known = f64::NEG_INFINITY;
+    let mut last = None;
     for &b in budgets {
-        let cfg = MctsConfig {
-            seed: 1,
-            budget: Budget::time(Duration::from_millis(b)),
-            ..MctsConfig::default()
-        };
-        let r = mcts(&p, &cfg, None);
-        best_known = best_known.max(r.reward);
-        runs.push((b, r.reward, r.stats.iterations));
+        let (plan, took) = timed_mcts(&p, b, 1);
+        note(&plan, &mut best_known, &mut bound);
+        runs.push((
+            b,
+            plan.reward,
+            took,
+            plan.stats.iterations,
+            plan.stats.bound,
+        ));
+        last = Some(plan);
     }
-    // Exact where tractable (time-limited; certified tells whether it finished).
-    let exact_limit = Duration::from_millis(if opts.quick {
-        500
-    } else if n <= 20 {
-        20_000
-    } else {
-        3_000
-    });
-    let t = Instant::now();
-    let exact = solve_exact(&p, Some(exact_limit));
-    let exact_ms = ms(t.elapsed());
-    best_known = best_known.max(exact.reward);
+    // The exact solver with a time limit (returns its incumbent and bound when cut short).
+    let exact_limit = if opts.quick { 100 } else { 1000 };
+    let (exact, exact_ms) = {
+        let fresh = p.with_weights(weights);
+        let t = Instant::now();
+        let exact = solve_exact(&fresh, Some(Duration::from_millis(exact_limit)));
+        (exact, ms(t.elapsed()))
+    };
+    note(&exact, &mut best_known, &mut bound);
+    // The relaxation on its own: its bound and its assignment's R.
+    let (relax, relax_ms) = {
+        let fresh = p.with_weights(weights);
+        let t = Instant::now();
+        let relax = crate::planner::bound::relax(&fresh, None);
+        (relax, ms(t.elapsed()))
+    };
+    let auction_r = relax
+        .as_ref()
+        .and_then(|r| r.assignment.as_ref())
+        .map(|a| p.eval.reward(a));
+    if let Some(r) = &relax {
+        bound = bound.min(r.bound);
+    }
+    if let Some(r) = auction_r {
+        best_known = best_known.max(r);
+    }
     if !opts.quick {
-        let long = mcts(
-            &p,
-            &MctsConfig {
-                seed: 2,
-                budget: Budget::time(Duration::from_secs(5)),
-                ..MctsConfig::default()
-            },
-            None,
-        );
-        best_known = best_known.max(long.reward);
+        let (long, _) = timed_mcts(&p, 3000, 2);
+        note(&long, &mut best_known, &mut bound);
     }
-    let g = greedy(&p);
+    // A replan after a re-weight: the previous plan as the warm start, the default budget.
+    let w2 = Weights::new(PROFILES[0].1).expect("table 3 weights are valid");
+    let previous = last.map(|pl| pl.arrangement).unwrap_or_default();
+    let t = Instant::now();
+    let p2 = p.with_weights(w2);
+    let re = replan(
+        &p2,
+        PlanOptions {
+            kind: PlannerKind::Mcts,
+            seed: 1,
+            budget: Budget::iterations(crate::planner::DEFAULT_ITERATIONS),
+            progress: None,
+        },
+        &previous,
+    );
+    let replan_ms = ms(t.elapsed());
+    let top = *budgets.last().unwrap_or(&100);
+    let (fresh2, _) = timed_mcts(&p2, top, 1);
+    let (peak_mib, peak_what) = memory::peak(reset);
+    let at_top = runs.last().map_or(0.0, |r| r.1);
+    let gap = |r: f64| ((bound - r) / bound).max(0.0);
     json!({
-        "n": n, "receptacles": m, "slots": scene.slots.len(),
-        "mcts": runs.iter().map(|&(b, r, it)| json!({"budget_ms": b, "reward": r, "iterations": it, "ratio_to_best_known": r / best_known})).collect::<Vec<_>>(),
-        "exact": {"reward": exact.reward, "ms": exact_ms, "certified": exact.stats.certified},
-        "greedy": {"reward": g.reward, "ratio_to_best_known": g.reward / best_known},
+        "n": n, "receptacles": m, "slots": scene.slots.len(), "cells": scene.cells.len(),
+        "pairs": scene.affinity.n_pairs(), "big_objects": big,
+        "first_feasible_ms": problem_ms,
+        "first_plan": {"ms": one_ms, "reward": one.reward},
+        "mcts": runs.iter().map(|&(b, r, took, it, bd)| json!({
+            "budget_ms": b, "reward": r, "ms": took, "over_budget": took / b as f64,
+            "iterations": it, "iterations_per_s": it as f64 / (took / 1000.0),
+            "ratio_to_best_known": r / best_known, "bound": bd,
+            "gap": bd.map(|x| ((x - r) / x).max(0.0)),
+        })).collect::<Vec<_>>(),
+        "greedy": {"reward": g.reward, "ms": greedy_ms, "ratio_to_best_known": g.reward / best_known,
+                   "held_to_10ms": {"ms": greedy10_ms, "reward": g10.reward}},
+        "exact": {"reward": exact.reward, "ms": exact_ms, "limit_ms": exact_limit,
+                  "over_budget": exact_ms / exact_limit as f64, "certified": exact.stats.certified,
+                  "bound": exact.stats.bound, "ratio_to_best_known": exact.reward / best_known},
+        "relaxation": {"ms": relax_ms, "bound": relax.as_ref().map(|r| r.bound),
+                       "assignment_reward": auction_r, "converged": relax.as_ref().map(|r| r.converged)},
         "best_known": best_known,
+        "bound": bound,
+        "gap_at_top_budget": gap(at_top),
+        "replan": {"ms": replan_ms, "reward": re.reward, "fresh_reward": fresh2.reward,
+                   "fresh_budget_ms": top, "ratio_to_fresh": re.reward / fresh2.reward,
+                   "iterations": re.stats.iterations},
+        "peak_rss_mib": peak_mib, "peak_rss_measure": peak_what,
     })
 }
 
 /// Run the whole benchmark.
 pub fn run(opts: BenchOptions) -> Value {
+    if let Some(n) = opts.only {
+        let n = n.clamp(1, scene::MAX_OBJECTS);
+        return json!({
+            "reference": [], "throughput": {},
+            "synthetic": [scale_row(n, (n / 5).max(2), 0.0, opts)],
+            "quick": opts.quick,
+        });
+    }
     let mut reference = Vec::new();
     for (id, _) in scene::REFERENCE_SCENES {
         let s = crate::input::load_scene(id).expect("reference scenes load");
@@ -165,17 +324,34 @@ pub fn run(opts: BenchOptions) -> Value {
     let pk =
         Problem::new(&kitchen, Weights::uniform(), Constraints::default()).expect("satisfiable");
     let iters = if opts.quick { 20_000 } else { 200_000 };
-    let sizes: &[(usize, usize)] = &[(10, 9), (20, 12), (50, 20), (100, 30)];
-    let synthetic_rows: Vec<Value> = sizes
+    let throughput =
+        json!({"synthetic_n10": throughput(&p10, iters), "kitchen": throughput(&pk, iters)});
+    let sizes: &[(usize, usize, f64)] = if opts.quick {
+        &[(10, 2, 0.0), (30, 6, 0.0), (100, 20, 0.0)]
+    } else {
+        &[
+            (10, 2, 0.0),
+            (30, 6, 0.0),
+            (100, 20, 0.0),
+            (300, 60, 0.0),
+            (1000, 200, 0.0),
+            (300, 60, 0.05),
+        ]
+    };
+    let scale_rows: Vec<Value> = sizes
         .iter()
-        .map(|&(n, m)| synthetic_row(n, m, opts))
+        .map(|&(n, m, big)| scale_row(n, m, big, opts))
         .collect();
     json!({
         "reference": reference,
-        "throughput": {"synthetic_n10": throughput(&p10, iters), "kitchen": throughput(&pk, iters)},
-        "synthetic": synthetic_rows,
+        "throughput": throughput,
+        "synthetic": scale_rows,
         "quick": opts.quick,
     })
+}
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap_or(f64::NAN)
 }
 
 /// Render the benchmark as text tables.
@@ -188,15 +364,15 @@ pub fn render(v: &Value) -> String {
             "{:<12} {:<19} {:.6}  {:>8.1}  {:<5} {:>7.1}  {:>3}/{:<3}  {:>9.2e}   {:>8.1}×        {:.2e}\n",
             r["scene"].as_str().unwrap_or(""),
             r["profile"].as_str().unwrap_or(""),
-            r["exact"]["reward"].as_f64().unwrap_or(0.0),
-            r["exact"]["ms"].as_f64().unwrap_or(0.0),
+            f(&r["exact"]["reward"]),
+            f(&r["exact"]["ms"]),
             r["exact"]["certified"].as_bool().unwrap_or(false),
-            r["mcts"]["median_ms"].as_f64().unwrap_or(0.0),
+            f(&r["mcts"]["median_ms"]),
             r["mcts"]["optimal_runs"].as_u64().unwrap_or(0),
             r["mcts"]["runs"].as_u64().unwrap_or(0),
-            r["mcts"]["worst_gap"].as_f64().unwrap_or(0.0),
-            r["exact_over_mcts_time"].as_f64().unwrap_or(0.0),
-            r["greedy"]["gap"].as_f64().unwrap_or(0.0),
+            f(&r["mcts"]["worst_gap"]),
+            f(&r["exact_over_mcts_time"]),
+            f(&r["greedy"]["gap"]),
         );
     }
     s += "\nThroughput (no polish):\n";
@@ -206,12 +382,12 @@ pub fn render(v: &Value) -> String {
                 "  {:<14} {:<20} {:>10.0} iterations/s\n",
                 scene,
                 name,
-                x["per_second"].as_f64().unwrap_or(0.0)
+                f(&x["per_second"])
             );
         }
     }
-    s += "\nSynthetic scenes (uniform weights): MCTS R / best known R\n";
-    s += "  N    M  slots  budgets (ms → ratio)                       exact (ms, certified)    greedy ratio\n";
+    s += "\nSynthetic scenes (uniform weights, M = N/5): R / best known R; bound = upper bound on R, gap = (bound − R)/bound\n";
+    s += "     N    M slots  feasible  1st plan   MCTS R/best at budgets (ms taken)              bound     gap     it/s   greedy (ms, R/best)  exact (ms, R/best, cert)  replan (ms, R/fresh)  peak MiB\n";
     for r in v["synthetic"].as_array().into_iter().flatten() {
         let budgets: Vec<String> = r["mcts"]
             .as_array()
@@ -219,22 +395,41 @@ pub fn render(v: &Value) -> String {
             .flatten()
             .map(|b| {
                 format!(
-                    "{}→{:.4}",
+                    "{}→{:.4} ({:.0})",
                     b["budget_ms"],
-                    b["ratio_to_best_known"].as_f64().unwrap_or(0.0)
+                    f(&b["ratio_to_best_known"]),
+                    f(&b["ms"])
                 )
             })
             .collect();
+        let top = r["mcts"].as_array().and_then(|a| a.last()).cloned();
+        let it_s = top.as_ref().map_or(f64::NAN, |t| f(&t["iterations_per_s"]));
         s += &format!(
-            "  {:<4} {:<2} {:<5}  {:<42} {:.6} ({:.0} ms, {})   {:.4}\n",
+            "  {:>4}{} {:>4} {:>5} {:>7.2}ms {:>7.1}ms  {:<46} {:.5}  {:>5.2}%  {:>7.0}   {:>6.1}, {:.4}        {:>6.0}, {:.4}, {:<5}     {:>6.1}, {:.4}        {:>6.1}\n",
             r["n"],
+            if f(&r["big_objects"]) > 0.0 { "b" } else { " " },
             r["receptacles"],
             r["slots"],
+            f(&r["first_feasible_ms"]),
+            f(&r["first_plan"]["ms"]),
             budgets.join("  "),
-            r["exact"]["reward"].as_f64().unwrap_or(0.0),
-            r["exact"]["ms"].as_f64().unwrap_or(0.0),
+            f(&r["bound"]),
+            100.0 * f(&r["gap_at_top_budget"]),
+            it_s,
+            f(&r["greedy"]["ms"]),
+            f(&r["greedy"]["ratio_to_best_known"]),
+            f(&r["exact"]["ms"]),
+            f(&r["exact"]["ratio_to_best_known"]),
             r["exact"]["certified"].as_bool().unwrap_or(false),
-            r["greedy"]["ratio_to_best_known"].as_f64().unwrap_or(0.0),
+            f(&r["replan"]["ms"]),
+            f(&r["replan"]["ratio_to_fresh"]),
+            f(&r["peak_rss_mib"]),
+        );
+    }
+    if let Some(r) = v["synthetic"].as_array().and_then(|a| a.first()) {
+        s += &format!(
+            "  (b: 5% of the objects need a block of two cells; peak memory: {})\n",
+            r["peak_rss_measure"].as_str().unwrap_or("")
         );
     }
     s

@@ -31,6 +31,33 @@ pub fn planner_json(stats: &PlanStats) -> Value {
     v
 }
 
+/// `planner` block with the certified bound: `bound` (an upper bound on R over every
+/// feasible arrangement) and `gap` ((bound − R) / bound), when the planner computed one.
+fn planner_json_with_bound(stats: &PlanStats, reward: f64) -> Value {
+    let mut v = planner_json(stats);
+    if let (Some(b), Some(g)) = (stats.bound, stats.gap(reward)) {
+        v["bound"] = json!(b);
+        v["gap"] = json!(g);
+    }
+    v
+}
+
+/// How the object is put down in slot `s`: its footprint's orientation, the footprint
+/// along the surface's x and y, and the cells of the surface grid it takes.
+fn pose_json(scene: &Scene, object: usize, s: usize) -> Value {
+    let slot = &scene.slots[s];
+    let rotated = scene.rotated(object, s).unwrap_or(false);
+    let [w, d, _] = scene.objects[object].size;
+    let footprint = if rotated { [d, w] } else { [w, d] };
+    let cells: Vec<[usize; 2]> = slot.cells.iter().map(|&c| scene.cells[c].index).collect();
+    json!({
+        "rotated": rotated,
+        "yaw_deg": if rotated { 90 } else { 0 },
+        "footprint": footprint,
+        "cells": cells,
+    })
+}
+
 /// The trajectory π* as JSON steps.
 pub fn trajectory_json(scene: &Scene, steps: &[Step]) -> Value {
     Value::Array(
@@ -74,6 +101,11 @@ pub fn plan_json(session: &Session, outcome: &PlanOutcome) -> Value {
                 "surface": slot.surface,
                 "slot": s,
             });
+            if let Value::Object(pose) = pose_json(scene, i, s) {
+                for (k, x) in pose {
+                    v[k.as_str()] = x;
+                }
+            }
             if let Some(e) = outcome.explanations.get(i) {
                 let ej = e.to_json(scene);
                 for key in [
@@ -100,7 +132,7 @@ pub fn plan_json(session: &Session, outcome: &PlanOutcome) -> Value {
         "scores": plan.scores.to_json(),
         "reward": plan.reward,
         "trajectory": trajectory_json(scene, &outcome.trajectory),
-        "planner": planner_json(&plan.stats),
+        "planner": planner_json_with_bound(&plan.stats, plan.reward),
         "priors": {"commonsense": session.priors_source},
         "constraints": {
             "pins": c.pins.iter().map(|&(o, r)| json!({"object": scene.objects[o].id, "receptacle": scene.receptacles[r].id})).collect::<Vec<_>>(),

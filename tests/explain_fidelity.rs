@@ -46,12 +46,14 @@ fn check_arrangement(scene: &Scene, w: &Weights, x: &[usize], optimal: bool, lab
         );
         let p = scene.slots[x[i]].position;
         assert_eq!(ex.position, [p.x, p.y, p.z], "{label} {id}: position");
-        // Brute force: the best free slot in another receptacle.
+        // Brute force: the best free slot (no cell taken by another object) in another
+        // receptacle.
         let used: Vec<usize> = (0..x.len()).filter(|&j| j != i).map(|j| x[j]).collect();
+        let free = |s: usize| used.iter().all(|&u| !scene.slots_overlap(u, s));
         let best = scene.fits[i]
             .iter()
             .copied()
-            .filter(|s| !used.contains(s) && scene.slots[*s].receptacle != ex.receptacle)
+            .filter(|s| free(*s) && scene.slots[*s].receptacle != ex.receptacle)
             .map(|s| reward_moved(scene, w, x, i, s))
             .fold(f64::NEG_INFINITY, f64::max);
         let Some(alt) = &ex.runner_up else {
@@ -66,10 +68,7 @@ fn check_arrangement(scene: &Scene, w: &Weights, x: &[usize], optimal: bool, lab
             alt.receptacle, ex.receptacle,
             "{label} {id}: runner-up in the same receptacle"
         );
-        assert!(
-            !used.contains(&alt.slot),
-            "{label} {id}: runner-up slot is taken"
-        );
+        assert!(free(alt.slot), "{label} {id}: runner-up slot is taken");
         assert!(
             scene.fits[i].contains(&alt.slot),
             "{label} {id}: runner-up does not fit"

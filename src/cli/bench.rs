@@ -11,6 +11,9 @@ pub struct BenchArgs {
     /// MCTS seeds per reference-scene profile.
     #[arg(long, default_value_t = 10)]
     pub seeds: u64,
+    /// Only the synthetic row of N objects (M = N/5; no reference rows).
+    #[arg(long, value_name = "N")]
+    pub only: Option<usize>,
     #[arg(long)]
     pub json: bool,
 }
@@ -20,6 +23,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let v = whereto::bench::run(whereto::bench::BenchOptions {
         quick: args.quick,
         seeds,
+        only: args.only,
     });
     if args.json {
         println!("{}", serde_json::to_string_pretty(&v)?);

@@ -24,6 +24,9 @@ pub enum SceneCommand {
         receptacles: usize,
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// Fraction of objects (0–1) bigger than a cell, which need a block of two cells.
+        #[arg(long, default_value_t = 0.0)]
+        big: f64,
     },
     /// The scene as the planner uses it, every prior included.
     Show {
@@ -56,6 +59,7 @@ pub fn run(args: &SceneArgs, db: &Path) -> Result<()> {
             objects,
             receptacles,
             seed,
+            big,
         } => {
             if !(1..=whereto::scene::MAX_OBJECTS).contains(objects)
                 || !(1..=whereto::scene::MAX_RECEPTACLES).contains(receptacles)
@@ -66,7 +70,11 @@ pub fn run(args: &SceneArgs, db: &Path) -> Result<()> {
                     whereto::scene::MAX_RECEPTACLES
                 );
             }
-            let file = whereto::scene::synthetic::synthetic(*objects, *receptacles, *seed);
+            if !(0.0..=1.0).contains(big) {
+                anyhow::bail!("--big must be a fraction in 0..=1");
+            }
+            let file =
+                whereto::scene::synthetic::synthetic_with(*objects, *receptacles, *seed, *big);
             // Validate before printing: what we write always loads.
             whereto::scene::from_scene_file(file.clone(), "synthetic")?;
             println!("{}", serde_json::to_string_pretty(&file)?);

@@ -4,8 +4,10 @@
 //! An arrangement is one slot index per object (see [`crate::scene`]); the placement
 //! position vᵢ is that slot's centre on its surface.
 
+mod incremental;
 mod weights;
 
+pub use incremental::Incremental;
 pub use weights::{Construct, Weights, WeightsError};
 
 use crate::scene::Scene;
@@ -58,7 +60,8 @@ pub fn habitual_term(usage: f64, usage_max: f64, accessibility: f64) -> f64 {
 
 /// Per-object contributions to each fₖ: `terms[i][k]`, with Σᵢ terms[i][k] = fₖ exactly.
 /// For f3 object i carries 1/N − (1/(N(N−1))) Σ_{j≠i} penalty(i, j), so the ordered-pair
-/// sum splits evenly between the two members of each pair.
+/// sum splits evenly between the two members of each pair. Costs O(N + pairs): only
+/// pairs with σ ≠ 0 have a penalty.
 pub fn decompose(scene: &Scene, arrangement: &[usize]) -> Vec<[f64; 4]> {
     let n = scene.n_objects();
     assert_eq!(arrangement.len(), n, "arrangement must place every object");
@@ -77,9 +80,10 @@ pub fn decompose(scene: &Scene, arrangement: &[usize]) -> Vec<[f64; 4]> {
         let f3 = if n < 2 {
             1.0
         } else {
-            let pen: f64 = (0..n)
-                .filter(|&j| j != i)
-                .map(|j| pair_penalty(scene.sigma(i, j), (pos[i] - pos[j]).norm()))
+            let pen: f64 = scene
+                .partners(i)
+                .iter()
+                .map(|&(j, sigma)| pair_penalty(sigma, (pos[i] - pos[j]).norm()))
                 .sum();
             1.0 / nf - pen / (nf * (nf - 1.0))
         };
@@ -108,7 +112,8 @@ pub fn reward(scene: &Scene, weights: &Weights, arrangement: &[usize]) -> f64 {
 /// Precomputed tables for fast, allocation-free evaluation inside the planners.
 ///
 /// R(X) = w₃ + Σᵢ U[i][sᵢ] − (2 w₃ / (N(N−1))) Σ_{i<j} pen(σᵢⱼ, ‖p(sᵢ) − p(sⱼ)‖), where
-/// U[i][s] = (w₁ f1ᵢ(s) + w₂ f2ᵢ(s) + w₄ f4ᵢ(s)) / N.
+/// U[i][s] = (w₁ f1ᵢ(s) + w₂ f2ᵢ(s) + w₄ f4ᵢ(s)) / N. Only pairs with σ ≠ 0 are stored
+/// (adjacency lists), so a change of one object's slot costs O(its partners + 1).
 #[derive(Debug, Clone)]
 pub struct Evaluator {
     pub n: usize,
@@ -119,66 +124,99 @@ pub struct Evaluator {
     pub pos: Vec<[f64; 3]>,
     /// Slot → receptacle.
     pub slot_receptacle: Vec<usize>,
-    /// σ, N × N.
-    pub sigma: Vec<f64>,
     /// 2 w₃ / (N(N−1)) — the weight of one unordered pair's penalty in R.
     pub pair_coef: f64,
     /// w₃ (the constant part of w₃·f3).
     pub base: f64,
-    /// Objects with any non-zero affinity to object i (to skip zero pairs).
-    pub partners: Vec<Vec<usize>>,
+    /// Adjacency (partner, σ) of object i: `adj[adj_off[i]..adj_off[i + 1]]`, ascending.
+    adj_off: Vec<usize>,
+    adj: Vec<(usize, f64)>,
 }
 
 impl Evaluator {
     pub fn new(scene: &Scene, weights: &Weights) -> Evaluator {
         let n = scene.n_objects();
-        let s_count = scene.slots.len();
-        let w = weights.as_array();
-        let nf = n as f64;
-        let umax = scene.usage_max();
-        let mut unary = vec![0.0; n * s_count];
+        let mut adj_off = Vec::with_capacity(n + 1);
+        let mut adj = Vec::with_capacity(2 * scene.affinity.n_pairs());
+        adj_off.push(0);
         for i in 0..n {
-            let o = &scene.objects[i];
-            for (s, slot) in scene.slots.iter().enumerate() {
-                let r = slot.receptacle;
-                let f1 = spatial_term(&slot.position, &o.spatial_prior);
-                let f2 = habitual_term(o.usage, umax, scene.receptacles[r].accessibility);
-                let f4 = scene.commonsense_score(i, r);
-                unary[i * s_count + s] = (w[0] * f1 + w[1] * f2 + w[3] * f4) / nf;
-            }
+            adj.extend_from_slice(scene.partners(i));
+            adj_off.push(adj.len());
         }
-        let (pair_coef, base) = if n < 2 {
-            (0.0, w[2])
-        } else {
-            (2.0 * w[2] / (nf * (nf - 1.0)), w[2])
-        };
-        let partners = (0..n)
-            .map(|i| {
-                (0..n)
-                    .filter(|&j| j != i && scene.sigma(i, j) != 0.0)
-                    .collect()
-            })
-            .collect();
-        Evaluator {
+        let mut e = Evaluator {
             n,
-            n_slots: s_count,
-            unary,
+            n_slots: scene.slots.len(),
+            unary: Vec::new(),
             pos: scene
                 .slots
                 .iter()
                 .map(|s| [s.position.x, s.position.y, s.position.z])
                 .collect(),
             slot_receptacle: scene.slots.iter().map(|s| s.receptacle).collect(),
-            sigma: scene.affinity.clone(),
-            pair_coef,
-            base,
-            partners,
+            pair_coef: 0.0,
+            base: 0.0,
+            adj_off,
+            adj,
+        };
+        e.reweight(scene, weights);
+        e
+    }
+
+    /// Recompute the weight-dependent tables for new weights (the slot geometry and the
+    /// adjacency are kept).
+    pub fn reweight(&mut self, scene: &Scene, weights: &Weights) {
+        let n = self.n;
+        let s_count = self.n_slots;
+        let m = scene.n_receptacles();
+        let w = weights.as_array();
+        let nf = n as f64;
+        let umax = scene.usage_max();
+        self.unary.clear();
+        self.unary.resize(n * s_count, 0.0);
+        let mut per_rec = vec![(0.0, 0.0); m];
+        for i in 0..n {
+            let o = &scene.objects[i];
+            for (r, v) in per_rec.iter_mut().enumerate() {
+                let f2 = habitual_term(o.usage, umax, scene.receptacles[r].accessibility);
+                *v = (f2, scene.commonsense_score(i, r));
+            }
+            let row = &mut self.unary[i * s_count..(i + 1) * s_count];
+            for (s, slot) in scene.slots.iter().enumerate() {
+                let f1 = spatial_term(&slot.position, &o.spatial_prior);
+                let (f2, f4) = per_rec[slot.receptacle];
+                // The same operation order as the published formula (see `decompose`).
+                row[s] = (w[0] * f1 + w[1] * f2 + w[3] * f4) / nf;
+            }
         }
+        (self.pair_coef, self.base) = if n < 2 {
+            (0.0, w[2])
+        } else {
+            (2.0 * w[2] / (nf * (nf - 1.0)), w[2])
+        };
     }
 
     #[inline]
     pub fn unary(&self, i: usize, s: usize) -> f64 {
         self.unary[i * self.n_slots + s]
+    }
+
+    /// Object i's partners (j, σᵢⱼ), ascending in j.
+    #[inline]
+    pub fn partners(&self, i: usize) -> &[(usize, f64)] {
+        &self.adj[self.adj_off[i]..self.adj_off[i + 1]]
+    }
+
+    /// σᵢⱼ (0 when the pair has none).
+    pub fn sigma(&self, i: usize, j: usize) -> f64 {
+        let row = self.partners(i);
+        row.binary_search_by_key(&j, |e| e.0)
+            .map_or(0.0, |k| row[k].1)
+    }
+
+    /// Number of (ordered) partner entries of object i.
+    #[inline]
+    pub fn degree(&self, i: usize) -> usize {
+        self.adj_off[i + 1] - self.adj_off[i]
     }
 
     #[inline]
@@ -188,39 +226,50 @@ impl Evaluator {
         (dx * dx + dy * dy + dz * dz).sqrt()
     }
 
+    /// Penalty (weighted into R units) of a pair with affinity `sigma` at slots s and t.
+    #[inline]
+    pub fn pair_sigma(&self, sigma: f64, s: usize, t: usize) -> f64 {
+        self.pair_coef * pair_penalty(sigma, self.dist(s, t))
+    }
+
     /// Penalty (already weighted into R units) of objects i at s and j at t.
     #[inline]
     pub fn pair(&self, i: usize, s: usize, j: usize, t: usize) -> f64 {
-        let sigma = self.sigma[i * self.n + j];
+        let sigma = self.sigma(i, j);
         if sigma == 0.0 {
             0.0
         } else {
-            self.pair_coef * pair_penalty(sigma, self.dist(s, t))
+            self.pair_sigma(sigma, s, t)
         }
     }
 
     /// The change in R from placing object i at slot s, given the slots of already placed
-    /// objects (`slot_of[j] == usize::MAX` means unplaced).
+    /// objects (`slot_of[j] == usize::MAX` means unplaced). Object i's own entry is not
+    /// read, so this is also its share when it is placed.
     #[inline]
     pub fn gain(&self, i: usize, s: usize, slot_of: &[usize]) -> f64 {
         let mut g = self.unary(i, s);
-        for &j in &self.partners[i] {
+        for &(j, sigma) in self.partners(i) {
             let t = slot_of[j];
             if t != usize::MAX {
-                g -= self.pair(i, s, j, t);
+                g -= self.pair_sigma(sigma, s, t);
             }
         }
         g
     }
 
-    /// R of a complete arrangement.
+    /// R of a complete arrangement (or of the placed part of a partial one).
     pub fn reward(&self, slot_of: &[usize]) -> f64 {
         let mut r = self.base;
         for i in 0..self.n {
-            r += self.unary(i, slot_of[i]);
-            for &j in &self.partners[i] {
-                if j > i {
-                    r -= self.pair(i, slot_of[i], j, slot_of[j]);
+            let s = slot_of[i];
+            if s == usize::MAX {
+                continue;
+            }
+            r += self.unary(i, s);
+            for &(j, sigma) in self.partners(i) {
+                if j > i && slot_of[j] != usize::MAX {
+                    r -= self.pair_sigma(sigma, s, slot_of[j]);
                 }
             }
         }

@@ -423,11 +423,9 @@ fn local_reward(
     let f4 = scene.commonsense_score(object, slot.receptacle);
     let mut pen = 0.0;
     if n >= 2.0 {
-        for (j, &t) in arrangement.iter().enumerate() {
-            if j != object {
-                let d = (slot.position - scene.slots[t].position).norm();
-                pen += pair_penalty(scene.sigma(object, j), d);
-            }
+        for &(j, sigma) in scene.partners(object) {
+            let d = (slot.position - scene.slots[arrangement[j]].position).norm();
+            pen += pair_penalty(sigma, d);
         }
         pen *= 2.0 / (n * (n - 1.0));
     }
@@ -441,16 +439,18 @@ fn free_slots<'a>(
     object: usize,
     keep: impl Fn(usize) -> bool + 'a,
 ) -> impl Iterator<Item = usize> + 'a {
-    let used: std::collections::BTreeSet<usize> = arrangement
-        .iter()
-        .enumerate()
-        .filter(|&(j, _)| j != object)
-        .map(|(_, &s)| s)
-        .collect();
-    scene.fits[object]
-        .iter()
-        .copied()
-        .filter(move |s| !used.contains(s) && keep(scene.slots[*s].receptacle))
+    // Free: no cell of the slot is taken by another object.
+    let mut taken = vec![false; scene.cells.len()];
+    for (j, &s) in arrangement.iter().enumerate() {
+        if j != object {
+            for &c in &scene.slots[s].cells {
+                taken[c] = true;
+            }
+        }
+    }
+    scene.fits[object].iter().copied().filter(move |s| {
+        scene.slots[*s].cells.iter().all(|&c| !taken[c]) && keep(scene.slots[*s].receptacle)
+    })
 }
 
 /// The best free slot by R among `candidates` (first on ties).

@@ -3,9 +3,20 @@
 //! by mean reward.
 //!
 //! The hot loop allocates nothing: the tree is two flat arenas (nodes, edges), the
-//! partial arrangement is a slot-per-object array plus an occupancy array, and R is
+//! partial arrangement is a slot-per-object array plus a cell occupancy, and R is
 //! accumulated incrementally from [`crate::constructs::Evaluator::gain`].
+//!
+//! At scale (N·S > 2,000) an iteration stays cheap and useful: the search starts from
+//! the best of the relaxation's assignment ([`super::bound`]), a warm start (a replan's
+//! previous plan) and the problem's feasible arrangement, polished; a rollout's greedy
+//! choice is the incumbent's slot when it is free — so a rollout evaluates the tree's
+//! decisions in the context of the best completion known — and otherwise the best of
+//! the object's shortlist by look-ahead gain minus the relaxation's slot price (so
+//! objects take the places the assignment relaxation gives them rather than one
+//! another's; all allowed slots when the shortlist is taken); and the random share of
+//! choices shrinks to a few per rollout.
 
+use super::occupancy::Occupancy;
 use super::polish::Level;
 use super::{Budget, Plan, PlanStats, PlannerKind, Problem, Progress};
 use rand::{RngExt, SeedableRng};
@@ -14,6 +25,9 @@ use std::time::{Duration, Instant};
 
 const NONE: u32 = u32::MAX;
 const UNPLACED: usize = usize::MAX;
+/// Largest tree (edges, 24 bytes each): past it the tree stops growing and the search
+/// goes on from its leaves, so memory stays bounded however long it runs.
+const MAX_EDGES: usize = 1 << 20;
 
 /// How rollouts pick the placements below the tree.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -86,7 +100,7 @@ struct Search<'p, 'a> {
     nodes: Vec<Node>,
     edges: Vec<Edge>,
     slot_of: Vec<usize>,
-    occupied: Vec<bool>,
+    occ: Occupancy,
     path: Vec<(u32, u32)>,
     free: Vec<usize>,
     seen_receptacle: Vec<bool>,
@@ -102,12 +116,69 @@ struct Search<'p, 'a> {
     /// Best raw rollout reward seen below each root edge.
     branch_best: Vec<f64>,
     scratch: Vec<usize>,
+    /// Large-problem mode (see the module comment).
+    scale: bool,
+    /// Probability of a random rollout choice.
+    eps: f64,
+    /// Slot prices from the relaxation (scale mode; empty = none).
+    prices: Vec<f64>,
 }
 
 /// Run MCTS. Always returns a complete feasible arrangement.
-pub fn mcts(p: &Problem, cfg: &MctsConfig, mut progress: Option<&mut dyn FnMut(Progress)>) -> Plan {
+pub fn mcts(p: &Problem, cfg: &MctsConfig, progress: Option<&mut dyn FnMut(Progress)>) -> Plan {
+    mcts_from(p, cfg, progress, None)
+}
+
+/// MCTS that also starts from `warm` (e.g. the previous plan of a replan) when it is a
+/// feasible arrangement of `p`: the result is never worse than `warm`.
+pub fn mcts_from(
+    p: &Problem,
+    cfg: &MctsConfig,
+    mut progress: Option<&mut dyn FnMut(Progress)>,
+    warm: Option<&[usize]>,
+) -> Plan {
     let start = Instant::now();
     let n = p.n();
+    let max_time = cfg.budget.time;
+    // Time plan: the search until 90% of a time budget, extraction and the final polish
+    // until 97%; at scale the relaxation within the first 60% and the polish of the
+    // start within 75%.
+    let at = |f: f64| max_time.map(|t| start + t.mul_f64(f));
+    let affordable = Level::affordable(p);
+    let scale = affordable == Level::Light;
+    let mut bound = None;
+    let mut prices = Vec::new();
+    let mut seeds: Vec<Vec<usize>> = Vec::new();
+    if let Some(w) = warm
+        && p.is_feasible(w)
+    {
+        seeds.push(w.to_vec());
+    }
+    if scale {
+        if let Some(relax) = p.relaxation(at(0.6)) {
+            bound = Some(relax.bound);
+            prices.clone_from(&relax.prices);
+            if let Some(a) = &relax.assignment {
+                seeds.push(a.clone());
+            }
+        }
+        seeds.push(p.feasible().to_vec());
+    } else {
+        bound = p.relaxation_if_known().map(|r| r.bound);
+    }
+    // At scale the shortlists (O(Σ|allowed slots|)) come next; with too little time left
+    // for them the plan is the best start, unpolished.
+    let search_deadline = at(0.9);
+    let starved = scale
+        && search_deadline.is_some_and(|d| {
+            let work: usize = p.candidates.iter().map(Vec::len).sum();
+            Instant::now() + Duration::from_nanos(8 * work as u64) > d
+        });
+    let eps = match cfg.rollout {
+        Rollout::Random => 1.0,
+        Rollout::EpsilonGreedy(e) if scale => e.min(4.0 / n.max(1) as f64),
+        Rollout::EpsilonGreedy(e) => e,
+    };
     let mut s = Search {
         p,
         cfg: *cfg,
@@ -115,27 +186,48 @@ pub fn mcts(p: &Problem, cfg: &MctsConfig, mut progress: Option<&mut dyn FnMut(P
         nodes: Vec::with_capacity(1024),
         edges: Vec::with_capacity(16 * 1024),
         slot_of: vec![UNPLACED; n],
-        occupied: vec![false; p.eval.n_slots],
+        occ: Occupancy::new(p.layout(), p.eval.n_slots),
         path: Vec::with_capacity(n),
         free: Vec::with_capacity(p.eval.n_slots),
         seen_receptacle: Vec::new(),
         preferred: (0..n)
             .map(|i| {
-                p.candidates[i]
-                    .iter()
-                    .copied()
-                    .max_by(|&a, &b| p.eval.unary(i, a).total_cmp(&p.eval.unary(i, b)))
-                    .unwrap_or(0)
+                let v = |s: &usize| p.eval.unary(i, *s) - prices.get(*s).unwrap_or(&0.0);
+                let best = |it: &mut dyn Iterator<Item = usize>| {
+                    it.max_by(|a, b| v(a).total_cmp(&v(b))).unwrap_or(0)
+                };
+                if starved {
+                    p.feasible()[i]
+                } else if scale {
+                    best(&mut p.shortlist().of(i).iter().map(|&s| s as usize))
+                } else {
+                    best(&mut p.candidates[i].iter().copied())
+                }
             })
             .collect(),
         best: f64::NEG_INFINITY,
         best_arrangement: Vec::new(),
-        deadline: cfg.budget.time.map(|t| start + t),
-        polish_level: Level::affordable(p),
-        branch_polish: Level::affordable(p) == Level::Medium,
+        deadline: search_deadline,
+        polish_level: affordable,
+        branch_polish: affordable == Level::Medium,
         branch_best: Vec::new(),
         scratch: Vec::new(),
+        scale,
+        eps,
+        prices,
     };
+    // Seeds: the best of them, polished, is the first incumbent.
+    if let Some(mut seed) = seeds
+        .into_iter()
+        .max_by(|a, b| p.eval.reward(a).total_cmp(&p.eval.reward(b)))
+    {
+        let mut value = p.eval.reward(&seed);
+        if cfg.polish && !starved {
+            value += super::polish::polish_with(p, &mut seed, s.polish_level, at(0.75)).gain;
+        }
+        s.best = value;
+        s.best_arrangement = seed;
+    }
     s.nodes.push(Node {
         first: NONE,
         len: 0,
@@ -143,25 +235,28 @@ pub fn mcts(p: &Problem, cfg: &MctsConfig, mut progress: Option<&mut dyn FnMut(P
         visits: 0,
     });
     let max_iter = cfg.budget.iterations.unwrap_or(u64::MAX);
-    let max_time = cfg.budget.time;
+    let unbounded = cfg.budget.iterations.is_none() && max_time.is_none();
     let mut iterations = 0u64;
     let mut last_report = Duration::ZERO;
-    while iterations < max_iter {
+    let check_every = if scale { 1 } else { 16 };
+    while iterations < max_iter && !starved {
+        if scale && s.deadline.is_some_and(|d| Instant::now() >= d) {
+            break;
+        }
         s.iterate();
         iterations += 1;
-        if iterations.is_multiple_of(16) {
+        if iterations.is_multiple_of(check_every) {
             let elapsed = start.elapsed();
-            if max_time.is_some_and(|t| elapsed >= t) {
+            if s.deadline.is_some_and(|d| Instant::now() >= d) {
                 break;
             }
             if let Some(cb) = progress.as_deref_mut()
                 && elapsed - last_report >= Duration::from_millis(50)
             {
                 last_report = elapsed;
-                let f_iter = if max_iter == u64::MAX {
-                    0.0
-                } else {
-                    iterations as f64 / max_iter as f64
+                let f_iter = match cfg.budget.iterations {
+                    Some(m) => iterations as f64 / m as f64,
+                    None => 0.0,
                 };
                 let f_time =
                     max_time.map_or(0.0, |t| elapsed.as_secs_f64() / t.as_secs_f64().max(1e-9));
@@ -173,11 +268,16 @@ pub fn mcts(p: &Problem, cfg: &MctsConfig, mut progress: Option<&mut dyn FnMut(P
                 });
             }
         }
-        if max_iter == u64::MAX && max_time.is_none() {
+        if unbounded {
             break; // no budget at all: one iteration
         }
     }
-    let (walked, order) = s.extract();
+    let final_deadline = at(0.97);
+    let (walked, order) = if starved {
+        (p.feasible().to_vec(), p.order.clone())
+    } else {
+        s.extract(final_deadline)
+    };
     let walked_reward = p.eval.reward(&walked);
     let (mut arrangement, extraction) =
         if !s.best_arrangement.is_empty() && s.best > walked_reward + 1e-12 {
@@ -185,15 +285,12 @@ pub fn mcts(p: &Problem, cfg: &MctsConfig, mut progress: Option<&mut dyn FnMut(P
         } else {
             (walked, "mean-reward")
         };
-    // The final polish gets what is left of a time budget (at least a tenth of it).
-    let final_deadline = max_time.map(|t| (start + t).max(Instant::now() + t / 10));
-    let final_level = if Level::affordable(p) == Level::Medium {
-        Level::Full
-    } else {
-        Level::Medium
+    let final_level = match affordable {
+        Level::Medium => Level::Full,
+        _ if n * p.eval.n_slots <= 20_000 => Level::Medium,
+        _ => Level::Light,
     };
-    let polished = cfg
-        .polish
+    let polished = (cfg.polish && !starved)
         .then(|| super::polish::polish_with(p, &mut arrangement, final_level, final_deadline));
     let stats = PlanStats {
         planner: PlannerKind::Mcts,
@@ -204,6 +301,7 @@ pub fn mcts(p: &Problem, cfg: &MctsConfig, mut progress: Option<&mut dyn FnMut(P
         extraction: Some(extraction),
         nodes: s.nodes.len() as u64,
         polish: polished,
+        bound,
     };
     let order = if extraction == "mean-reward" {
         order
@@ -217,7 +315,7 @@ impl Search<'_, '_> {
     fn place(&mut self, i: usize, slot: usize) -> f64 {
         let g = self.p.eval.gain(i, slot, &self.slot_of);
         self.slot_of[i] = slot;
-        self.occupied[slot] = true;
+        self.occ.occupy(self.p.layout(), slot, i);
         g
     }
 
@@ -226,7 +324,7 @@ impl Search<'_, '_> {
             let i = self.p.order[d];
             let s = self.slot_of[i];
             if s != UNPLACED {
-                self.occupied[s] = false;
+                self.occ.release(self.p.layout(), s);
                 self.slot_of[i] = UNPLACED;
             }
         }
@@ -237,7 +335,7 @@ impl Search<'_, '_> {
         // Untried actions are tried best-immediate-gain first (deterministic order).
         self.free.clear();
         for &s in &self.p.candidates[i] {
-            if !self.occupied[s] {
+            if self.occ.is_free(s) {
                 self.free.push(s);
             }
         }
@@ -320,12 +418,12 @@ impl Search<'_, '_> {
     fn lookahead_gain(&self, i: usize, s: usize) -> f64 {
         let e = &self.p.eval;
         let mut g = e.unary(i, s);
-        for &j in &e.partners[i] {
+        for &(j, sigma) in e.partners(i) {
             let t = self.slot_of[j];
             g -= if t != UNPLACED {
-                e.pair(i, s, j, t)
+                e.pair_sigma(sigma, s, t)
             } else {
-                e.pair(i, s, j, self.preferred[j])
+                e.pair_sigma(sigma, s, self.preferred[j])
             };
         }
         g
@@ -335,13 +433,23 @@ impl Search<'_, '_> {
         let cands = &self.p.candidates[i];
         let greedy = match self.cfg.rollout {
             Rollout::Random => false,
-            Rollout::EpsilonGreedy(eps) => self.rng.random::<f64>() >= eps,
+            Rollout::EpsilonGreedy(_) => self.rng.random::<f64>() >= self.eps,
         };
         if greedy {
+            if self.scale {
+                // The incumbent's slot when it is still free: the rollout evaluates the
+                // tree's decisions in the context of the best completion known.
+                if let Some(&s) = self.best_arrangement.get(i)
+                    && self.occ.is_free(s)
+                {
+                    return Some(s);
+                }
+                return self.shortlist_choice(i);
+            }
             let mut best = None;
             let mut best_g = f64::NEG_INFINITY;
             for &s in cands {
-                if !self.occupied[s] {
+                if self.occ.is_free(s) {
                     let g = self.lookahead_gain(i, s);
                     if g > best_g {
                         best_g = g;
@@ -353,16 +461,51 @@ impl Search<'_, '_> {
         }
         for _ in 0..8 {
             let s = cands[self.rng.random_range(0..cands.len())];
-            if !self.occupied[s] {
+            if self.occ.is_free(s) {
                 return Some(s);
             }
         }
-        let free = cands.iter().filter(|&&s| !self.occupied[s]).count();
+        let free = cands.iter().filter(|&&s| self.occ.is_free(s)).count();
         if free == 0 {
             return None;
         }
         let k = self.rng.random_range(0..free);
-        cands.iter().copied().filter(|&s| !self.occupied[s]).nth(k)
+        cands
+            .iter()
+            .copied()
+            .filter(|&s| self.occ.is_free(s))
+            .nth(k)
+    }
+
+    /// Scale mode: the best free slot of the shortlist by look-ahead gain minus the slot's
+    /// price; every allowed slot when the shortlist is full.
+    fn shortlist_choice(&self, i: usize) -> Option<usize> {
+        let price = |s: usize| self.prices.get(s).copied().unwrap_or(0.0);
+        let mut best = None;
+        let mut best_g = f64::NEG_INFINITY;
+        for &s in self.p.shortlist().of(i) {
+            let s = s as usize;
+            if self.occ.is_free(s) {
+                let g = self.lookahead_gain(i, s) - price(s);
+                if g > best_g {
+                    best_g = g;
+                    best = Some(s);
+                }
+            }
+        }
+        if best.is_some() {
+            return best;
+        }
+        for &s in &self.p.candidates[i] {
+            if self.occ.is_free(s) {
+                let g = self.lookahead_gain(i, s) - price(s);
+                if g > best_g {
+                    best_g = g;
+                    best = Some(s);
+                }
+            }
+        }
+        best
     }
 
     fn iterate(&mut self) {
@@ -377,6 +520,9 @@ impl Search<'_, '_> {
             }
             let i = self.p.order[depth];
             if self.nodes[node].first == NONE {
+                if self.edges.len() + self.p.candidates[i].len() > MAX_EDGES {
+                    break self.rollout(depth).map(|g| self.p.eval.base + gain + g);
+                }
                 self.expand(node, i);
             }
             let nd = self.nodes[node];
@@ -437,7 +583,7 @@ impl Search<'_, '_> {
                     self.branch_best[root_edge] = r;
                     self.scratch.clone_from(&self.slot_of);
                     let mut value = r;
-                    if self.cfg.polish {
+                    if self.cfg.polish && !self.past() {
                         value += super::polish::polish_with(
                             self.p,
                             &mut self.scratch,
@@ -464,13 +610,23 @@ impl Search<'_, '_> {
         self.reset(n);
     }
 
+    fn past(&self) -> bool {
+        self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+
     /// Walk the tree by mean reward; below the tree, complete greedily (keeping the rest
-    /// completable). Returns the arrangement and the placement order.
-    fn extract(&mut self) -> (Vec<usize>, Vec<usize>) {
+    /// completable; after `deadline`, with a feasible completion). Returns the arrangement
+    /// and the placement order.
+    fn extract(&mut self, deadline: Option<Instant>) -> (Vec<usize>, Vec<usize>) {
         let n = self.p.n();
         self.reset(n);
+        let mut b = super::greedy::Builder::new(self.p);
         let mut node = Some(0usize);
         for d in 0..n {
+            if deadline.is_some_and(|t| Instant::now() >= t) {
+                b.finish_with_witness();
+                break;
+            }
             let i = self.p.order[d];
             let mut chosen = None;
             if let Some(nd) = node.map(|k| self.nodes[k])
@@ -486,37 +642,16 @@ impl Search<'_, '_> {
                 }
             }
             match chosen {
-                Some(e)
-                    if best_mean_is_completable(self, i, self.edges[e as usize].slot as usize) =>
-                {
+                Some(e) if b.try_place(i, self.edges[e as usize].slot as usize) => {
                     let ed = self.edges[e as usize];
-                    self.place(i, ed.slot as usize);
                     node = (ed.child != NONE).then_some(ed.child as usize);
                 }
                 _ => {
                     node = None;
-                    let s = super::greedy::best_completable_slot(
-                        self.p,
-                        i,
-                        &self.slot_of,
-                        &self.occupied,
-                    )
-                    .expect("Problem::new guarantees a complete arrangement exists");
-                    self.place(i, s);
+                    b.place_best(i);
                 }
             }
         }
-        let arrangement = self.slot_of.clone();
-        self.reset(n);
-        (arrangement, self.p.order.clone())
+        (b.slot_of, self.p.order.clone())
     }
-}
-
-fn best_mean_is_completable(s: &mut Search, i: usize, slot: usize) -> bool {
-    s.slot_of[i] = slot;
-    s.occupied[slot] = true;
-    let ok = s.p.completable(&s.slot_of, &s.occupied);
-    s.slot_of[i] = UNPLACED;
-    s.occupied[slot] = false;
-    ok
 }

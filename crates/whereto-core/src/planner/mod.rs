@@ -6,16 +6,20 @@
 //! reachable by exactly one action sequence, so the tree has no transpositions; the set
 //! of reachable arrangements is exactly the feasible set F of the paper.
 
+pub mod bound;
 mod exact;
 mod greedy;
 pub mod mcts;
+mod occupancy;
 mod polish;
 mod problem;
 pub mod trajectory;
+mod witness;
 
-pub use exact::solve_exact;
-pub use greedy::greedy;
-pub use mcts::{MctsConfig, mcts};
+pub use bound::Relaxation;
+pub use exact::{solve_exact, solve_exact_from};
+pub use greedy::{greedy, greedy_until};
+pub use mcts::{MctsConfig, mcts, mcts_from};
 pub use polish::{Level as PolishLevel, PolishStats, polish, polish_with};
 pub use problem::{Constraints, PlanError, Problem};
 pub use trajectory::{Step, trajectory};
@@ -49,7 +53,9 @@ impl PlannerKind {
     }
 }
 
-/// A search budget: stop at whichever limit comes first.
+/// A search budget: stop at whichever limit comes first. `None` means no limit of that
+/// kind (so `Some(u64::MAX)` iterations really is that many); with neither limit, MCTS
+/// runs one iteration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Budget {
     pub iterations: Option<u64>,
@@ -96,6 +102,17 @@ pub struct PlanStats {
     pub nodes: u64,
     /// For MCTS: what the final hill-climbing polish changed (None when disabled).
     pub polish: Option<PolishStats>,
+    /// An upper bound on R over every feasible arrangement, when known (see
+    /// [`bound`]): the optimum lies in [reward, bound].
+    pub bound: Option<f64>,
+}
+
+impl PlanStats {
+    /// The certified relative gap (bound − R) / bound of a plan with reward `reward`.
+    pub fn gap(&self, reward: f64) -> Option<f64> {
+        self.bound
+            .map(|b| ((b - reward) / b.abs().max(1e-12)).max(0.0))
+    }
 }
 
 /// A complete, feasible arrangement with its scores.
@@ -149,20 +166,41 @@ pub struct PlanOptions<'a> {
 /// (see `whereto bench`).
 pub const DEFAULT_ITERATIONS: u64 = 2000;
 
-/// Run the chosen planner.
+/// Run the chosen planner. With a time budget every planner returns within it (the
+/// search, its polish and the bound all watch the deadline).
 pub fn plan(problem: &Problem, opts: PlanOptions<'_>) -> Plan {
-    match opts.kind {
+    run(problem, opts, None)
+}
+
+/// Plan again from a previous arrangement (e.g. after a re-weight, with
+/// [`Problem::with_weights`]): MCTS and the exact solver start from `previous` when it is
+/// feasible, so the plan is never worse than it; greedy ignores it.
+pub fn replan(problem: &Problem, opts: PlanOptions<'_>, previous: &[usize]) -> Plan {
+    run(problem, opts, Some(previous))
+}
+
+fn run(problem: &Problem, opts: PlanOptions<'_>, warm: Option<&[usize]>) -> Plan {
+    let start = std::time::Instant::now();
+    let deadline = opts.budget.time.map(|t| start + t);
+    let mut plan = match opts.kind {
         PlannerKind::Mcts => {
             let cfg = MctsConfig {
                 seed: opts.seed,
                 budget: opts.budget,
                 ..MctsConfig::default()
             };
-            mcts(problem, &cfg, opts.progress)
+            mcts_from(problem, &cfg, opts.progress, warm)
         }
-        PlannerKind::Exact => solve_exact(problem, opts.budget.time),
-        PlannerKind::Greedy => greedy(problem),
+        PlannerKind::Exact => solve_exact_from(problem, opts.budget.time, warm),
+        PlannerKind::Greedy => greedy_until(problem, deadline),
+    };
+    if plan.stats.bound.is_none() {
+        // The bound with what is left of a time budget (it stops at the deadline and is
+        // valid wherever it stops).
+        let left = opts.budget.time.map(|t| start + t.mul_f64(0.98));
+        plan.stats.bound = problem.relaxation(left).map(|r| r.bound);
     }
+    plan
 }
 
 #[cfg(test)]

@@ -4,8 +4,16 @@
 //! occupied slot, its occupant moves to a free one). The best improving change is applied
 //! until none improves R. Used on MCTS incumbents; reported separately so its effect is
 //! visible.
+//!
+//! Every change is priced incrementally (O(partners) per candidate, see
+//! [`crate::constructs::Incremental`]); "free" means no cell of the target is taken by
+//! another object. At scale the move and swap scans are pruned by bounds: a candidate
+//! slot is looked at only while its unary term could still beat the best change found
+//! (the pair terms of an object can change R by at most c·Σ|σ|). The deadline is checked
+//! inside every loop.
 
 use super::Problem;
+use super::occupancy::Occupancy;
 use std::time::Instant;
 
 const UNPLACED: usize = usize::MAX;
@@ -26,7 +34,7 @@ pub fn polish(p: &Problem, arrangement: &mut [usize]) -> PolishStats {
 /// Which neighbourhoods a polish uses (each level adds to the previous one).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Level {
-    /// Single moves and swaps: O(N·S + N²) per sweep.
+    /// Single moves and swaps: O(N·S + N²) per sweep (pruned at scale).
     Light,
     /// + pair moves, ejections (O(N²·S)) and exact re-seating within receptacles.
     Medium,
@@ -46,6 +54,21 @@ impl Level {
     }
 }
 
+struct Ctx<'p, 'a> {
+    p: &'p Problem<'a>,
+    deadline: Option<Instant>,
+    /// Bound on how much the pair terms of object i can change R: c·Σⱼ|σᵢⱼ|.
+    pair_bound: Vec<f64>,
+    /// Prune scans with bounds (large problems).
+    prune: bool,
+}
+
+impl Ctx<'_, '_> {
+    fn past(&self) -> bool {
+        self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+}
+
 /// Polish with the neighbourhoods of `level`. Stops early (keeping every improvement
 /// made so far) at `deadline`.
 pub fn polish_with(
@@ -54,65 +77,51 @@ pub fn polish_with(
     level: Level,
     deadline: Option<Instant>,
 ) -> PolishStats {
-    let past = || deadline.is_some_and(|d| Instant::now() >= d);
-    let mut occupied = vec![false; p.eval.n_slots];
-    for &s in arrangement.iter() {
-        occupied[s] = true;
-    }
+    let cx = Ctx {
+        p,
+        deadline,
+        pair_bound: (0..p.n())
+            .map(|i| p.eval.pair_coef * p.eval.partners(i).iter().map(|x| x.1.abs()).sum::<f64>())
+            .collect(),
+        prune: Level::affordable(p) == Level::Light,
+    };
+    let mut occupied = Occupancy::of(p.layout(), p.eval.n_slots, arrangement);
     let before = p.eval.reward(arrangement);
     let mut moves = 0u32;
     // Neighbourhoods from cheap to costly; each sweep applies every improving change as it
     // finds it, and a costlier one runs only when the cheaper ones found nothing.
-    while !past() && moves < 100_000 {
-        if sweep(p, arrangement, &mut occupied, &past, &mut moves, best_move) {
+    while !cx.past() && moves < 100_000 {
+        if sweep(&cx, arrangement, &mut occupied, &mut moves, best_move) {
             continue;
         }
-        if sweep(
-            p,
-            arrangement,
-            &mut occupied,
-            &past,
-            &mut moves,
-            |p, arr, _occ, i, best| {
-                for j in i + 1..arr.len() {
-                    let (si, sj) = (arr[i], arr[j]);
-                    if p.allowed(i, sj) && p.allowed(j, si) {
-                        let d = swap_delta(p, arr, i, j);
-                        if d > best.0 {
-                            *best = (d, Some(Change::Swap(i, j)));
-                        }
-                    }
-                }
-            },
-        ) {
+        if sweep(&cx, arrangement, &mut occupied, &mut moves, best_swap) {
             continue;
         }
         if level == Level::Light {
             break;
         }
         if sweep(
-            p,
+            &cx,
             arrangement,
             &mut occupied,
-            &past,
             &mut moves,
-            |p, arr, occ, i, best| {
-                for &j in &p.eval.partners[i] {
+            |cx, arr, occ, i, best| {
+                for &(j, _) in cx.p.eval.partners(i) {
                     if j > i {
-                        pair_moves(p, arr, occ, i, j, best);
+                        pair_moves(cx.p, arr, occ, i, j, best);
                     }
                 }
             },
         ) {
             continue;
         }
-        if sweep(p, arrangement, &mut occupied, &past, &mut moves, ejections) {
+        if sweep(&cx, arrangement, &mut occupied, &mut moves, ejections) {
             continue;
         }
         // Re-seat the objects of each receptacle exactly.
         let mut gained = false;
         for r in 0..p.scene.n_receptacles() {
-            if past() {
+            if cx.past() {
                 break;
             }
             if reseat_receptacle(p, arrangement, &mut occupied, r) {
@@ -144,11 +153,18 @@ enum Change {
     Eject(usize, usize, usize, usize),
 }
 
+/// Is slot t free for the objects being moved (`arr[k] == UNPLACED` for them, their
+/// cells released in `occ`), and not overlapping `other` (a slot chosen in the same move)?
+#[inline]
+fn open(p: &Problem, occ: &Occupancy, t: usize, other: usize) -> bool {
+    occ.is_free(t) && (other == UNPLACED || p.layout().overlap(t, other) == 0)
+}
+
 /// Move related objects i and j together to two free slots of one receptacle.
 fn pair_moves(
     p: &Problem,
     arr: &mut [usize],
-    occupied: &[bool],
+    occupied: &mut Occupancy,
     i: usize,
     j: usize,
     best: &mut (f64, Option<Change>),
@@ -156,9 +172,11 @@ fn pair_moves(
     let (si, sj) = (arr[i], arr[j]);
     arr[i] = UNPLACED;
     arr[j] = UNPLACED;
+    occupied.release(p.layout(), si);
+    occupied.release(p.layout(), sj);
     let old = p.eval.gain(i, si, arr) + p.eval.gain(j, sj, arr) - p.eval.pair(i, si, j, sj);
     for &ti in &p.candidates[i] {
-        if occupied[ti] && ti != si && ti != sj {
+        if !occupied.is_free(ti) {
             continue;
         }
         let gi = p.eval.gain(i, ti, arr);
@@ -167,7 +185,7 @@ fn pair_moves(
             // Related objects move together: both into the same receptacle.
             if p.eval.slot_receptacle[tj] != rec
                 || tj == ti
-                || (occupied[tj] && tj != si && tj != sj)
+                || !open(p, occupied, tj, ti)
                 || (ti == si && tj == sj)
             {
                 continue;
@@ -180,16 +198,19 @@ fn pair_moves(
     }
     arr[i] = si;
     arr[j] = sj;
+    occupied.occupy(p.layout(), si, i);
+    occupied.occupy(p.layout(), sj, j);
 }
 
 /// Object i takes the slot of object j, which moves to a free slot.
 fn ejections(
-    p: &Problem,
+    cx: &Ctx,
     arr: &mut [usize],
-    occupied: &[bool],
+    occupied: &mut Occupancy,
     i: usize,
     best: &mut (f64, Option<Change>),
 ) {
+    let p = cx.p;
     let si = arr[i];
     for j in 0..arr.len() {
         if j == i {
@@ -201,13 +222,12 @@ fn ejections(
         }
         arr[i] = UNPLACED;
         arr[j] = UNPLACED;
+        occupied.release(p.layout(), si);
+        occupied.release(p.layout(), sj);
         let old = p.eval.gain(i, si, arr) + p.eval.gain(j, sj, arr) - p.eval.pair(i, si, j, sj);
         let gi = p.eval.gain(i, sj, arr);
         for &tj in &p.candidates[j] {
-            if occupied[tj] && tj != si {
-                continue;
-            }
-            if tj == sj {
+            if tj == sj || !open(p, occupied, tj, sj) {
                 continue;
             }
             let d = gi + p.eval.gain(j, tj, arr) - p.eval.pair(i, sj, j, tj) - old;
@@ -217,6 +237,8 @@ fn ejections(
         }
         arr[i] = si;
         arr[j] = sj;
+        occupied.occupy(p.layout(), si, i);
+        occupied.occupy(p.layout(), sj, j);
     }
 }
 
@@ -235,34 +257,59 @@ fn swap_delta(p: &Problem, arr: &mut [usize], i: usize, j: usize) -> f64 {
     (new_i + new_j) - (old_i + old_j)
 }
 
+/// Two objects exchange slots (the cells they use together stay the same).
+fn best_swap(cx: &Ctx, arr: &mut [usize], _occ: &mut Occupancy, i: usize, best: &mut Best) {
+    let p = cx.p;
+    let si = arr[i];
+    for j in i + 1..arr.len() {
+        let sj = arr[j];
+        if !(p.allowed(i, sj) && p.allowed(j, si)) {
+            continue;
+        }
+        if cx.prune {
+            let e = &p.eval;
+            let du = e.unary(i, sj) + e.unary(j, si) - e.unary(i, si) - e.unary(j, sj);
+            if du + cx.pair_bound[i] + cx.pair_bound[j] <= best.0 {
+                continue;
+            }
+        }
+        let d = swap_delta(p, arr, i, j);
+        if d > best.0 {
+            *best = (d, Some(Change::Swap(i, j)));
+        }
+    }
+}
+
 /// Largest number of seatings tried when re-seating one receptacle exhaustively.
 const RESEAT_LIMIT: usize = 20_000;
 
 /// Re-assign the objects currently in receptacle `r` among its slots (those they occupy plus
 /// the free ones) optimally, everything else fixed. Returns whether R improved.
-fn reseat_receptacle(p: &Problem, arr: &mut [usize], occupied: &mut [bool], r: usize) -> bool {
+fn reseat_receptacle(p: &Problem, arr: &mut [usize], occupied: &mut Occupancy, r: usize) -> bool {
     let objs: Vec<usize> = (0..arr.len())
         .filter(|&i| p.eval.slot_receptacle[arr[i]] == r)
         .collect();
     if objs.len() < 2 {
         return false;
     }
+    let current: Vec<usize> = objs.iter().map(|&i| arr[i]).collect();
+    for &i in &objs {
+        occupied.release(p.layout(), arr[i]);
+        arr[i] = UNPLACED;
+    }
     let slots: Vec<usize> = (0..p.eval.n_slots)
-        .filter(|&s| {
-            p.eval.slot_receptacle[s] == r && (!occupied[s] || objs.iter().any(|&i| arr[i] == s))
-        })
+        .filter(|&s| p.eval.slot_receptacle[s] == r && occupied.is_free(s))
         .collect();
     let mut count = 1usize;
     for k in 0..objs.len() {
-        count = count.saturating_mul(slots.len() - k);
+        count = count.saturating_mul(slots.len().saturating_sub(k));
     }
     if count > RESEAT_LIMIT {
+        for (k, &i) in objs.iter().enumerate() {
+            arr[i] = current[k];
+            occupied.occupy(p.layout(), current[k], i);
+        }
         return false;
-    }
-    let current: Vec<usize> = objs.iter().map(|&i| arr[i]).collect();
-    for &i in &objs {
-        occupied[arr[i]] = false;
-        arr[i] = UNPLACED;
     }
     let mut best = (f64::NEG_INFINITY, current.clone());
     let mut chosen = Vec::with_capacity(objs.len());
@@ -290,7 +337,7 @@ fn reseat_receptacle(p: &Problem, arr: &mut [usize], occupied: &mut [bool], r: u
     let final_slots = if improved { best.1 } else { current };
     for (k, &i) in objs.iter().enumerate() {
         arr[i] = final_slots[k];
-        occupied[final_slots[k]] = true;
+        occupied.occupy(p.layout(), final_slots[k], i);
     }
     improved
 }
@@ -299,7 +346,7 @@ fn reseat_receptacle(p: &Problem, arr: &mut [usize], occupied: &mut [bool], r: u
 fn seat(
     p: &Problem,
     arr: &mut [usize],
-    occupied: &mut [bool],
+    occupied: &mut Occupancy,
     objs: &[usize],
     slots: &[usize],
     k: usize,
@@ -316,12 +363,12 @@ fn seat(
     }
     let i = objs[k];
     for &s in slots {
-        if occupied[s] || !p.allowed(i, s) {
+        if !occupied.is_free(s) || !p.allowed(i, s) {
             continue;
         }
         let g = p.eval.gain(i, s, arr);
         arr[i] = s;
-        occupied[s] = true;
+        occupied.occupy(p.layout(), s, i);
         chosen.push(s);
         seat(
             p,
@@ -335,7 +382,7 @@ fn seat(
             best,
         );
         chosen.pop();
-        occupied[s] = false;
+        occupied.release(p.layout(), s);
         arr[i] = UNPLACED;
     }
 }
@@ -345,7 +392,7 @@ fn seat(
 fn relocate_and_reseat(
     p: &Problem,
     arr: &mut [usize],
-    occupied: &mut [bool],
+    occupied: &mut Occupancy,
     deadline: Option<Instant>,
 ) -> bool {
     let n = arr.len();
@@ -362,15 +409,18 @@ fn relocate_and_reseat(
             }
             let s = arr[i];
             arr[i] = UNPLACED;
+            occupied.release(p.layout(), s);
             let target = p.candidates[i]
                 .iter()
                 .copied()
-                .filter(|&t| !occupied[t] && p.eval.slot_receptacle[t] == r)
+                .filter(|&t| occupied.is_free(t) && p.eval.slot_receptacle[t] == r)
                 .max_by(|&a, &b| p.eval.gain(i, a, arr).total_cmp(&p.eval.gain(i, b, arr)));
-            arr[i] = s;
-            let Some(t) = target else { continue };
-            occupied[s] = false;
-            occupied[t] = true;
+            let Some(t) = target else {
+                arr[i] = s;
+                occupied.occupy(p.layout(), s, i);
+                continue;
+            };
+            occupied.occupy(p.layout(), t, i);
             arr[i] = t;
             reseat_receptacle(p, arr, occupied, r);
             reseat_receptacle(p, arr, occupied, from);
@@ -378,12 +428,12 @@ fn relocate_and_reseat(
                 return true;
             }
             // Undo: restore the snapshot.
-            for k in 0..n {
-                occupied[arr[k]] = false;
+            for &s in arr.iter() {
+                occupied.release(p.layout(), s);
             }
             arr.copy_from_slice(&snapshot);
-            for k in 0..n {
-                occupied[arr[k]] = true;
+            for (k, &s) in arr.iter().enumerate() {
+                occupied.occupy(p.layout(), s, k);
             }
         }
     }
@@ -395,22 +445,21 @@ type Best = (f64, Option<Change>);
 /// For each object, find its best change in one neighbourhood and apply it at once if it
 /// improves R. Returns whether anything improved.
 fn sweep(
-    p: &Problem,
+    cx: &Ctx,
     arr: &mut [usize],
-    occupied: &mut [bool],
-    past: &dyn Fn() -> bool,
+    occupied: &mut Occupancy,
     moves: &mut u32,
-    find: impl Fn(&Problem, &mut [usize], &[bool], usize, &mut Best),
+    find: impl Fn(&Ctx, &mut [usize], &mut Occupancy, usize, &mut Best),
 ) -> bool {
     let mut improved = false;
     for i in 0..arr.len() {
-        if past() {
+        if cx.past() {
             break;
         }
         let mut best: Best = (EPS, None);
-        find(p, arr, occupied, i, &mut best);
+        find(cx, arr, occupied, i, &mut best);
         if let Some(change) = best.1 {
-            apply(arr, occupied, change);
+            apply(cx.p, arr, occupied, change);
             *moves += 1;
             improved = true;
         }
@@ -418,34 +467,68 @@ fn sweep(
     improved
 }
 
-fn best_move(p: &Problem, arr: &mut [usize], occupied: &[bool], i: usize, best: &mut Best) {
+fn best_move(cx: &Ctx, arr: &mut [usize], occupied: &mut Occupancy, i: usize, best: &mut Best) {
+    let p = cx.p;
+    let layout = p.layout();
     let s = arr[i];
     arr[i] = UNPLACED;
     let here = p.eval.gain(i, s, arr);
-    for &t in &p.candidates[i] {
-        if !occupied[t] {
+    let consider = |t: usize, best: &mut Best| {
+        if t != s && occupied.free_without(layout, t, s) {
             let d = p.eval.gain(i, t, arr) - here;
             if d > best.0 {
                 *best = (d, Some(Change::Move(i, t)));
             }
         }
+    };
+    if cx.prune {
+        // Best unary first; gain(t) ≤ unary(t) (pairs only cost): stop when the unary
+        // term alone cannot beat the best change found.
+        let short = p.shortlist();
+        let bar = |best: &Best| here + best.0;
+        let mut stopped = false;
+        for &t in short.of(i) {
+            if p.eval.unary(i, t as usize) <= bar(best) {
+                stopped = true;
+                break;
+            }
+            consider(t as usize, best);
+        }
+        if !stopped && short.cut[i] > bar(best) {
+            for &t in &p.candidates[i] {
+                if p.eval.unary(i, t) > bar(best) {
+                    consider(t, best);
+                }
+            }
+        }
+    } else {
+        for &t in &p.candidates[i] {
+            consider(t, best);
+        }
     }
     arr[i] = s;
 }
 
-fn apply(arr: &mut [usize], occupied: &mut [bool], change: Change) {
+fn apply(p: &Problem, arr: &mut [usize], occupied: &mut Occupancy, change: Change) {
+    let layout = p.layout();
     match change {
         Change::Move(i, t) => {
-            occupied[arr[i]] = false;
-            occupied[t] = true;
+            occupied.release(layout, arr[i]);
+            occupied.occupy(layout, t, i);
             arr[i] = t;
         }
-        Change::Swap(i, j) => arr.swap(i, j),
+        Change::Swap(i, j) => {
+            occupied.release(layout, arr[i]);
+            occupied.release(layout, arr[j]);
+            arr.swap(i, j);
+            occupied.occupy(layout, arr[i], i);
+            occupied.occupy(layout, arr[j], j);
+        }
         Change::Pair(i, ti, j, tj) | Change::Eject(i, ti, j, tj) => {
-            occupied[arr[i]] = false;
-            occupied[arr[j]] = false;
-            occupied[ti] = true;
-            occupied[tj] = true;
+            occupied.release(layout, arr[i]);
+            occupied.release(layout, arr[j]);
+            occupied.occupy(layout, ti, i);
+            occupied.occupy(layout, tj, j);
             arr[i] = ti;
             arr[j] = tj;
         }

@@ -244,3 +244,93 @@ fn a_full_room_swap_is_done_by_holding_one_object() {
     }
     assert_eq!(at, plan.arrangement);
 }
+
+/// The greedy baseline as first written: every option every step, sorted, the first that
+/// keeps the rest completable by bipartite matching. O(N²·S) per step.
+fn naive_greedy(p: &Problem) -> Vec<usize> {
+    use crate::scene::matching::perfect_matching;
+    let n = p.n();
+    let mut slot_of = vec![usize::MAX; n];
+    let mut used = vec![false; p.eval.n_slots];
+    let completable = |slot_of: &[usize], used: &[bool]| {
+        let rest: Vec<Vec<usize>> = (0..n)
+            .filter(|&i| slot_of[i] == usize::MAX)
+            .map(|i| {
+                p.candidates[i]
+                    .iter()
+                    .copied()
+                    .filter(|&s| !used[s])
+                    .collect()
+            })
+            .collect();
+        perfect_matching(&rest, used.len()).is_ok()
+    };
+    for _ in 0..n {
+        let mut options = Vec::new();
+        for i in (0..n).filter(|&i| slot_of[i] == usize::MAX) {
+            for &s in p.candidates[i].iter().filter(|&&s| !used[s]) {
+                options.push((p.eval.gain(i, s, &slot_of), i, s));
+            }
+        }
+        options.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+        for (_, i, s) in options {
+            slot_of[i] = s;
+            used[s] = true;
+            if completable(&slot_of, &used) {
+                break;
+            }
+            slot_of[i] = usize::MAX;
+            used[s] = false;
+        }
+    }
+    slot_of
+}
+
+#[test]
+fn fast_greedy_is_the_greedy_definition() {
+    // Roomy scenes, and tight ones where the completion check refuses placements.
+    for (n, m, seed) in [(8, 3, 1), (20, 6, 2), (60, 12, 3), (40, 5, 4)] {
+        let scene = small_scene(n, m, seed);
+        for bans in [0, 2] {
+            let constraints = Constraints {
+                pins: vec![],
+                bans: (0..n)
+                    .flat_map(|i| (0..bans.min(m - 1)).map(move |r| (i, (i + r) % m)))
+                    .collect(),
+            };
+            let Ok(p) = Problem::new(&scene, Weights::uniform(), constraints) else {
+                continue;
+            };
+            assert_eq!(
+                greedy(&p).arrangement,
+                naive_greedy(&p),
+                "n={n} seed={seed}"
+            );
+        }
+    }
+    // A full room: as many slots as objects, so nearly every choice is forced.
+    let mut file = synthetic(9, 3, 5);
+    for r in &mut file.receptacles {
+        r.surfaces[0].slots = Some([3, 1]);
+    }
+    let scene = from_scene_file(file, "full").expect("valid");
+    let p = Problem::new(&scene, Weights::uniform(), Constraints::default()).expect("ok");
+    assert_eq!(greedy(&p).arrangement, naive_greedy(&p));
+}
+
+#[test]
+fn plans_from_problems_share_nothing_stale() {
+    // with_weights gives a problem equal to a fresh one (same tables, same plans).
+    let scene = small_scene(15, 5, 8);
+    let w = Weights::new([0.6, 0.2, 0.1, 0.1]).expect("valid");
+    let a = Problem::new(&scene, Weights::uniform(), Constraints::default())
+        .expect("ok")
+        .with_weights(w);
+    let b = Problem::new(&scene, w, Constraints::default()).expect("ok");
+    let cfg = MctsConfig::default();
+    assert_eq!(
+        mcts(&a, &cfg, None).arrangement,
+        mcts(&b, &cfg, None).arrangement
+    );
+    assert_eq!(greedy(&a).arrangement, greedy(&b).arrangement);
+}

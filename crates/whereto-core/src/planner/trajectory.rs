@@ -1,11 +1,12 @@
 //! The trajectory π*: the ordered pick-and-place steps that turn the initial arrangement
 //! into the planned one. Only objects that move appear; steps are ordered so that each
 //! target slot is free when the object arrives (a blocked cycle is broken by parking one
-//! object in a free slot first).
+//! object in a free slot first). "Free" is about cells: a slot is free for an object when
+//! no other object holds any of its cells.
 
 use super::Plan;
 use crate::scene::Scene;
-use crate::scene::matching::perfect_matching;
+use crate::scene::matching::{ARRANGE_NODES, Arranged, arrange, perfect_matching};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Step {
@@ -29,9 +30,11 @@ pub fn initial_slots(scene: &Scene, plan: &Plan) -> Option<Vec<usize>> {
         .map(|i| scene.slots[plan.arrangement[i]].receptacle == init[i])
         .collect();
     let reserved: Vec<bool> = {
-        let mut r = vec![false; scene.slots.len()];
+        let mut r = vec![false; scene.cells.len()];
         for i in (0..n).filter(|&i| keep[i]) {
-            r[plan.arrangement[i]] = true;
+            for &c in &scene.slots[plan.arrangement[i]].cells {
+                r[c] = true;
+            }
         }
         r
     };
@@ -43,12 +46,15 @@ pub fn initial_slots(scene: &Scene, plan: &Plan) -> Option<Vec<usize>> {
                 scene.fits[i]
                     .iter()
                     .copied()
-                    .filter(|&s| scene.slots[s].receptacle == init[i] && !reserved[s])
+                    .filter(|&s| {
+                        scene.slots[s].receptacle == init[i]
+                            && scene.slots[s].cells.iter().all(|&c| !reserved[c])
+                    })
                     .collect()
             }
         })
         .collect();
-    if let Ok(m) = perfect_matching(&preferred, scene.slots.len()) {
+    if let Some(m) = complete(scene, &preferred) {
         return Some(m);
     }
     let plain: Vec<Vec<usize>> = (0..n)
@@ -60,7 +66,29 @@ pub fn initial_slots(scene: &Scene, plan: &Plan) -> Option<Vec<usize>> {
                 .collect()
         })
         .collect();
-    perfect_matching(&plain, scene.slots.len()).ok()
+    complete(scene, &plain)
+}
+
+/// A slot per object from its candidates, no two sharing a cell: bipartite matching when
+/// every candidate is one cell, the block search otherwise.
+fn complete(scene: &Scene, candidates: &[Vec<usize>]) -> Option<Vec<usize>> {
+    let single = candidates
+        .iter()
+        .flatten()
+        .all(|&s| scene.slots[s].cells.len() == 1);
+    if single {
+        return perfect_matching(candidates, scene.slots.len()).ok();
+    }
+    match arrange(
+        candidates,
+        &scene.slots,
+        scene.cells.len(),
+        &[],
+        ARRANGE_NODES,
+    ) {
+        Arranged::Found(m) => Some(m),
+        _ => None,
+    }
 }
 
 /// Compute π* for a plan.
@@ -82,9 +110,13 @@ pub fn trajectory(scene: &Scene, plan: &Plan) -> Vec<Step> {
             .collect();
     };
     let mut at = start;
-    let mut owner: Vec<Option<usize>> = vec![None; scene.slots.len()];
+    // Which object holds each cell.
+    let mut owner: Vec<Option<usize>> = vec![None; scene.cells.len()];
+    let cells = |s: usize| scene.slots[s].cells.as_slice();
     for (i, &s) in at.iter().enumerate() {
-        owner[s] = Some(i);
+        for &c in cells(s) {
+            owner[c] = Some(i);
+        }
     }
     let mut pending: Vec<usize> = plan
         .order
@@ -94,8 +126,17 @@ pub fn trajectory(scene: &Scene, plan: &Plan) -> Vec<Step> {
         .collect();
     let mut steps = Vec::new();
     let mut in_hand: Vec<usize> = Vec::new();
+    let set = |owner: &mut Vec<Option<usize>>, s: usize, who: Option<usize>| {
+        for &c in cells(s) {
+            owner[c] = who;
+        }
+    };
     while !pending.is_empty() {
-        if let Some(k) = pending.iter().position(|&i| owner[target(i)].is_none()) {
+        // A target is free for i when no other object holds a cell of it.
+        let free_for = |owner: &[Option<usize>], i: usize, s: usize| {
+            cells(s).iter().all(|&c| owner[c].is_none_or(|o| o == i))
+        };
+        if let Some(k) = pending.iter().position(|&i| free_for(&owner, i, target(i))) {
             let i = pending.remove(k);
             steps.push(step(
                 i,
@@ -104,32 +145,33 @@ pub fn trajectory(scene: &Scene, plan: &Plan) -> Vec<Step> {
                 false,
                 false,
             ));
-            owner[at[i]] = None;
-            owner[target(i)] = Some(i);
+            set(&mut owner, at[i], None);
+            set(&mut owner, target(i), Some(i));
             at[i] = target(i);
             continue;
         }
         // Every pending target is occupied by another pending object: park one in a free
         // slot (preferring one nobody needs), or, when the room is full, hold it.
         let i = pending[0];
-        let free = |s: &usize| owner[*s].is_none();
+        let free = |s: &usize| cells(*s).iter().all(|&c| owner[c].is_none());
+        let needed = |s: &usize| pending.iter().any(|&j| scene.slots_overlap(target(j), *s));
         let park = scene.fits[i]
             .iter()
             .copied()
-            .find(|s| free(s) && !pending.iter().any(|&j| target(j) == *s))
+            .find(|s| free(s) && !needed(s))
             .or_else(|| scene.fits[i].iter().copied().find(free));
         match park {
             Some(s) => {
                 steps.push(step(i, Some(scene.slots[at[i]].receptacle), s, true, false));
-                owner[at[i]] = None;
-                owner[s] = Some(i);
+                set(&mut owner, at[i], None);
+                set(&mut owner, s, Some(i));
                 at[i] = s;
             }
             None => {
                 // The robot picks it up and holds it: its slot frees the cycle, and it is
                 // put down once its own target is free (at the end).
                 pending.remove(0);
-                owner[at[i]] = None;
+                set(&mut owner, at[i], None);
                 in_hand.push(i);
             }
         }

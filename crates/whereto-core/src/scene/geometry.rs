@@ -1,18 +1,50 @@
 //! Geometry: placement slots on surfaces and the ergonomic reach model.
 
-use super::Access;
 use super::model::ReachFile;
+use super::{Access, Object, Receptacle};
 use nalgebra::Vector3;
 
-/// One placement cell on one surface.
+/// One cell of a surface's placement grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cell {
+    pub receptacle: usize,
+    pub surface: usize,
+    /// Grid index [ix, iy] on the surface (x inner, y outer).
+    pub index: [usize; 2],
+    /// The cell centre on the surface plane.
+    pub position: Vector3<f64>,
+    /// Cell size [w, d].
+    pub size: [f64; 2],
+}
+
+/// One placement: a block of `span[0] × span[1]` adjacent cells of one surface (a single
+/// cell for most objects). An object in a slot occupies all of the slot's cells.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Slot {
     pub receptacle: usize,
     pub surface: usize,
-    /// Placement point: the cell centre on the surface plane.
+    /// Placement point: the centre of the block on the surface plane.
     pub position: Vector3<f64>,
-    /// Cell size [w, d].
+    /// Block size [w, d] (the cell size for a one-cell slot).
     pub cell: [f64; 2],
+    /// Grid index [ix, iy] of the block's first (lowest x, lowest y) cell.
+    pub origin: [usize; 2],
+    /// Block extent in cells [kx, ky].
+    pub span: [usize; 2],
+    /// The cells the block covers (indices into `Scene::cells`), ascending.
+    pub cells: Vec<usize>,
+}
+
+impl Slot {
+    /// Do two slots share a cell? (Same surface and overlapping blocks.)
+    pub fn overlaps(&self, other: &Slot) -> bool {
+        self.receptacle == other.receptacle
+            && self.surface == other.surface
+            && (0..2).all(|k| {
+                self.origin[k] < other.origin[k] + other.span[k]
+                    && other.origin[k] < self.origin[k] + self.span[k]
+            })
+    }
 }
 
 /// Default slot pitch (metres): a cell is at least this wide where the surface allows.
@@ -49,9 +81,10 @@ pub fn cells(
     out
 }
 
+const EPS: f64 = 1e-9;
+
 /// Does a footprint `[w, d]` with height `h` fit in a cell (optionally turned by 90°)?
 pub fn fits(size: [f64; 3], cell: [f64; 2], clearance: Option<f64>) -> bool {
-    const EPS: f64 = 1e-9;
     let [w, d, h] = size;
     if let Some(c) = clearance
         && h > c + EPS
@@ -59,6 +92,143 @@ pub fn fits(size: [f64; 3], cell: [f64; 2], clearance: Option<f64>) -> bool {
         return false;
     }
     (w <= cell[0] + EPS && d <= cell[1] + EPS) || (d <= cell[0] + EPS && w <= cell[1] + EPS)
+}
+
+/// The orientation of an object's footprint in a block of size `block`: `Some(false)` as
+/// given (w along x), `Some(true)` turned by 90°, `None` when it does not fit either way.
+/// As given is preferred when both fit.
+pub fn orientation(size: [f64; 3], block: [f64; 2]) -> Option<bool> {
+    let [w, d, _] = size;
+    if w <= block[0] + EPS && d <= block[1] + EPS {
+        Some(false)
+    } else if d <= block[0] + EPS && w <= block[1] + EPS {
+        Some(true)
+    } else {
+        None
+    }
+}
+
+/// The smallest blocks `[kx, ky]` of cells of size `cell` on a grid `grid` that an object
+/// of `size` needs, one per orientation, leaving out a block that needs at least as many
+/// cells along both axes as the other. Empty when the object is too tall (`clearance`) or
+/// too big for the surface. `[[1, 1]]` when it fits one cell.
+pub fn blocks_for(
+    size: [f64; 3],
+    cell: [f64; 2],
+    grid: [usize; 2],
+    clearance: Option<f64>,
+) -> Vec<[usize; 2]> {
+    let [w, d, h] = size;
+    if clearance.is_some_and(|c| h > c + EPS) {
+        return Vec::new();
+    }
+    if fits(size, cell, clearance) {
+        return vec![[1, 1]];
+    }
+    let need = |len: f64, c: f64| -> usize {
+        let k = ((len - EPS) / c).ceil().max(1.0) as usize;
+        // Guard against rounding: the smallest k with len <= k·c (+ EPS).
+        if len <= (k as f64 - 1.0) * c + EPS && k > 1 {
+            k - 1
+        } else if len > k as f64 * c + EPS {
+            k + 1
+        } else {
+            k
+        }
+    };
+    let mut out: Vec<[usize; 2]> = Vec::new();
+    for (a, b) in [(w, d), (d, w)] {
+        let k = [need(a, cell[0]), need(b, cell[1])];
+        if k[0] <= grid[0] && k[1] <= grid[1] {
+            out.push(k);
+        }
+    }
+    if out.len() == 2 {
+        let (p, q) = (out[0], out[1]);
+        if q[0] >= p[0] && q[1] >= p[1] {
+            out.truncate(1);
+        } else if p[0] >= q[0] && p[1] >= q[1] {
+            out.remove(0);
+        }
+    }
+    out
+}
+
+/// The slots each object fits (ascending), given the cells and one-cell slots already
+/// made; per surface (receptacle, surface, first cell, spanning) the block slots some
+/// object needs are appended to `slots` (block shapes in order, positions row by row).
+pub(crate) fn fit_slots(
+    objects: &[Object],
+    receptacles: &[Receptacle],
+    cells: &[Cell],
+    surfaces: &[(usize, usize, usize, bool)],
+    slots: &mut Vec<Slot>,
+) -> Vec<Vec<usize>> {
+    let n = objects.len();
+    let n_surfaces = surfaces.len();
+    let mut shapes: Vec<Vec<Vec<[usize; 2]>>> = vec![Vec::with_capacity(n_surfaces); n];
+    let mut needed: Vec<Vec<[usize; 2]>> = vec![Vec::new(); n_surfaces];
+    for (i, o) in objects.iter().enumerate() {
+        for (g, &(j, s, first, spanning)) in surfaces.iter().enumerate() {
+            let sf = &receptacles[j].surfaces[s];
+            let mut b = blocks_for(o.size, cells[first].size, sf.grid, sf.clearance);
+            if !spanning && b != [[1, 1]] {
+                b.clear();
+            }
+            for &k in &b {
+                if k != [1, 1] && !needed[g].contains(&k) {
+                    needed[g].push(k);
+                }
+            }
+            shapes[i].push(b);
+        }
+    }
+    // Slots of each (surface, block shape).
+    let mut block_slots: Vec<Vec<([usize; 2], Vec<usize>)>> = vec![Vec::new(); n_surfaces];
+    for (g, &(j, s, first, _)) in surfaces.iter().enumerate() {
+        let grid = receptacles[j].surfaces[s].grid;
+        let mut ks = needed[g].clone();
+        ks.sort();
+        for k in ks {
+            let mut ids = Vec::new();
+            for iy in 0..=grid[1] - k[1] {
+                for ix in 0..=grid[0] - k[0] {
+                    let covered: Vec<usize> = (iy..iy + k[1])
+                        .flat_map(|y| (ix..ix + k[0]).map(move |x| first + y * grid[0] + x))
+                        .collect();
+                    let (a, b) = (&cells[covered[0]], &cells[covered[covered.len() - 1]]);
+                    ids.push(slots.len());
+                    slots.push(Slot {
+                        receptacle: j,
+                        surface: s,
+                        position: (a.position + b.position) / 2.0,
+                        cell: [a.size[0] * k[0] as f64, a.size[1] * k[1] as f64],
+                        origin: [ix, iy],
+                        span: k,
+                        cells: covered,
+                    });
+                }
+            }
+            block_slots[g].push((k, ids));
+        }
+    }
+    (0..n)
+        .map(|i| {
+            let mut f = Vec::new();
+            for (g, &(_, _, first, _)) in surfaces.iter().enumerate() {
+                let end = surfaces.get(g + 1).map_or(cells.len(), |x| x.2);
+                for k in &shapes[i][g] {
+                    if *k == [1, 1] {
+                        f.extend(first..end);
+                    } else if let Some((_, ids)) = block_slots[g].iter().find(|(b, _)| b == k) {
+                        f.extend(ids.iter().copied());
+                    }
+                }
+            }
+            f.sort_unstable();
+            f
+        })
+        .collect()
 }
 
 /// Reach-zone parameters with their documented defaults (standing adult; see scenes/README.md).
@@ -159,6 +329,41 @@ mod tests {
         assert!((c[0].0.x - 0.7).abs() < 1e-12 && (c[0].0.y - 1.85).abs() < 1e-12);
         assert!((c[5].0.x - 1.3).abs() < 1e-12 && (c[5].0.y - 2.15).abs() < 1e-12);
         assert!((c[0].1[0] - 0.3).abs() < 1e-12);
+    }
+
+    #[test]
+    fn blocks_are_the_smallest_per_orientation() {
+        // A 45 × 45 cm pillow on a 45 × 45 cm top of two 22.5 cm cells takes both.
+        assert_eq!(
+            blocks_for([0.45, 0.45, 0.15], [0.225, 0.45], [2, 1], None),
+            vec![[2, 1]]
+        );
+        // Fits one cell: one cell, whatever the grid.
+        assert_eq!(
+            blocks_for([0.1, 0.1, 0.1], [0.3, 0.3], [4, 4], None),
+            vec![[1, 1]]
+        );
+        // 0.5 × 0.2 on 0.3 cells: 2×1 as given, 1×2 turned.
+        assert_eq!(
+            blocks_for([0.5, 0.2, 0.1], [0.3, 0.3], [3, 3], None),
+            vec![[2, 1], [1, 2]]
+        );
+        // Only one row: only the block along x.
+        assert_eq!(
+            blocks_for([0.5, 0.2, 0.1], [0.3, 0.3], [3, 1], None),
+            vec![[2, 1]]
+        );
+        // Too tall, too big.
+        assert!(blocks_for([0.1, 0.1, 0.5], [0.3, 0.3], [3, 3], Some(0.3)).is_empty());
+        assert!(blocks_for([1.0, 1.0, 0.1], [0.3, 0.3], [3, 3], None).is_empty());
+        // Exact multiples need exactly that many cells.
+        assert_eq!(
+            blocks_for([0.6, 0.3, 0.1], [0.3, 0.3], [3, 3], None),
+            vec![[2, 1], [1, 2]]
+        );
+        assert_eq!(orientation([0.5, 0.2, 0.1], [0.3, 0.6]), Some(true));
+        assert_eq!(orientation([0.2, 0.5, 0.1], [0.3, 0.6]), Some(false));
+        assert_eq!(orientation([0.7, 0.5, 0.1], [0.3, 0.6]), None);
     }
 
     #[test]

@@ -1,11 +1,14 @@
 //! Scenes: the model of a room (objects, receptacles, surfaces, priors), loading from
 //! untrusted JSON, validation, and the discrete placement slots the planner acts on.
 //!
-//! Feasibility design: every surface is tiled into a grid of disjoint cells (slots). An
-//! object may occupy a slot when its footprint (possibly turned by 90°) fits inside the
-//! cell and its height fits under the surface's clearance. One object per slot. Because
-//! cells are disjoint and footprints lie inside their cells, any arrangement with unique
-//! slots satisfies surface containment and non-overlap by construction.
+//! Feasibility design: every surface is tiled into a grid of disjoint cells. A slot (a
+//! placement) is a block of `kx × ky` adjacent cells of one surface — one cell for most
+//! objects. An object may take a slot when its footprint (possibly turned by 90°) fits
+//! inside the block, the block is the smallest it needs for that orientation, and its
+//! height fits under the surface's clearance. No two objects share a cell. Because cells
+//! are disjoint and footprints lie inside their blocks, any arrangement whose slots share
+//! no cell satisfies surface containment and non-overlap by construction
+//! ([`Scene::check_arrangement`] checks exactly that).
 
 mod geometry;
 pub mod matching;
@@ -13,7 +16,7 @@ pub mod model;
 pub mod synthetic;
 mod validate;
 
-pub use geometry::{Slot, reach_accessibility};
+pub use geometry::{Cell, Slot, orientation, reach_accessibility};
 pub use model::{Access, SceneFile};
 pub use validate::{
     MAX_FILE_BYTES, MAX_OBJECTS, MAX_RECEPTACLES, SceneError, from_json_bytes, from_json_str,
@@ -74,16 +77,20 @@ pub struct Scene {
     pub source: String,
     pub objects: Vec<Object>,
     pub receptacles: Vec<Receptacle>,
-    /// Symmetric N×N affinity matrix σ (row-major), zero diagonal.
-    pub affinity: Vec<f64>,
+    /// The non-zero affinities σ as symmetric adjacency lists (see [`Affinity`]).
+    pub affinity: Affinity,
     /// Reasons given for affinities, keyed by (min, max) object index.
     pub affinity_reasons: BTreeMap<(usize, usize), String>,
     /// N×M commonsense scores (row-major, object-major).
     pub commonsense: Vec<f64>,
     pub commonsense_notes: BTreeMap<(usize, usize), String>,
-    /// All placement slots of all surfaces.
+    /// All cells of all surfaces (surface by surface, row by row).
+    pub cells: Vec<Cell>,
+    /// All placement slots: first one slot per cell (in the order of `cells`), then the
+    /// blocks of several cells that some object needs.
     pub slots: Vec<Slot>,
-    /// For every object, the slots it fits in (ascending).
+    /// For every object, the slots it can take (ascending): the placements that are
+    /// physically possible for it, whatever else is in the room.
     pub fits: Vec<Vec<usize>>,
     /// Optional initial arrangement: receptacle index per object.
     pub initial: Option<Vec<usize>>,
@@ -99,8 +106,52 @@ impl Scene {
     pub fn n_receptacles(&self) -> usize {
         self.receptacles.len()
     }
+    /// Affinity σᵢⱼ (0 for pairs not given).
     pub fn sigma(&self, i: usize, j: usize) -> f64 {
-        self.affinity[i * self.objects.len() + j]
+        self.affinity.get(i, j)
+    }
+    /// The objects with a non-zero affinity to object `i`, ascending, with σ.
+    pub fn partners(&self, i: usize) -> &[(usize, f64)] {
+        self.affinity.row(i)
+    }
+    /// Do slots `a` and `b` share a cell?
+    pub fn slots_overlap(&self, a: usize, b: usize) -> bool {
+        self.slots[a].overlaps(&self.slots[b])
+    }
+    /// Is object `object` turned by 90° in slot `slot` (its footprint's w along the
+    /// surface's y axis)? `None` when it does not fit there.
+    pub fn rotated(&self, object: usize, slot: usize) -> Option<bool> {
+        geometry::orientation(self.objects[object].size, self.slots[slot].cell)
+    }
+    /// Check that an arrangement (slot per object) is feasible: every object in a slot it
+    /// fits, and no two objects sharing a cell. The error names the first problem.
+    pub fn check_arrangement(&self, arrangement: &[usize]) -> Result<(), String> {
+        if arrangement.len() != self.objects.len() {
+            return Err(format!(
+                "{} placements for {} objects",
+                arrangement.len(),
+                self.objects.len()
+            ));
+        }
+        let mut owner: Vec<Option<usize>> = vec![None; self.cells.len()];
+        for (i, &s) in arrangement.iter().enumerate() {
+            if s >= self.slots.len() {
+                return Err(format!("{}: slot {s} does not exist", self.objects[i].id));
+            }
+            if self.fits[i].binary_search(&s).is_err() {
+                return Err(format!("{} does not fit slot {s}", self.objects[i].id));
+            }
+            for &c in &self.slots[s].cells {
+                if let Some(j) = owner[c] {
+                    return Err(format!(
+                        "{} and {} share cell {c}",
+                        self.objects[j].id, self.objects[i].id
+                    ));
+                }
+                owner[c] = Some(i);
+            }
+        }
+        Ok(())
     }
     pub fn commonsense_score(&self, object: usize, receptacle: usize) -> f64 {
         self.commonsense[object * self.receptacles.len() + receptacle]
@@ -133,6 +184,63 @@ impl Scene {
         }
         self.objects[object].usage = usage;
         Ok(())
+    }
+}
+
+/// Symmetric sparse affinities: for every object the partners with σ ≠ 0, ascending.
+/// Memory grows with N + pairs.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Affinity {
+    offsets: Vec<usize>,
+    entries: Vec<(usize, f64)>,
+}
+
+impl Affinity {
+    /// From unordered pairs (i, j, σ), i ≠ j, each pair once; zeros are dropped.
+    pub fn from_pairs(n: usize, pairs: &[(usize, usize, f64)]) -> Affinity {
+        let mut rows: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
+        for &(i, j, v) in pairs {
+            if v != 0.0 && i != j && i < n && j < n {
+                rows[i].push((j, v));
+                rows[j].push((i, v));
+            }
+        }
+        let mut offsets = Vec::with_capacity(n + 1);
+        let mut entries = Vec::with_capacity(2 * pairs.len());
+        offsets.push(0);
+        for mut r in rows {
+            r.sort_by_key(|e| e.0);
+            r.dedup_by_key(|e| e.0);
+            entries.extend(r);
+            offsets.push(entries.len());
+        }
+        Affinity { offsets, entries }
+    }
+    /// σᵢⱼ (0 when not given or out of range).
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        let row = self.row(i);
+        row.binary_search_by_key(&j, |e| e.0)
+            .map_or(0.0, |k| row[k].1)
+    }
+    /// Object i's partners (j, σᵢⱼ), ascending in j.
+    pub fn row(&self, i: usize) -> &[(usize, f64)] {
+        match (self.offsets.get(i), self.offsets.get(i + 1)) {
+            (Some(&a), Some(&b)) => &self.entries[a..b],
+            _ => &[],
+        }
+    }
+    /// Number of unordered pairs with σ ≠ 0.
+    pub fn n_pairs(&self) -> usize {
+        self.entries.len() / 2
+    }
+    /// Every unordered pair (i, j, σ) with i < j, in (i, j) order.
+    pub fn pairs(&self) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
+        (0..self.offsets.len().saturating_sub(1)).flat_map(move |i| {
+            self.row(i)
+                .iter()
+                .filter(move |e| e.0 > i)
+                .map(move |&(j, v)| (i, j, v))
+        })
     }
 }
 

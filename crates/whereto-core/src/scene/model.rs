@@ -25,6 +25,11 @@ pub struct SceneFile {
     #[serde(default)]
     pub affinities: Vec<AffinityFile>,
     pub commonsense: Vec<CommonsenseFile>,
+    /// The same scores as a table: object id → one score per receptacle, in the order of
+    /// `receptacles` (compact for large scenes). A pair may be given here or in
+    /// `commonsense`, never in both.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub commonsense_rows: Option<BTreeMap<String, Vec<f64>>>,
     /// Optional starting arrangement: object id → receptacle id (the study's Task 2).
     #[serde(default)]
     pub initial: Option<BTreeMap<String, String>>,
@@ -110,6 +115,10 @@ pub struct SurfaceFile {
     /// Placement grid [nx, ny]; computed from the slot pitch when absent.
     #[serde(default)]
     pub slots: Option<[usize; 2]>,
+    /// May an object take a block of several adjacent cells (default true)? `false` for a
+    /// bowl or a divided tray, whose cells do not join into one flat area.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spanning: Option<bool>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]

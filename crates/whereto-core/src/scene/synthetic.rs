@@ -1,19 +1,33 @@
 //! Seeded synthetic scenes for benchmarks and property tests (N objects, M receptacles).
-//! Objects fall into categories; same-category objects attract, a few category pairs
-//! repel, and each category has a couple of preferred receptacles — so the reward has
-//! structure to find, like a real room.
+//! Objects fall into categories of five; same-category objects attract, a few category
+//! pairs (within groups of twelve categories) repel, and each category has a couple of
+//! preferred receptacles — so the reward has structure to find, like a real room. Every
+//! object has a bounded number of partners, so affinities grow with N, not N², and the
+//! commonsense table is written as rows: the file of the largest scene the generator
+//! accepts (1,000 objects, 500 receptacles) stays well under the loader's size limit.
 
 use super::model::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::collections::BTreeMap;
 
+/// Millimetre / 0.001 resolution: plenty for priors and sizes, and short in JSON.
+fn r3(x: f64) -> f64 {
+    (x * 1000.0).round() / 1000.0
+}
+
 /// Build a synthetic scene file with `n` objects and `m` receptacles (deterministic in `seed`).
 pub fn synthetic(n: usize, m: usize, seed: u64) -> SceneFile {
+    synthetic_with(n, m, seed, 0.0)
+}
+
+/// [`synthetic`] where a fraction `big` of the objects (every k-th one) is larger than a
+/// cell (35–58 cm long), so that it needs a block of two adjacent cells.
+pub fn synthetic_with(n: usize, m: usize, seed: u64, big: f64) -> SceneFile {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let n_cat = (n / 5).clamp(1, 12);
+    let n_cat = (n / 5).max(1);
     let cat: Vec<usize> = (0..n).map(|i| i % n_cat).collect();
-    // Enough room: about 1.6 N slots of 0.3 m cells spread over the receptacles.
+    // Enough room: about 1.6 N cells of 0.3 m spread over the receptacles.
     let cells_each = ((1.6 * n as f64) / m as f64).ceil().max(1.0) as usize;
     let receptacles: Vec<ReceptacleFile> = (0..m)
         .map(|j| {
@@ -27,40 +41,60 @@ pub fn synthetic(n: usize, m: usize, seed: u64) -> SceneFile {
                 accessibility: None,
                 surfaces: vec![SurfaceFile {
                     name: None,
-                    center: [rng.random_range(0.3..5.7), rng.random_range(0.3..4.7), z],
-                    extent: [0.3 * cells_each as f64, 0.3],
+                    center: [
+                        r3(rng.random_range(0.3..5.7)),
+                        r3(rng.random_range(0.3..4.7)),
+                        z,
+                    ],
+                    extent: [r3(0.3 * cells_each as f64), 0.3],
                     clearance: None,
-                    slots: None,
+                    slots: Some([cells_each.min(64), 1]),
+                    spanning: None,
                 }],
                 tags: vec![],
             }
         })
         .collect();
+    let every = if big > 0.0 && cells_each >= 2 {
+        (1.0 / big).round().max(1.0) as usize
+    } else {
+        0
+    };
     let objects: Vec<ObjectFile> = (0..n)
-        .map(|i| ObjectFile {
-            id: format!("o{i:03}"),
-            name: None,
-            size: [
-                rng.random_range(0.05..0.28),
-                rng.random_range(0.05..0.28),
-                rng.random_range(0.03..0.3),
-            ],
-            usage: [0.25, 1.0, 3.0, 7.0, 14.0][rng.random_range(0..5)],
-            spatial_prior: [
-                rng.random_range(0.0..6.0),
-                rng.random_range(0.0..5.0),
-                rng.random_range(0.0..2.0),
-            ],
-            spatial_anchor: None,
-            tags: vec![format!("category{}", cat[i])],
+        .map(|i| {
+            let long = if every > 0 && i % every == every - 1 {
+                rng.random_range(0.35..0.58)
+            } else {
+                rng.random_range(0.05..0.28)
+            };
+            ObjectFile {
+                id: format!("o{i:03}"),
+                name: None,
+                size: [
+                    r3(long),
+                    r3(rng.random_range(0.05..0.28)),
+                    r3(rng.random_range(0.03..0.3)),
+                ],
+                usage: [0.25, 1.0, 3.0, 7.0, 14.0][rng.random_range(0..5)],
+                spatial_prior: [
+                    r3(rng.random_range(0.0..6.0)),
+                    r3(rng.random_range(0.0..5.0)),
+                    r3(rng.random_range(0.0..2.0)),
+                ],
+                spatial_anchor: None,
+                tags: vec![format!("category{}", cat[i])],
+            }
         })
         .collect();
+    // Categories interact only within their group of twelve (all of them below 65
+    // objects), which bounds every object's partners.
     let mut affinities = Vec::new();
     for i in 0..n {
         for j in i + 1..n {
-            let v = if cat[i] == cat[j] {
+            let (a, b) = (cat[i], cat[j]);
+            let v = if a == b {
                 rng.random_range(0.5..0.9)
-            } else if (cat[i] + cat[j]) % 7 == 3 {
+            } else if a / 12 == b / 12 && (a % 12 + b % 12) % 7 == 3 {
                 -rng.random_range(0.3..0.8)
             } else {
                 continue;
@@ -68,7 +102,7 @@ pub fn synthetic(n: usize, m: usize, seed: u64) -> SceneFile {
             affinities.push(AffinityFile {
                 a: objects[i].id.clone(),
                 b: objects[j].id.clone(),
-                value: v,
+                value: r3(v),
                 reason: None,
             });
         }
@@ -76,26 +110,23 @@ pub fn synthetic(n: usize, m: usize, seed: u64) -> SceneFile {
     let preferred: Vec<[usize; 2]> = (0..n_cat)
         .map(|_| [rng.random_range(0..m), rng.random_range(0..m)])
         .collect();
-    let mut commonsense = Vec::with_capacity(n * m);
+    let mut rows = BTreeMap::new();
     for i in 0..n {
-        for (j, rec) in receptacles.iter().enumerate() {
-            let base: f64 = if preferred[cat[i]].contains(&j) {
-                rng.random_range(0.7..1.0)
-            } else {
-                rng.random_range(0.0..0.5)
-            };
-            commonsense.push(CommonsenseFile {
-                object: objects[i].id.clone(),
-                receptacle: rec.id.clone(),
-                score: base,
-                note: None,
-            });
-        }
+        let row: Vec<f64> = (0..m)
+            .map(|j| {
+                r3(if preferred[cat[i]].contains(&j) {
+                    rng.random_range(0.7..1.0)
+                } else {
+                    rng.random_range(0.0..0.5)
+                })
+            })
+            .collect();
+        rows.insert(objects[i].id.clone(), row);
     }
     let mut provenance = BTreeMap::new();
     provenance.insert(
         "generator".to_string(),
-        serde_json::json!({"kind": "synthetic", "n": n, "m": m, "seed": seed}),
+        serde_json::json!({"kind": "synthetic", "n": n, "m": m, "seed": seed, "big": big}),
     );
     SceneFile {
         id: format!("synthetic_n{n}_m{m}_s{seed}"),
@@ -106,7 +137,8 @@ pub fn synthetic(n: usize, m: usize, seed: u64) -> SceneFile {
         objects,
         receptacles,
         affinities,
-        commonsense,
+        commonsense: Vec::new(),
+        commonsense_rows: Some(rows),
         initial: None,
         provenance,
     }

@@ -1,16 +1,19 @@
 //! Loading and validating scene files. Every error names the file and the field.
 
-use super::geometry::{self, Reach, Slot};
-use super::matching::perfect_matching;
+use super::geometry::{self, Cell, Reach, Slot};
+use super::matching::{ARRANGE_NODES, Arranged, arrange};
 use super::model::*;
-use super::{AccessibilitySource, Object, Receptacle, Scene, Surface};
+use super::{AccessibilitySource, Affinity, Object, Receptacle, Scene, Surface};
 use nalgebra::Vector3;
 use std::collections::{BTreeMap, HashMap};
 
-/// Upper bounds that keep every later table (slots², objects²) small enough.
+/// Upper bounds that keep every later table (objects × slots) small enough.
 pub const MAX_OBJECTS: usize = 1000;
 pub const MAX_RECEPTACLES: usize = 500;
+/// Placement slots (cells plus blocks) and, separately, cells.
 pub const MAX_SLOTS: usize = 5000;
+/// Scene files are read up to this size. The largest scene `scene synthetic` writes
+/// (MAX_OBJECTS × MAX_RECEPTACLES, see `synthetic::synthetic`) fits well under it.
 pub const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
 
 #[derive(Debug, thiserror::Error)]
@@ -218,10 +221,13 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
         ));
     }
 
-    // Receptacles and slots.
+    // Receptacles and cells (one one-cell slot per cell; blocks come later).
     let mut rec_index: HashMap<&str, usize> = HashMap::new();
     let mut receptacles = Vec::with_capacity(m);
+    let mut cells: Vec<Cell> = Vec::new();
     let mut slots: Vec<Slot> = Vec::new();
+    // Per surface (receptacle, surface, first cell, spanning).
+    let mut surface_cells: Vec<(usize, usize, usize, bool)> = Vec::new();
     for (j, r) in file.receptacles.iter().enumerate() {
         let f = |name: &str| format!("receptacles[{j}] ({}).{name}", r.id);
         cx.id(&format!("receptacles[{j}].id"), &r.id)?;
@@ -268,12 +274,27 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
                 None => geometry::grid_for(sf.extent, pitch),
             };
             let center = Vector3::from(c);
-            for (position, cell) in geometry::cells(center, sf.extent, grid) {
+            surface_cells.push((j, s, cells.len(), sf.spanning != Some(false)));
+            for (k, (position, size)) in geometry::cells(center, sf.extent, grid)
+                .into_iter()
+                .enumerate()
+            {
+                let index = [k % grid[0], k / grid[0]];
                 slots.push(Slot {
                     receptacle: j,
                     surface: s,
                     position,
-                    cell,
+                    cell: size,
+                    origin: index,
+                    span: [1, 1],
+                    cells: vec![cells.len()],
+                });
+                cells.push(Cell {
+                    receptacle: j,
+                    surface: s,
+                    index,
+                    position,
+                    size,
                 });
             }
             if slots.len() > MAX_SLOTS {
@@ -320,8 +341,8 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
         });
     }
 
-    // Affinities: symmetric, optional (missing = 0).
-    let mut affinity = vec![0.0; n * n];
+    // Affinities: symmetric, optional (missing = 0), stored sparse.
+    let mut pairs: Vec<(usize, usize, f64)> = Vec::with_capacity(file.affinities.len());
     let mut affinity_reasons = BTreeMap::new();
     let mut seen_pairs = HashMap::new();
     for (k, a) in file.affinities.iter().enumerate() {
@@ -349,12 +370,12 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
                 ),
             ));
         }
-        affinity[i * n + j] = v;
-        affinity[j * n + i] = v;
+        pairs.push((i, j, v));
         if let Some(reason) = &a.reason {
             affinity_reasons.insert(key, clean_name(reason));
         }
     }
+    let affinity = Affinity::from_pairs(n, &pairs);
 
     // Commonsense: every pair exactly once.
     let mut commonsense = vec![f64::NAN; n * m];
@@ -385,6 +406,36 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
             commonsense_notes.insert((i, j), clean_name(note));
         }
     }
+    if let Some(rows) = &file.commonsense_rows {
+        for (oid, row) in rows {
+            let f = format!("commonsense_rows.{oid}");
+            let i = *obj_index
+                .get(oid.as_str())
+                .ok_or_else(|| cx.err(&f, format!("unknown object id '{oid}'")))?;
+            if row.len() != m {
+                return Err(cx.err(
+                    &f,
+                    format!(
+                        "expected one score per receptacle ({m}, in the order of receptacles), got {}",
+                        row.len()
+                    ),
+                ));
+            }
+            for (j, &score) in row.iter().enumerate() {
+                let v = cx.range(&format!("{f}[{j}]"), score, 0.0, 1.0)?;
+                if !commonsense[i * m + j].is_nan() {
+                    return Err(cx.err(
+                        &f,
+                        format!(
+                            "duplicate commonsense score for ('{oid}', '{}')",
+                            receptacles[j].id
+                        ),
+                    ));
+                }
+                commonsense[i * m + j] = v;
+            }
+        }
+    }
     let missing: Vec<String> = (0..n * m)
         .filter(|&k| commonsense[k].is_nan())
         .map(|k| format!("({}, {})", objects[k / m].id, receptacles[k % m].id))
@@ -402,51 +453,55 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
         ));
     }
 
-    // Fit: which slots each object fits in.
-    let fits: Vec<Vec<usize>> = objects
-        .iter()
-        .map(|o| {
-            slots
-                .iter()
-                .enumerate()
-                .filter(|(_, s)| {
-                    geometry::fits(
-                        o.size,
-                        s.cell,
-                        receptacles[s.receptacle].surfaces[s.surface].clearance,
-                    )
-                })
-                .map(|(k, _)| k)
-                .collect()
-        })
-        .collect();
+    // Fit: per surface, the smallest blocks each object needs; blocks of several cells
+    // become slots of their own (after all one-cell slots).
+    let fits = geometry::fit_slots(&objects, &receptacles, &cells, &surface_cells, &mut slots);
+    if slots.len() > MAX_SLOTS {
+        return Err(cx.err(
+            "receptacles",
+            format!(
+                "the scene has more than {MAX_SLOTS} placement slots (cells and the blocks of cells large objects need)"
+            ),
+        ));
+    }
     for (i, f) in fits.iter().enumerate() {
         if f.is_empty() {
             let o = &objects[i];
             return Err(cx.err(
                 format!("objects[{i}] ({}).size", o.id),
                 format!(
-                    "object of size {:?} fits on no receptacle: no placement slot is large enough (slot pitch {pitch} m)",
+                    "object of size {:?} fits on no receptacle: no placement slot is large enough, not even a block of adjacent cells (slot pitch {pitch} m)",
                     o.size
                 ),
             ));
         }
     }
-    if slots.len() < n {
+    if cells.len() < n {
         return Err(cx.err(
             "receptacles",
-            format!("more objects ({n}) than placement slots ({})", slots.len()),
+            format!("more objects ({n}) than placement slots ({})", cells.len()),
         ));
     }
-    if let Err(unmatched) = perfect_matching(&fits, slots.len()) {
-        let ids: Vec<&str> = unmatched.iter().map(|&i| objects[i].id.as_str()).collect();
-        return Err(cx.err(
-            "receptacles",
-            format!(
-                "more objects than space: no arrangement gives every object a slot; left over: {}",
-                ids.join(", ")
-            ),
-        ));
+    match arrange(&fits, &slots, cells.len(), &[], ARRANGE_NODES) {
+        Arranged::Found(_) => {}
+        Arranged::Impossible(unmatched) => {
+            let ids: Vec<&str> = unmatched.iter().map(|&i| objects[i].id.as_str()).collect();
+            return Err(cx.err(
+                "receptacles",
+                format!(
+                    "more objects than space: no arrangement gives every object a slot; left over: {}",
+                    ids.join(", ")
+                ),
+            ));
+        }
+        Arranged::Undecided => {
+            return Err(cx.err(
+                "receptacles",
+                format!(
+                    "could not find an arrangement that gives every object room within {ARRANGE_NODES} search steps (large objects need blocks of cells); the room may be too full"
+                ),
+            ));
+        }
     }
 
     // Initial arrangement.
@@ -487,8 +542,12 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
                         .collect()
                 })
                 .collect();
-            if let Err(un) = perfect_matching(&cands, slots.len()) {
-                let i = un[0];
+            let failed = match arrange(&cands, &slots, cells.len(), &[], ARRANGE_NODES) {
+                Arranged::Found(_) => None,
+                Arranged::Impossible(un) => Some(un[0]),
+                Arranged::Undecided => Some(0),
+            };
+            if let Some(i) = failed {
                 return Err(cx.err(
                     format!("initial.{}", objects[i].id),
                     format!(
@@ -501,6 +560,7 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
         }
     };
 
+    let file = normalised(file, &commonsense);
     Ok(Scene {
         id: file.id.clone(),
         name: file
@@ -517,12 +577,43 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
         affinity_reasons,
         commonsense,
         commonsense_notes,
+        cells,
         slots,
         fits,
         initial,
         provenance: file.provenance.clone(),
         file,
     })
+}
+
+/// The file as kept by the scene: a `commonsense_rows` table becomes `commonsense`
+/// entries, so that re-writing the scene with new priors replaces every score.
+fn normalised(mut file: SceneFile, table: &[f64]) -> SceneFile {
+    let Some(rows) = file.commonsense_rows.take() else {
+        return file;
+    };
+    let m = file.receptacles.len();
+    let index: HashMap<&str, usize> = file
+        .objects
+        .iter()
+        .enumerate()
+        .map(|(i, o)| (o.id.as_str(), i))
+        .collect();
+    let mut extra = Vec::with_capacity(rows.len() * m);
+    for oid in rows.keys() {
+        if let Some(&i) = index.get(oid.as_str()) {
+            for (j, r) in file.receptacles.iter().enumerate() {
+                extra.push(CommonsenseFile {
+                    object: oid.clone(),
+                    receptacle: r.id.clone(),
+                    score: table[i * m + j],
+                    note: None,
+                });
+            }
+        }
+    }
+    file.commonsense.extend(extra);
+    file
 }
 
 /// Validate an in-memory scene file (e.g. a synthetic one).
