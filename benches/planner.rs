@@ -3,8 +3,9 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use whereto::constructs::Weights;
+use whereto::constructs::{Incremental, Weights};
 use whereto::input::load_scene as load;
+use whereto::planner::bound::relax;
 use whereto::planner::mcts::{Actions, Rollout};
 use whereto::planner::{Budget, Constraints, MctsConfig, Problem, greedy, mcts, solve_exact};
 use whereto::scene::{from_scene_file, synthetic::synthetic};
@@ -51,9 +52,60 @@ fn throughput(c: &mut Criterion) {
     g.finish();
 }
 
+/// Whole-home scale (N = 1,000, M = 200): building the problem, greedy, the bound, one
+/// MCTS iteration, and an incremental ΔR against a full evaluation of R.
+fn scale(c: &mut Criterion) {
+    let scene = from_scene_file(synthetic(1000, 200, 1), "synthetic").expect("synthetic");
+    let p = Problem::new(&scene, Weights::uniform(), Constraints::default()).expect("satisfiable");
+    let mut g = c.benchmark_group("n1000-m200");
+    g.sample_size(10);
+    g.bench_function("problem-new", |b| {
+        b.iter(|| {
+            black_box(
+                Problem::new(&scene, Weights::uniform(), Constraints::default())
+                    .expect("satisfiable")
+                    .n(),
+            )
+        })
+    });
+    g.bench_function("greedy", |b| {
+        b.iter(|| black_box(greedy(&p.with_weights(p.weights)).reward))
+    });
+    g.bench_function("bound", |b| {
+        b.iter(|| black_box(relax(&p.with_weights(p.weights), None).map(|r| r.bound)))
+    });
+    g.bench_function("mcts-1-iteration", |b| {
+        let cfg = MctsConfig {
+            budget: Budget::iterations(1),
+            ..MctsConfig::default()
+        };
+        b.iter(|| black_box(mcts(&p.with_weights(p.weights), &cfg, None).reward))
+    });
+    let x = greedy(&p).arrangement;
+    let inc = Incremental::new(&p.eval, &x);
+    let moves: Vec<(usize, usize)> = (0..1000)
+        .map(|k| (k, p.candidates[k][(k * 7919) % p.candidates[k].len()]))
+        .collect();
+    g.throughput(criterion::Throughput::Elements(moves.len() as u64));
+    g.bench_function("delta-move-x1000", |b| {
+        b.iter(|| {
+            black_box(
+                moves
+                    .iter()
+                    .map(|&(i, t)| inc.delta_move(i, t))
+                    .sum::<f64>(),
+            )
+        })
+    });
+    g.bench_function("full-reward-x1000", |b| {
+        b.iter(|| black_box((0..1000).map(|_| p.eval.reward(&x)).sum::<f64>()))
+    });
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20).measurement_time(std::time::Duration::from_secs(3));
-    targets = reference, throughput
+    targets = reference, throughput, scale
 }
 criterion_main!(benches);

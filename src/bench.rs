@@ -10,7 +10,7 @@
 //! memory of this process while the row ran (Linux: VmHWM after resetting it through
 //! /proc/self/clear_refs; elsewhere the process's lifetime peak, ru_maxrss).
 
-use crate::constructs::Weights;
+use crate::constructs::{Incremental, Weights};
 use crate::planner::mcts::{Actions, MctsConfig, Rollout, mcts};
 use crate::planner::{
     Budget, Constraints, Plan, PlanOptions, PlannerKind, Problem, greedy, greedy_until, replan,
@@ -270,6 +270,26 @@ fn scale_row(n: usize, m: usize, big: f64, opts: BenchOptions) -> Value {
     let replan_ms = ms(t.elapsed());
     let top = *budgets.last().unwrap_or(&100);
     let (fresh2, _) = timed_mcts(&p2, top, 1);
+    // Incremental ΔR of a move against a full evaluation of R (per call).
+    let (delta_ns, full_ns) = {
+        let x = g.arrangement.clone();
+        let inc = Incremental::new(&p.eval, &x);
+        let moves: Vec<(usize, usize)> = (0..20_000)
+            .map(|k| {
+                let i = (k * 7919) % n;
+                (i, p.candidates[i][(k * 104_729) % p.candidates[i].len()])
+            })
+            .collect();
+        let t = Instant::now();
+        let sum: f64 = moves.iter().map(|&(i, t)| inc.delta_move(i, t)).sum();
+        let delta = t.elapsed().as_secs_f64() * 1e9 / moves.len() as f64;
+        let reps = (200_000 / n).max(3);
+        let t = Instant::now();
+        let total: f64 = (0..reps).map(|_| p.eval.reward(&x)).sum();
+        let full = t.elapsed().as_secs_f64() * 1e9 / reps as f64;
+        std::hint::black_box((sum, total));
+        (delta, full)
+    };
     let (peak_mib, peak_what) = memory::peak(reset);
     let at_top = runs.last().map_or(0.0, |r| r.1);
     let gap = |r: f64| ((bound - r) / bound).max(0.0);
@@ -297,6 +317,7 @@ fn scale_row(n: usize, m: usize, big: f64, opts: BenchOptions) -> Value {
         "replan": {"ms": replan_ms, "reward": re.reward, "fresh_reward": fresh2.reward,
                    "fresh_budget_ms": top, "ratio_to_fresh": re.reward / fresh2.reward,
                    "iterations": re.stats.iterations},
+        "incremental": {"delta_move_ns": delta_ns, "full_reward_ns": full_ns, "full_over_delta": full_ns / delta_ns},
         "peak_rss_mib": peak_mib, "peak_rss_measure": peak_what,
     })
 }
@@ -386,9 +407,22 @@ pub fn render(v: &Value) -> String {
             );
         }
     }
-    s += "\nSynthetic scenes (uniform weights, M = N/5): R / best known R; bound = upper bound on R, gap = (bound − R)/bound\n";
-    s += "     N    M slots  feasible  1st plan   MCTS R/best at budgets (ms taken)              bound     gap     it/s   greedy (ms, R/best)  exact (ms, R/best, cert)  replan (ms, R/fresh)  peak MiB\n";
-    for r in v["synthetic"].as_array().into_iter().flatten() {
+    s += "\nSynthetic scenes (uniform weights, M = N/5). R/best: MCTS R over the best R known at each\n";
+    s += "time budget (ms actually taken); bound: upper bound on R; gap: (bound − R)/bound at the largest budget\n";
+    s += "     N    M  slots  pairs  1st feasible  1st plan  MCTS R/best (ms taken) at budgets               bound     gap    it/s\n";
+    let rows: Vec<&Value> = v["synthetic"].as_array().into_iter().flatten().collect();
+    let label = |r: &Value| {
+        let u = |k: &str| r[k].as_u64().unwrap_or(0);
+        format!(
+            "{:>4}{} {:>4} {:>6} {:>6}",
+            u("n"),
+            if f(&r["big_objects"]) > 0.0 { "b" } else { " " },
+            u("receptacles"),
+            u("slots"),
+            u("pairs")
+        )
+    };
+    for r in &rows {
         let budgets: Vec<String> = r["mcts"]
             .as_array()
             .into_iter()
@@ -403,19 +437,29 @@ pub fn render(v: &Value) -> String {
             })
             .collect();
         let top = r["mcts"].as_array().and_then(|a| a.last()).cloned();
-        let it_s = top.as_ref().map_or(f64::NAN, |t| f(&t["iterations_per_s"]));
         s += &format!(
-            "  {:>4}{} {:>4} {:>5} {:>7.2}ms {:>7.1}ms  {:<46} {:.5}  {:>5.2}%  {:>7.0}   {:>6.1}, {:.4}        {:>6.0}, {:.4}, {:<5}     {:>6.1}, {:.4}        {:>6.1}\n",
-            r["n"],
-            if f(&r["big_objects"]) > 0.0 { "b" } else { " " },
-            r["receptacles"],
-            r["slots"],
+            "  {}  {:>9.2}ms {:>7.1}ms  {:<48} {:.5}  {:>5.2}%  {:>6.0}\n",
+            label(r),
             f(&r["first_feasible_ms"]),
             f(&r["first_plan"]["ms"]),
             budgets.join("  "),
             f(&r["bound"]),
             100.0 * f(&r["gap_at_top_budget"]),
-            it_s,
+            top.as_ref().map_or(f64::NAN, |t| f(&t["iterations_per_s"])),
+        );
+    }
+    s += "\n     N    M  slots  pairs  greedy ms  R/best  exact (ms, R/best, cert)  replan ms  R/fresh  ΔR ns  full R ns  worst ms/budget  peak MiB\n";
+    for r in &rows {
+        let worst = r["mcts"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .map(|b| f(&b["over_budget"]))
+            .chain([f(&r["exact"]["over_budget"])])
+            .fold(0.0, f64::max);
+        s += &format!(
+            "  {}  {:>9.1} {:>7.4}   {:>6.0}, {:.4}, {:<5}    {:>9.1}  {:>7.4} {:>6.0} {:>10.0}  {:>15.3}  {:>8.1}\n",
+            label(r),
             f(&r["greedy"]["ms"]),
             f(&r["greedy"]["ratio_to_best_known"]),
             f(&r["exact"]["ms"]),
@@ -423,6 +467,9 @@ pub fn render(v: &Value) -> String {
             r["exact"]["certified"].as_bool().unwrap_or(false),
             f(&r["replan"]["ms"]),
             f(&r["replan"]["ratio_to_fresh"]),
+            f(&r["incremental"]["delta_move_ns"]),
+            f(&r["incremental"]["full_reward_ns"]),
+            worst,
             f(&r["peak_rss_mib"]),
         );
     }

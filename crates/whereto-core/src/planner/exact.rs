@@ -95,14 +95,38 @@ pub fn solve_exact_from(p: &Problem, time_limit: Option<Duration>, warm: Option<
         timed_out: false,
         scratch: vec![Vec::new(); n + 1],
     };
-    b.dfs(0, p.eval.base);
+    // One node's bound costs about Σ|allowed slots|·(1 + partners) steps: with less time
+    // left than a few of those, the search cannot get anywhere; skip it.
+    let node_cost = Duration::from_nanos(
+        2 * p
+            .candidates
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (c.len() * (1 + p.eval.degree(i))) as u64)
+            .sum::<u64>(),
+    );
+    if b.deadline
+        .is_some_and(|d| Instant::now() + 4 * node_cost > d)
+    {
+        b.timed_out = true;
+    } else {
+        b.dfs(0, p.eval.base);
+    }
     let certified = !b.timed_out;
     let bound = if certified {
         b.best
     } else {
         // The root bound and the relaxation, whichever is tighter (both valid).
-        let root = p.eval.base + b.upper_bound_rest_clean(0);
-        let relaxed = p.relaxation(at(1.0)).map_or(f64::INFINITY, |r| r.bound);
+        // (With the rest of the time, when one node's bound fits in it.)
+        b.deadline = at(0.97);
+        let fits = b.deadline.is_none_or(|d| Instant::now() + node_cost < d);
+        let root = if fits {
+            b.upper_bound_rest_clean(0)
+                .map_or(f64::INFINITY, |u| p.eval.base + u)
+        } else {
+            f64::INFINITY
+        };
+        let relaxed = p.relaxation(at(0.9)).map_or(f64::INFINITY, |r| r.bound);
         if root.is_finite() {
             root.min(relaxed)
         } else {
@@ -187,11 +211,19 @@ fn pen_min_table(p: &Problem) -> PenMin {
 }
 
 impl Bnb<'_, '_> {
-    fn upper_bound_rest(&self, depth: usize) -> f64 {
+    /// The bound of the objects from `depth` on; `None` when the deadline passed while it
+    /// was computed (large problems check it every 32 objects).
+    fn upper_bound_rest(&self, depth: usize) -> Option<f64> {
         let p = self.p;
         let n = p.n();
         let mut ub = 0.0;
         for d in depth..n {
+            if self.check_every == 1
+                && d % 32 == 31
+                && self.deadline.is_some_and(|t| Instant::now() >= t)
+            {
+                return None;
+            }
             let j = p.order[d];
             let mut best = f64::NEG_INFINITY;
             for &s in &p.candidates[j] {
@@ -200,7 +232,7 @@ impl Bnb<'_, '_> {
                 }
             }
             if best == f64::NEG_INFINITY {
-                return f64::NEG_INFINITY; // dead end: nothing fits
+                return Some(f64::NEG_INFINITY); // dead end: nothing fits
             }
             ub += best;
             match &self.pen_min {
@@ -218,11 +250,11 @@ impl Bnb<'_, '_> {
                 }
             }
         }
-        ub
+        Some(ub)
     }
 
     /// The bound of the rest from a clean state (nothing placed).
-    fn upper_bound_rest_clean(&mut self, depth: usize) -> f64 {
+    fn upper_bound_rest_clean(&mut self, depth: usize) -> Option<f64> {
         for s in self.slot_of.iter_mut() {
             *s = UNPLACED;
         }
@@ -250,7 +282,11 @@ impl Bnb<'_, '_> {
             }
             return;
         }
-        if value + self.upper_bound_rest(depth) <= self.best + EPS {
+        let Some(ub) = self.upper_bound_rest(depth) else {
+            self.timed_out = true;
+            return;
+        };
+        if value + ub <= self.best + EPS {
             return;
         }
         let i = p.order[depth];

@@ -14,7 +14,7 @@ use super::witness::Witness;
 use super::{Plan, PlanStats, PlannerKind, Problem};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 const UNPLACED: usize = usize::MAX;
 
@@ -159,6 +159,13 @@ pub fn greedy_until(p: &Problem, deadline: Option<Instant>) -> Plan {
     let start = Instant::now();
     let n = p.n();
     let mut b = Builder::new(p);
+    // The shortlists cost O(Σ|allowed slots|): with less time than that, complete with the
+    // feasible arrangement at once.
+    let work: usize = p.candidates.iter().map(Vec::len).sum();
+    if deadline.is_some_and(|d| Instant::now() + Duration::from_nanos(8 * work as u64) > d) {
+        b.finish_with_witness();
+        return Plan::new(p, b.slot_of, p.order.clone(), stats_of(0, start, n));
+    }
     let mut version = vec![0u32; n];
     let mut heap = BinaryHeap::with_capacity(2 * n);
     let mut order = Vec::with_capacity(n);
@@ -212,7 +219,11 @@ pub fn greedy_until(p: &Problem, deadline: Option<Instant>) -> Plan {
         }
         order.extend(missing);
     }
-    let stats = PlanStats {
+    Plan::new(p, b.slot_of, order, stats_of(evaluated, start, n))
+}
+
+fn stats_of(evaluated: u64, start: Instant, n: usize) -> PlanStats {
+    PlanStats {
         planner: PlannerKind::Greedy,
         seed: None,
         iterations: evaluated,
@@ -222,6 +233,5 @@ pub fn greedy_until(p: &Problem, deadline: Option<Instant>) -> Plan {
         nodes: n as u64,
         polish: None,
         bound: None,
-    };
-    Plan::new(p, b.slot_of, order, stats)
+    }
 }

@@ -164,7 +164,8 @@ pub fn mcts_from(
         }
         seeds.push(p.feasible().to_vec());
     } else {
-        bound = p.relaxation_if_known().map(|r| r.bound);
+        // Small problems: the bound costs next to nothing (its prices are not used).
+        bound = p.relaxation(at(0.05)).map(|r| r.bound);
     }
     // At scale the shortlists (O(Σ|allowed slots|)) come next; with too little time left
     // for them the plan is the best start, unpolished.
@@ -216,17 +217,19 @@ pub fn mcts_from(
         eps,
         prices,
     };
-    // Seeds: the best of them, polished, is the first incumbent.
-    if let Some(mut seed) = seeds
-        .into_iter()
-        .max_by(|a, b| p.eval.reward(a).total_cmp(&p.eval.reward(b)))
-    {
+    // Seeds: each polished (sharing the time up to 75% of the budget); the best is the
+    // first incumbent.
+    let k = seeds.len().max(1) as f64;
+    for (idx, mut seed) in seeds.into_iter().enumerate() {
         let mut value = p.eval.reward(&seed);
         if cfg.polish && !starved {
-            value += super::polish::polish_with(p, &mut seed, s.polish_level, at(0.75)).gain;
+            let share = max_time.map(|t| start + t.mul_f64(0.75 * (idx + 1) as f64 / k));
+            value += super::polish::polish_with(p, &mut seed, s.polish_level, share).gain;
         }
-        s.best = value;
-        s.best_arrangement = seed;
+        if value > s.best {
+            s.best = value;
+            s.best_arrangement = seed;
+        }
     }
     s.nodes.push(Node {
         first: NONE,
@@ -579,7 +582,11 @@ impl Search<'_, '_> {
                 if self.branch_best.len() <= root_edge {
                     self.branch_best.resize(root_edge + 1, f64::NEG_INFINITY);
                 }
-                if r > threshold + 1e-12 {
+                if self.scale && self.cfg.polish && r > self.best - 0.01 * self.best.abs() {
+                    // Scale mode: a rollout near the incumbent differs from it in a few
+                    // objects; repair around those (an iterated local search step).
+                    self.focused_polish(r);
+                } else if r > threshold + 1e-12 {
                     self.branch_best[root_edge] = r;
                     self.scratch.clone_from(&self.slot_of);
                     let mut value = r;
@@ -608,6 +615,24 @@ impl Search<'_, '_> {
             ed.total += r;
         }
         self.reset(n);
+    }
+
+    /// Polish the current rollout around the objects where it differs from the
+    /// incumbent; adopt it when it beats the incumbent.
+    fn focused_polish(&mut self, r: f64) {
+        if self.past() || self.best_arrangement.is_empty() {
+            return;
+        }
+        let focus: Vec<usize> = (0..self.slot_of.len())
+            .filter(|&i| self.slot_of[i] != self.best_arrangement[i])
+            .collect();
+        self.scratch.clone_from(&self.slot_of);
+        let value =
+            r + super::polish::polish_focus(self.p, &mut self.scratch, focus, self.deadline).gain;
+        if value > self.best + 1e-12 {
+            self.best = value;
+            std::mem::swap(&mut self.best_arrangement, &mut self.scratch);
+        }
     }
 
     fn past(&self) -> bool {

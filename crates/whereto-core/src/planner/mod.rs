@@ -194,10 +194,10 @@ fn run(problem: &Problem, opts: PlanOptions<'_>, warm: Option<&[usize]>) -> Plan
         PlannerKind::Exact => solve_exact_from(problem, opts.budget.time, warm),
         PlannerKind::Greedy => greedy_until(problem, deadline),
     };
-    if plan.stats.bound.is_none() {
-        // The bound with what is left of a time budget (it stops at the deadline and is
-        // valid wherever it stops).
-        let left = opts.budget.time.map(|t| start + t.mul_f64(0.98));
+    // The bound with what is left of a time budget (it stops at the deadline and is valid
+    // wherever it stops), when the planner has none and time is left.
+    let left = opts.budget.time.map(|t| start + t.mul_f64(0.9));
+    if plan.stats.bound.is_none() && left.is_none_or(|d| std::time::Instant::now() < d) {
         plan.stats.bound = problem.relaxation(left).map(|r| r.bound);
     }
     plan

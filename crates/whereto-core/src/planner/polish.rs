@@ -143,6 +143,80 @@ pub fn polish_with(
     }
 }
 
+/// Polish only around `focus`: each focused object's best move and best swap with any
+/// object, the objects a change touches joining the focus (at most 32 changes per
+/// focused object). For arrangements that differ from a local optimum in a few objects.
+pub(crate) fn polish_focus(
+    p: &Problem,
+    arrangement: &mut [usize],
+    focus: Vec<usize>,
+    deadline: Option<Instant>,
+) -> PolishStats {
+    let cx = Ctx {
+        p,
+        deadline,
+        pair_bound: (0..p.n())
+            .map(|i| p.eval.pair_coef * p.eval.partners(i).iter().map(|x| x.1.abs()).sum::<f64>())
+            .collect(),
+        prune: Level::affordable(p) == Level::Light,
+    };
+    let n = arrangement.len();
+    let mut occupied = Occupancy::of(p.layout(), p.eval.n_slots, arrangement);
+    let before = p.eval.reward(arrangement);
+    let mut queued = vec![false; n];
+    let mut queue = Vec::with_capacity(focus.len());
+    for i in focus {
+        if i < n && !std::mem::replace(&mut queued[i], true) {
+            queue.push(i);
+        }
+    }
+    let limit = 32 * queue.len() as u32 + 32;
+    let mut moves = 0u32;
+    while let Some(i) = queue.pop() {
+        queued[i] = false;
+        if cx.past() || moves >= limit {
+            break;
+        }
+        let mut best: Best = (EPS, None);
+        best_move(&cx, arrangement, &mut occupied, i, &mut best);
+        let si = arrangement[i];
+        for j in 0..n {
+            let sj = arrangement[j];
+            if j == i || !(p.allowed(i, sj) && p.allowed(j, si)) {
+                continue;
+            }
+            if cx.prune {
+                let e = &p.eval;
+                let du = e.unary(i, sj) + e.unary(j, si) - e.unary(i, si) - e.unary(j, sj);
+                if du + cx.pair_bound[i] + cx.pair_bound[j] <= best.0 {
+                    continue;
+                }
+            }
+            let d = swap_delta(p, arrangement, i, j);
+            if d > best.0 {
+                best = (d, Some(Change::Swap(i, j)));
+            }
+        }
+        if let Some(change) = best.1 {
+            apply(p, arrangement, &mut occupied, change);
+            moves += 1;
+            let touched = match change {
+                Change::Move(a, _) => [a, a],
+                Change::Swap(a, b) | Change::Pair(a, _, b, _) | Change::Eject(a, _, b, _) => [a, b],
+            };
+            for t in touched {
+                if !std::mem::replace(&mut queued[t], true) {
+                    queue.push(t);
+                }
+            }
+        }
+    }
+    PolishStats {
+        moves,
+        gain: p.eval.reward(arrangement) - before,
+    }
+}
+
 #[derive(Debug, Clone, Copy)]
 enum Change {
     Move(usize, usize),
