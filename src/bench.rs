@@ -355,8 +355,8 @@ pub fn run(opts: BenchOptions) -> Value {
             (30, 6, 0.0),
             (100, 20, 0.0),
             (300, 60, 0.0),
-            (1000, 200, 0.0),
             (300, 60, 0.05),
+            (1000, 200, 0.0),
         ]
     };
     let scale_rows: Vec<Value> = sizes

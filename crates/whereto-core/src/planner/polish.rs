@@ -143,9 +143,10 @@ pub fn polish_with(
     }
 }
 
-/// Polish only around `focus`: each focused object's best move and best swap with any
-/// object, the objects a change touches joining the focus (at most 32 changes per
-/// focused object). For arrangements that differ from a local optimum in a few objects.
+/// Polish only around `focus`: each focused object's best move, and its best swap with an
+/// object holding one of its shortlisted slots; the objects a change touches join the
+/// focus (at most 32 changes per focused object). For arrangements that differ from a
+/// local optimum in a few objects.
 pub(crate) fn polish_focus(
     p: &Problem,
     arrangement: &mut [usize],
@@ -179,10 +180,21 @@ pub(crate) fn polish_focus(
         }
         let mut best: Best = (EPS, None);
         best_move(&cx, arrangement, &mut occupied, i, &mut best);
+        // Swaps with the objects holding i's best slots (its shortlist).
         let si = arrangement[i];
-        for j in 0..n {
+        let mut holders: Vec<usize> = Vec::with_capacity(super::problem::SHORTLIST);
+        for &t in p.shortlist().of(i) {
+            if let Some(j) = occupied.owner(p.layout().cells(t as usize)[0] as usize)
+                && j != i
+                && arrangement[j] == t as usize
+                && !holders.contains(&j)
+            {
+                holders.push(j);
+            }
+        }
+        for j in holders {
             let sj = arrangement[j];
-            if j == i || !(p.allowed(i, sj) && p.allowed(j, si)) {
+            if !(p.allowed(i, sj) && p.allowed(j, si)) {
                 continue;
             }
             if cx.prune {
