@@ -1,7 +1,7 @@
 //! Criterion benchmarks of the planners (`cargo bench`). `whereto bench` reports the
 //! same quantities as quality/time ratios in one run.
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use whereto::constructs::{Incremental, Weights};
 use whereto::input::load_scene as load;
@@ -68,18 +68,33 @@ fn scale(c: &mut Criterion) {
             )
         })
     });
+    // Each run on a fresh copy (no shortlist or bound cached from the last), made outside
+    // the timing.
+    let fresh = || p.with_weights(p.weights);
     g.bench_function("greedy", |b| {
-        b.iter(|| black_box(greedy(&p.with_weights(p.weights)).reward))
+        b.iter_batched(
+            fresh,
+            |f| black_box(greedy(&f).reward),
+            BatchSize::LargeInput,
+        )
     });
     g.bench_function("bound", |b| {
-        b.iter(|| black_box(relax(&p.with_weights(p.weights), None).map(|r| r.bound)))
+        b.iter_batched(
+            fresh,
+            |f| black_box(relax(&f, None).map(|r| r.bound)),
+            BatchSize::LargeInput,
+        )
     });
+    let cfg = MctsConfig {
+        budget: Budget::iterations(1),
+        ..MctsConfig::default()
+    };
     g.bench_function("mcts-1-iteration", |b| {
-        let cfg = MctsConfig {
-            budget: Budget::iterations(1),
-            ..MctsConfig::default()
-        };
-        b.iter(|| black_box(mcts(&p.with_weights(p.weights), &cfg, None).reward))
+        b.iter_batched(
+            fresh,
+            |f| black_box(mcts(&f, &cfg, None).reward),
+            BatchSize::LargeInput,
+        )
     });
     let x = greedy(&p).arrangement;
     let inc = Incremental::new(&p.eval, &x);
