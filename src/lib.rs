@@ -7,8 +7,8 @@
 //! plan) and [`safe_write`] (writing files a person named), [`bench`] and [`tui`].
 
 pub use whereto_core::{
-    constructs, dialogue, explain, picture, planner, profile, profiles, questionnaire, scene,
-    situation, text,
+    constructs, dialogue, explain, learn, picture, planner, profile, profiles, questionnaire,
+    scene, situation, text,
 };
 
 pub mod bench;

@@ -73,6 +73,9 @@ pub struct Session {
     pub priors_source: String,
     /// Things the person should be told (fallbacks, ignored facts).
     pub notices: Vec<String>,
+    /// How the person showed they arrange this room (stored demonstrations, then
+    /// `--demo` files, later ones winning per object): what whereto learns from.
+    pub demonstrations: Vec<crate::learn::Demonstration>,
 }
 
 impl Session {
@@ -84,6 +87,7 @@ impl Session {
             config: PlannerConfig::default(),
             priors_source: "curated".into(),
             notices: Vec::new(),
+            demonstrations: Vec::new(),
         }
     }
 
@@ -125,6 +129,7 @@ impl Session {
             config: PlannerConfig::default(),
             priors_source: "curated".into(),
             notices,
+            demonstrations: Vec::new(),
         })
     }
 
