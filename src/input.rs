@@ -177,7 +177,10 @@ pub fn load_scene(id_or_path: &str) -> Result<Scene, SceneError> {
 pub fn scene_file(path: &Path) -> Result<Scene, SceneError> {
     let shown = path.display().to_string();
     match read_bounded(path, scene::MAX_FILE_BYTES) {
-        Ok(bytes) => scene::from_json_bytes(&bytes, &shown),
+        Ok(bytes) => match crate::names_scene::is_names_only(&bytes) {
+            Some(v) => crate::names_scene::scene(&v, &shown),
+            None => scene::from_json_bytes(&bytes, &shown),
+        },
         Err(ReadError::Io(error)) => Err(SceneError::Io { path: shown, error }),
         Err(ReadError::TooLarge { limit, size }) => Err(SceneError::Invalid {
             source_name: shown,

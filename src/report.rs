@@ -151,7 +151,7 @@ pub fn scene_json(scene: &Scene) -> Value {
         .map(|o| {
             json!({
                 "id": o.id, "name": o.name, "size": o.size, "usage": o.usage,
-                "spatial_prior": v3(&o.spatial_prior), "spatial_anchor": o.spatial_anchor, "tags": o.tags,
+                "spatial_prior": o.spatial_prior.as_ref().map(v3), "spatial_anchor": o.spatial_anchor, "tags": o.tags,
             })
         })
         .collect();

@@ -76,6 +76,37 @@ pub struct Session {
     /// How the person showed they arrange this room (stored demonstrations, then
     /// `--demo` files, later ones winning per object): what whereto learns from.
     pub demonstrations: Vec<crate::learn::Demonstration>,
+    /// Where the weights came from.
+    pub weights_origin: WeightsOrigin,
+    /// What [`Session::learn`] learned from the demonstrations.
+    pub learned: Option<crate::learn::Learned>,
+    /// The room's population priors, kept while learned ones are in force.
+    population: Option<Scene>,
+}
+
+/// Where a session's weights come from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum WeightsOrigin {
+    /// A stored person's weights (questionnaire or changes).
+    User,
+    /// `--weights` or `--profile`.
+    Given,
+    /// Nobody's: balanced.
+    Default,
+    /// Inferred from the person's demonstration.
+    Demonstration { confidence: f64 },
+}
+
+impl WeightsOrigin {
+    /// The `weights_source` of `plan --json`.
+    pub fn key(&self) -> &'static str {
+        match self {
+            WeightsOrigin::User => "user",
+            WeightsOrigin::Given => "given",
+            WeightsOrigin::Default => "default",
+            WeightsOrigin::Demonstration { .. } => "demonstration",
+        }
+    }
 }
 
 impl Session {
@@ -88,6 +119,9 @@ impl Session {
             priors_source: "curated".into(),
             notices: Vec::new(),
             demonstrations: Vec::new(),
+            weights_origin: WeightsOrigin::Given,
+            learned: None,
+            population: None,
         }
     }
 
@@ -103,6 +137,7 @@ impl Session {
             (Whose::Weights(w), _) => Session::new(scene, w),
             (Whose::Default, _) => {
                 let mut s = Session::new(scene, Weights::uniform());
+                s.weights_origin = WeightsOrigin::Default;
                 s.notices.push(
                     "no weights given: planning with balanced weights (0.25 each); choose with --weights, --profile or --user"
                         .into(),
@@ -130,6 +165,9 @@ impl Session {
             priors_source: "curated".into(),
             notices,
             demonstrations: Vec::new(),
+            weights_origin: WeightsOrigin::User,
+            learned: None,
+            population: None,
         })
     }
 
@@ -178,6 +216,54 @@ impl Session {
         };
         let outcome = crate::llm::derive_priors(self.priors_scene(), Some(backend), store, &opts);
         self.apply_priors(&outcome);
+    }
+
+    /// Learn from the session's demonstrations: personal priors blended with the room's
+    /// (generalising to the objects not shown by the similarity of their descriptions),
+    /// and — when nobody's weights were given — the weights under which the demonstration
+    /// is closest to optimal. Idempotent: the population priors are kept aside.
+    pub fn learn(&mut self, store: Option<&Store>) {
+        if self.demonstrations.is_empty() {
+            return;
+        }
+        let population = self
+            .population
+            .get_or_insert_with(|| (**self.situation.base()).clone())
+            .clone();
+        let merged = crate::learn::Demonstration::merge(&self.demonstrations);
+        if matches!(
+            self.weights_origin,
+            WeightsOrigin::Default | WeightsOrigin::Demonstration { .. }
+        ) && let Some(inferred) = crate::learn::infer(&population, &merged)
+        {
+            self.situation.set_weights(inferred.weights);
+            self.weights_origin = WeightsOrigin::Demonstration {
+                confidence: inferred.confidence,
+            };
+            self.notices.retain(|n| !n.starts_with("no weights given"));
+            self.notices.push(format!(
+                "weights from your demonstration ({} choices): {} (confidence {:.2})",
+                inferred.choices, inferred.weights, inferred.confidence
+            ));
+        }
+        let similarity = match crate::learning::similarity(&population, store) {
+            Ok((s, _model)) => Some(s),
+            Err(why) => {
+                self.notices.push(format!(
+                    "objects not shown learn nothing from the ones shown: no sentence embeddings ({why})"
+                ));
+                None
+            }
+        };
+        let (scene, learned) =
+            crate::learn::personalize(&population, &self.demonstrations, similarity.as_ref());
+        match self.situation.rebase(scene) {
+            Ok(notices) => self.notices.extend(notices),
+            Err(e) => self
+                .notices
+                .push(format!("the demonstration could not be used: {e}")),
+        }
+        self.learned = Some(learned);
     }
 
     /// The planning problem for the current state.

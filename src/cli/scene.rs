@@ -123,13 +123,14 @@ fn print_scene(scene: &whereto::scene::Scene) {
     }
     println!("\nobjects (usage per week, spatial prior):");
     for o in &scene.objects {
+        let prior = match &o.spatial_prior {
+            Some(p) => format!("({:.2}, {:.2}, {:.2})", p.x, p.y, p.z),
+            None => "none".into(),
+        };
         println!(
-            "  {:<24} {:>5.2}/wk  v* = ({:.2}, {:.2}, {:.2}){}",
+            "  {:<24} {:>5.2}/wk  v* = {prior}{}",
             o.id,
             o.usage,
-            o.spatial_prior.x,
-            o.spatial_prior.y,
-            o.spatial_prior.z,
             o.spatial_anchor
                 .as_ref()
                 .map(|a| format!("  [{}]", clean(a)))

@@ -157,6 +157,22 @@ impl Situation {
         Ok(d.notices)
     }
 
+    /// Replace the room's priors (e.g. with the ones learned from a demonstration); the
+    /// person's preferences stay and are applied again. Returns the notices of
+    /// [`Situation::new`].
+    pub fn rebase(&mut self, base: Scene) -> Result<Vec<String>, SceneError> {
+        let d = derive(&base, &self.preferences.facts)?;
+        self.base = Arc::new(base);
+        self.scene = d.scene;
+        self.constraints = d.constraints;
+        Ok(d.notices)
+    }
+
+    /// Replace the weights (weights inferred from a demonstration, say).
+    pub fn set_weights(&mut self, weights: Weights) {
+        self.preferences.weights = weights;
+    }
+
     /// Replace the questionnaire's weights (after an undo of an answer, say).
     pub fn set_questionnaire(&mut self, questionnaire: Option<Weights>) {
         self.questionnaire = questionnaire;

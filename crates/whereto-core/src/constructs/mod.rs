@@ -45,6 +45,10 @@ pub fn pair_penalty(sigma: f64, d: f64) -> f64 {
     }
 }
 
+/// The f1 term of an object without a spatial prior: every placement is as natural as
+/// any other (names-only scenes, until a demonstration says where it goes).
+pub const NEUTRAL_SPATIAL: f64 = 1.0;
+
 /// f1 term of one object: 1 / (1 + ‖v − v*‖).
 #[inline]
 pub fn spatial_term(position: &Vector3<f64>, prior: &Vector3<f64>) -> f64 {
@@ -75,7 +79,7 @@ pub fn decompose(scene: &Scene, arrangement: &[usize]) -> Vec<[f64; 4]> {
     for i in 0..n {
         let o = &scene.objects[i];
         let rec = scene.slots[arrangement[i]].receptacle;
-        let f1 = spatial_term(pos[i], &o.spatial_prior) / nf;
+        let f1 = o.spatial_term(pos[i]) / nf;
         let f2 = habitual_term(o.usage, umax, scene.receptacles[rec].accessibility) / nf;
         let f3 = if n < 2 {
             1.0
@@ -182,7 +186,7 @@ impl Evaluator {
             }
             let row = &mut self.unary[i * s_count..(i + 1) * s_count];
             for (s, slot) in scene.slots.iter().enumerate() {
-                let f1 = spatial_term(&slot.position, &o.spatial_prior);
+                let f1 = o.spatial_term(&slot.position);
                 let (f2, f4) = per_rec[slot.receptacle];
                 // The same operation order as the published formula (see `decompose`).
                 row[s] = (w[0] * f1 + w[1] * f2 + w[3] * f4) / nf;

@@ -391,7 +391,7 @@ fn tradeoff(cx: &Ctx<'_>, c: Construct, cmp: &Comparison) -> String {
 
 /// The receptacle of the fitting slot nearest to the object's spatial prior.
 fn natural_receptacle(scene: &Scene, object: usize) -> Option<usize> {
-    let prior = scene.objects[object].spatial_prior;
+    let prior = scene.objects[object].spatial_prior?;
     scene.fits[object]
         .iter()
         .map(|&s| {
@@ -413,8 +413,11 @@ fn spatial_evidence(cx: &Ctx<'_>) -> String {
             None => cx.fill("evidence.spatial.natural", &[]),
         };
     }
-    let d = (cx.pos(cx.x, cx.object) - o.spatial_prior).norm();
-    let d_alt = (cx.pos(cx.y, cx.object) - o.spatial_prior).norm();
+    let Some(prior) = o.spatial_prior else {
+        return String::new();
+    };
+    let d = (cx.pos(cx.x, cx.object) - prior).norm();
+    let d_alt = (cx.pos(cx.y, cx.object) - prior).norm();
     let (d, d_alt) = distances(d, d_alt);
     let mut vars = vec![("distance", d), ("distance_alt", d_alt)];
     match anchor {

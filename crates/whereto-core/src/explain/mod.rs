@@ -440,7 +440,7 @@ fn local_reward(
     let o = &scene.objects[object];
     let slot = &scene.slots[s];
     let rec = &scene.receptacles[slot.receptacle];
-    let f1 = crate::constructs::spatial_term(&slot.position, &o.spatial_prior);
+    let f1 = o.spatial_term(&slot.position);
     let f2 = crate::constructs::habitual_term(o.usage, scene.usage_max(), rec.accessibility);
     let f4 = scene.commonsense_score(object, slot.receptacle);
     let mut pen = 0.0;

@@ -62,13 +62,19 @@ impl Demonstration {
             problem,
         };
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let v: Value = serde_json::from_str(text)
-            .map_err(|e| err("(file)", format!("not JSON: {e}")))?;
-        let obj = v
-            .as_object()
-            .ok_or_else(|| err("(file)", "expected a JSON object with \"placements\"".into()))?;
+        let v: Value =
+            serde_json::from_str(text).map_err(|e| err("(file)", format!("not JSON: {e}")))?;
+        let obj = v.as_object().ok_or_else(|| {
+            err(
+                "(file)",
+                "expected a JSON object with \"placements\"".into(),
+            )
+        })?;
         for key in obj.keys() {
-            if !matches!(key.as_str(), "scene" | "placements" | "description" | "person") {
+            if !matches!(
+                key.as_str(),
+                "scene" | "placements" | "description" | "person"
+            ) {
                 return Err(err(
                     key,
                     "unknown field (expected scene, placements, description, person)".into(),
@@ -147,7 +153,11 @@ impl Demonstration {
                     Some(Vector3::new(a[0], a[1], a[2]))
                 }
             };
-            for f in p.as_object().map(|m| m.keys().cloned().collect::<Vec<_>>()).unwrap_or_default() {
+            for f in p
+                .as_object()
+                .map(|m| m.keys().cloned().collect::<Vec<_>>())
+                .unwrap_or_default()
+            {
                 if !matches!(f.as_str(), "object" | "receptacle" | "position") {
                     return Err(err(
                         &field(&f),

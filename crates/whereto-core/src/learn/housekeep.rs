@@ -3,15 +3,11 @@
 //! category, kind of receptacle) by `scenes/derive_housekeep_table.py` and compiled in:
 //! the commonsense evidence for names that map onto Housekeep's categories.
 
-use crate::dialogue::semantic::Embeddings;
 use std::collections::{BTreeMap, BTreeSet};
 use std::sync::OnceLock;
 
 /// The pooled table (`scenes/housekeep_priors.tsv`).
 const TABLE: &str = include_str!("../../../../scenes/housekeep_priors.tsv");
-
-/// A name must be at least this similar to a category (or kind) to use its votes.
-pub const MATCH_FLOOR: f32 = 0.72;
 
 /// The table: (category, kind) → (score, annotator votes).
 #[derive(Debug, Default)]
@@ -80,38 +76,43 @@ impl Table {
             .map(|(s, _)| *s)
     }
 
-    fn best<'a>(
-        e: &Embeddings,
-        text: &str,
-        names: impl Iterator<Item = &'a String>,
-        say: impl Fn(&str) -> String,
-    ) -> Option<(String, f32)> {
-        let lower = text.to_lowercase();
-        let mut best: Option<(String, f32)> = None;
-        for id in names {
-            let s = if say(id) == lower {
-                1.0
-            } else {
-                match e.similarity(text, &say(id)) {
-                    Some(s) => s,
-                    None => continue,
-                }
-            };
-            if best.as_ref().is_none_or(|(_, b)| s > *b) {
-                best = Some((id.clone(), s));
-            }
+    /// The entry of `names` a name maps onto, by words: the whole name ("tea towel" →
+    /// no; "toy vehicle" → `toy_vehicle`), else its head noun, singular or plural, naming
+    /// exactly one entry ("apples" → `apple`, "top shelf" → `shelf`).
+    fn by_words<'a>(name: &str, names: impl Iterator<Item = &'a String> + Clone) -> Option<String> {
+        let words: Vec<String> = name
+            .to_lowercase()
+            .split(|c: char| !c.is_alphanumeric())
+            .filter(|w| !w.is_empty())
+            .map(str::to_string)
+            .collect();
+        let same = |a: &str, b: &str| crate::dialogue::names::word_eq(a, b);
+        let joined = words.join("_");
+        if let Some(hit) = names.clone().find(|n| n.replace(' ', "_") == joined) {
+            return Some(hit.clone());
         }
-        best.filter(|(_, s)| *s >= MATCH_FLOOR)
+        let head = crate::scene::names_only::head_noun(name);
+        let hits: Vec<&String> = names
+            .filter(|n| {
+                let n = n.replace(' ', "_");
+                same(&n, &head) || n.split('_').count() == 1 && same(&n, &head)
+            })
+            .collect();
+        match hits.as_slice() {
+            [one] => Some((*one).clone()),
+            _ => None,
+        }
     }
 
-    /// The Housekeep category an object's name maps onto, with the similarity.
-    pub fn category_of(&self, e: &Embeddings, name: &str) -> Option<(String, f32)> {
-        Self::best(e, name, self.categories.iter(), spoken)
+    /// The Housekeep category an object's name maps onto (by words; `None` if none or
+    /// several).
+    pub fn category_of(&self, name: &str) -> Option<String> {
+        Self::by_words(name, self.categories.iter())
     }
 
-    /// The kind of receptacle a receptacle's name maps onto, with the similarity.
-    pub fn kind_of(&self, e: &Embeddings, name: &str) -> Option<(String, f32)> {
-        Self::best(e, name, self.kinds.iter(), |k| k.to_string())
+    /// The kind of receptacle a receptacle's name maps onto (by words).
+    pub fn kind_of(&self, name: &str) -> Option<String> {
+        Self::by_words(name, self.kinds.iter())
     }
 }
 
@@ -124,11 +125,14 @@ mod tests {
         let t = table();
         assert!(t.len() > 8000, "{} rows", t.len());
         assert!(t.category_names().contains(&"electronic cable".to_string()));
-        let s = t.score("apple", "fridge").expect("apple in the fridge was voted on");
+        let s = t
+            .score("apple", "fridge")
+            .expect("apple in the fridge was voted on");
         assert!((0.0..=1.0).contains(&s));
-        // Without vectors only exact names map.
-        let none = Embeddings::none();
-        assert_eq!(t.category_of(&none, "Apple").map(|c| c.0), Some("apple".into()));
-        assert!(t.category_of(&none, "granny smith").is_none());
+        assert_eq!(t.category_of("Apples").as_deref(), Some("apple"));
+        assert_eq!(t.category_of("toy vehicle").as_deref(), Some("toy_vehicle"));
+        assert!(t.category_of("granny smith").is_none());
+        assert_eq!(t.kind_of("top shelf").as_deref(), Some("shelf"));
+        assert_eq!(t.kind_of("Fridge").as_deref(), Some("fridge"));
     }
 }

@@ -6,5 +6,9 @@
 
 pub mod demo;
 pub mod housekeep;
+pub mod personal;
+pub mod weights;
 
 pub use demo::{DemoError, Demonstration, Placement};
+pub use personal::{Learned, Similarity, personalize};
+pub use weights::{Inferred, infer};

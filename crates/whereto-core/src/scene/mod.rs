@@ -13,6 +13,7 @@
 mod geometry;
 pub mod matching;
 pub mod model;
+pub mod names_only;
 pub mod synthetic;
 mod usage;
 mod validate;
@@ -34,7 +35,8 @@ pub struct Object {
     pub name: String,
     pub size: [f64; 3],
     pub usage: f64,
-    pub spatial_prior: Vector3<f64>,
+    /// v*ᵢ; `None` when the object has none (f1 neutral for it).
+    pub spatial_prior: Option<Vector3<f64>>,
     pub spatial_anchor: Option<String>,
     pub tags: Vec<String>,
 }
@@ -98,6 +100,17 @@ pub struct Scene {
     pub provenance: BTreeMap<String, serde_json::Value>,
     /// The file as given (kept so a scene can be re-written with new priors).
     pub file: SceneFile,
+}
+
+impl Object {
+    /// The f1 term of this object at `position`: 1 / (1 + ‖v − v*‖), or
+    /// [`crate::constructs::NEUTRAL_SPATIAL`] when it has no spatial prior.
+    pub fn spatial_term(&self, position: &Vector3<f64>) -> f64 {
+        match &self.spatial_prior {
+            Some(prior) => crate::constructs::spatial_term(position, prior),
+            None => crate::constructs::NEUTRAL_SPATIAL,
+        }
+    }
 }
 
 impl Scene {

@@ -63,8 +63,9 @@ pub struct ObjectFile {
     pub size: [f64; 3],
     /// Usage frequency uᵢ (uses per week).
     pub usage: f64,
-    /// Spatial prior location v*ᵢ in the room frame (metres).
-    pub spatial_prior: [f64; 3],
+    /// Spatial prior location v*ᵢ in the room frame (metres); `null` when the object
+    /// has none (f1 is then neutral for it: every placement scores the same).
+    pub spatial_prior: Option<[f64; 3]>,
     /// Where the spatial prior comes from (e.g. the anchor it is used at).
     #[serde(default)]
     pub spatial_anchor: Option<String>,

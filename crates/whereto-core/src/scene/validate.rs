@@ -189,15 +189,16 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
                 format!("expected a usage frequency >= 0, got {usage}"),
             ));
         }
-        let mut prior = [0.0; 3];
-        for (k, slot) in prior.iter_mut().enumerate() {
-            *slot = cx.range(
-                &f(&format!("spatial_prior[{k}]")),
-                o.spatial_prior[k],
-                -1000.0,
-                1000.0,
-            )?;
-        }
+        let prior = match o.spatial_prior {
+            None => None,
+            Some(p) => {
+                let mut prior = [0.0; 3];
+                for (k, slot) in prior.iter_mut().enumerate() {
+                    *slot = cx.range(&f(&format!("spatial_prior[{k}]")), p[k], -1000.0, 1000.0)?;
+                }
+                Some(Vector3::from(prior))
+            }
+        };
         let name = o
             .name
             .as_deref()
@@ -209,7 +210,7 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
             name,
             size: o.size,
             usage,
-            spatial_prior: Vector3::from(prior),
+            spatial_prior: prior,
             spatial_anchor: o.spatial_anchor.as_deref().map(clean_name),
             tags: o.tags.iter().map(|t| clean_name(t)).collect(),
         });

@@ -1,0 +1,255 @@
+//! Personal priors from a demonstration, following the paper's Task-1 estimation
+//! ("spatial priors, receptacle accessibility scores, usage frequencies, and object
+//! correlations were estimated from Task 1 placements", §4.3), blended with the
+//! population's priors by shrinkage — the more the person has shown, the more personal
+//! the prior:
+//!
+//! - **v\*** of a shown object: where it was put (the given position, else the middle of
+//!   the receptacle's slots that fit it), `v* = (n·v_shown + κ_v·v_population) / (n + κ_v)`
+//!   with n the number of demonstrations placing it and κ_v = 0.5; an object with no
+//!   population prior takes the shown one.
+//! - **σ** of two shown objects: co-location (the same receptacle: 1, the same surface
+//!   within 0.6 m: 1, the same receptacle elsewhere: 0.7; apart: no evidence),
+//!   `σ = (m·σ_shown + κ_σ·σ_population) / (m + κ_σ)` with κ_σ = 0.5.
+//! - **σ** of an object not shown and a shown one: from the similarity of their
+//!   descriptions ([`crate::scene::names_only::sigma_from_cosine`]): the larger of that
+//!   and the population's σ (a population repulsion, σ < 0, is kept).
+//! - **α** of a receptacle: where the person put the things they use most — the mean of
+//!   uᵢ/u_max of the objects shown in it (the α that maximises their f2),
+//!   `α = (n_r·α_shown + κ_α·α_population) / (n_r + κ_α)` with κ_α = 2; learned only
+//!   when the shown objects' usages differ (else they say nothing about reach).
+//! - **usage** is not inferred from placements (it would turn round the α estimate).
+//!
+//! Reasons travel with the learned values (an affinity's reason, an object's spatial
+//! anchor), so explanations cite the demonstration when it decided.
+
+use super::demo::Demonstration;
+use crate::scene::names_only::sigma_from_cosine;
+use crate::scene::{Affinity, Scene};
+use nalgebra::Vector3;
+use std::collections::BTreeMap;
+
+/// Shrinkage strengths (the population prior counts as this many demonstrations).
+pub const KAPPA_SPATIAL: f64 = 0.5;
+pub const KAPPA_AFFINITY: f64 = 0.5;
+pub const KAPPA_ACCESSIBILITY: f64 = 2.0;
+/// Two shown objects this close on one surface count as together.
+pub const TOGETHER_DISTANCE: f64 = 0.6;
+
+/// Cosine similarity of the objects' descriptions, row-major N×N (from the shell's
+/// sentence embeddings).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Similarity {
+    n: usize,
+    cos: Vec<f32>,
+    heads: Vec<f32>,
+}
+
+impl Similarity {
+    /// `full[i][j]`: the descriptions' cosine; `heads[i][j]`: the head nouns'.
+    pub fn new(full: Vec<Vec<f32>>, heads: Vec<Vec<f32>>) -> Option<Similarity> {
+        let n = full.len();
+        if heads.len() != n || full.iter().chain(&heads).any(|r| r.len() != n) {
+            return None;
+        }
+        Some(Similarity {
+            n,
+            cos: full.into_iter().flatten().collect(),
+            heads: heads.into_iter().flatten().collect(),
+        })
+    }
+
+    pub fn get(&self, i: usize, j: usize) -> (f32, f32) {
+        (self.cos[i * self.n + j], self.heads[i * self.n + j])
+    }
+}
+
+/// What was learned, for reports and explanations.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Learned {
+    /// The receptacle each object was shown in (`None`: not shown).
+    pub shown: Vec<Option<usize>>,
+    /// Where the demonstrations came from.
+    pub sources: String,
+    /// One line per kind of learned value.
+    pub provenance: Vec<String>,
+}
+
+impl Learned {
+    pub fn objects_shown(&self) -> usize {
+        self.shown.iter().flatten().count()
+    }
+}
+
+/// The middle of the receptacle's slots that fit the object (`None`: it fits nowhere
+/// there).
+fn shown_point(scene: &Scene, object: usize, receptacle: usize) -> Option<Vector3<f64>> {
+    let pts: Vec<&Vector3<f64>> = scene.fits[object]
+        .iter()
+        .filter(|&&s| scene.slots[s].receptacle == receptacle)
+        .map(|&s| &scene.slots[s].position)
+        .collect();
+    if pts.is_empty() {
+        return None;
+    }
+    Some(pts.iter().copied().sum::<Vector3<f64>>() / pts.len() as f64)
+}
+
+/// The scene with the person's priors learned from `demos` (in order; later ones win per
+/// object, every one counts as evidence), and what was learned.
+pub fn personalize(
+    base: &Scene,
+    demos: &[Demonstration],
+    similarity: Option<&Similarity>,
+) -> (Scene, Learned) {
+    let n = base.n_objects();
+    let merged = Demonstration::merge(demos);
+    let shown = merged.receptacle_of(n);
+    let mut times = vec![0usize; n];
+    for d in demos {
+        for p in &d.placements {
+            if p.object < n {
+                times[p.object] += 1;
+            }
+        }
+    }
+    let mut scene = base.clone();
+    let mut provenance = Vec::new();
+    let mut unfit = Vec::new();
+
+    // v*: where each shown object was put.
+    let mut points: Vec<Option<Vector3<f64>>> = vec![None; n];
+    for p in &merged.placements {
+        let point = p
+            .position
+            .or_else(|| shown_point(base, p.object, p.receptacle));
+        let Some(point) = point else {
+            unfit.push(base.objects[p.object].name.clone());
+            continue;
+        };
+        points[p.object] = Some(point);
+        let k = times[p.object] as f64;
+        let o = &mut scene.objects[p.object];
+        o.spatial_prior = Some(match base.objects[p.object].spatial_prior {
+            Some(pop) => (point * k + pop * KAPPA_SPATIAL) / (k + KAPPA_SPATIAL),
+            None => point,
+        });
+        o.spatial_anchor = Some(format!(
+            "where you put {}",
+            if crate::explain::is_plural(&base.objects[p.object]) {
+                "them"
+            } else {
+                "it"
+            }
+        ));
+    }
+    if !unfit.is_empty() {
+        provenance.push(format!(
+            "ignored for v*: {} (shown where {} not fit)",
+            unfit.join(", "),
+            if unfit.len() == 1 {
+                "it does"
+            } else {
+                "they do"
+            }
+        ));
+    }
+    provenance.push(format!(
+        "v*: where {} shown object(s) were put, shrunk to the population prior with kappa {KAPPA_SPATIAL}",
+        points.iter().flatten().count()
+    ));
+
+    // σ: co-location of shown pairs, similarity of unshown to shown.
+    let mut sigma: BTreeMap<(usize, usize), f64> =
+        base.affinity.pairs().map(|(i, j, s)| ((i, j), s)).collect();
+    let mut reasons = base.affinity_reasons.clone();
+    let shown_ids: Vec<usize> = (0..n).filter(|&i| shown[i].is_some()).collect();
+    for (a, &i) in shown_ids.iter().enumerate() {
+        for &j in &shown_ids[a + 1..] {
+            let (ri, rj) = (shown[i], shown[j]);
+            let together = match (points[i], points[j]) {
+                _ if ri != rj => None,
+                (Some(pi), Some(pj)) if (pi - pj).norm() <= TOGETHER_DISTANCE => Some(1.0),
+                _ => Some(0.7),
+            };
+            let Some(s_shown) = together else {
+                continue;
+            };
+            let m = times[i].min(times[j]).max(1) as f64;
+            let pop = sigma.get(&(i, j)).copied().unwrap_or(0.0);
+            let s = (m * s_shown + KAPPA_AFFINITY * pop) / (m + KAPPA_AFFINITY);
+            sigma.insert((i, j), s);
+            reasons.insert((i, j), "you put them together".into());
+        }
+    }
+    let mut similar = 0;
+    if let Some(sim) = similarity {
+        for i in (0..n).filter(|&i| shown[i].is_none()) {
+            for &j in &shown_ids {
+                let (full, heads) = sim.get(i, j);
+                let s = sigma_from_cosine(full, heads);
+                if s <= 0.0 {
+                    continue;
+                }
+                let key = (i.min(j), i.max(j));
+                let pop = sigma.get(&key).copied().unwrap_or(0.0);
+                if pop >= 0.0 && s > pop {
+                    sigma.insert(key, s);
+                    reasons.insert(
+                        key,
+                        format!("like the {}, which you put there", base.objects[j].name),
+                    );
+                    similar += 1;
+                }
+            }
+        }
+    }
+    let pairs: Vec<(usize, usize, f64)> = sigma
+        .into_iter()
+        .filter(|(_, s)| *s != 0.0)
+        .map(|((i, j), s)| (i, j, s))
+        .collect();
+    scene.affinity = Affinity::from_pairs(n, &pairs);
+    scene.affinity_reasons = reasons;
+    provenance.push(format!(
+        "sigma: co-location of the shown objects (together 1, same receptacle 0.7), kappa {KAPPA_AFFINITY}; {similar} pair(s) of an unshown object and a similar shown one (similarity of their descriptions)"
+    ));
+
+    // α: where the most-used things went.
+    let umax = base.usage_max();
+    let usages: Vec<f64> = shown_ids.iter().map(|&i| base.objects[i].usage).collect();
+    let informative = umax > 0.0
+        && usages.len() > 1
+        && usages.iter().cloned().fold(f64::INFINITY, f64::min) * 1.5
+            < usages.iter().cloned().fold(0.0, f64::max);
+    if informative {
+        let mut per: BTreeMap<usize, Vec<f64>> = BTreeMap::new();
+        for &i in &shown_ids {
+            if let Some(r) = shown[i] {
+                per.entry(r).or_default().push(base.objects[i].usage / umax);
+            }
+        }
+        for (r, us) in &per {
+            let k = us.len() as f64;
+            let mean = us.iter().sum::<f64>() / k;
+            let pop = base.receptacles[*r].accessibility;
+            scene.receptacles[*r].accessibility = ((k * mean + KAPPA_ACCESSIBILITY * pop)
+                / (k + KAPPA_ACCESSIBILITY))
+                .clamp(0.0, 1.0);
+        }
+        provenance.push(format!(
+            "alpha: of {} receptacle(s), from the usage of what was put there, kappa {KAPPA_ACCESSIBILITY}",
+            per.len()
+        ));
+    } else {
+        provenance.push("alpha: unchanged (the shown objects' usages do not differ)".into());
+    }
+    (
+        scene,
+        Learned {
+            shown,
+            sources: merged.source,
+            provenance,
+        },
+    )
+}

@@ -1,0 +1,147 @@
+//! Weights from a demonstration: the w under which the person's arrangement is closest to
+//! optimal. Each shown object's choice of receptacle is a draw from a softmax of R over
+//! that object's alternatives, the other shown objects staying where they were put:
+//!
+//! P(rᵢ | w) = exp(β·Uᵢ(rᵢ)) / Σ_r exp(β·Uᵢ(r)),  Uᵢ(r) = Σₖ wₖ·gₖ(i, r)
+//!
+//! where gₖ(i, r) is construct k's contribution (as in R: f1, f2, f4 per object over N,
+//! f3's pair penalties with the shown objects over N(N−1)/2) of putting i in r's best slot.
+//! The weights maximise Σᵢ log P(rᵢ | w) + Σₖ log wₖ (a Dirichlet(2) prior: a construct
+//! the demonstration says nothing about stays near the rest) over a 0.05 grid of the
+//! simplex, with the temperature β = N/τ profiled over τ ∈ {0.02, 0.05, 0.1, 0.2}.
+//! Confidence: the posterior mass of the grid within 0.2 (L1) of the best weights.
+//!
+//! The population priors are used here, not the ones learned from the same
+//! demonstration (which would explain it by construction).
+
+use super::demo::Demonstration;
+use crate::constructs::{Weights, habitual_term, pair_penalty};
+use crate::scene::Scene;
+
+/// The inferred weights and how sure the inference is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Inferred {
+    pub weights: Weights,
+    /// Posterior mass near the weights, in [0, 1].
+    pub confidence: f64,
+    /// How many shown objects had a choice (more than one receptacle they fit).
+    pub choices: usize,
+}
+
+const STEP: usize = 20;
+/// At most this many shown objects enter the inference (the first by object order):
+/// enough evidence, and a bounded cost at whole-home scale.
+pub const MAX_CHOICES: usize = 150;
+const TAUS: [f64; 4] = [0.02, 0.05, 0.1, 0.2];
+
+/// The construct contributions g(i, r) for every shown object and receptacle it fits
+/// (`None`: it fits no slot there), with the index of the receptacle it was shown in.
+fn contributions(scene: &Scene, demo: &Demonstration) -> Vec<(usize, Vec<Option<[f64; 4]>>)> {
+    let n = scene.n_objects();
+    let nf = n as f64;
+    let umax = scene.usage_max();
+    let pair_coef = if n > 1 { 2.0 / (nf * (nf - 1.0)) } else { 0.0 };
+    let merged = Demonstration::merge(std::slice::from_ref(demo));
+    let shown = merged.receptacle_of(n);
+    // The slot each shown object stands for: the one of its receptacle nearest its prior
+    // (else the first that fits).
+    let best_slot = |i: usize, r: usize| -> Option<usize> {
+        let o = &scene.objects[i];
+        scene.fits[i]
+            .iter()
+            .copied()
+            .filter(|&s| scene.slots[s].receptacle == r)
+            .max_by(|&a, &b| {
+                o.spatial_term(&scene.slots[a].position)
+                    .total_cmp(&o.spatial_term(&scene.slots[b].position))
+            })
+    };
+    let stand: Vec<Option<usize>> = (0..n)
+        .map(|i| shown[i].and_then(|r| best_slot(i, r)))
+        .collect();
+    merged
+        .placements
+        .iter()
+        .filter(|p| stand[p.object].is_some())
+        .take(MAX_CHOICES)
+        .map(|p| {
+            let i = p.object;
+            let o = &scene.objects[i];
+            let row = (0..scene.n_receptacles())
+                .map(|r| {
+                    let s = best_slot(i, r)?;
+                    let pos = &scene.slots[s].position;
+                    let f1 = o.spatial_term(pos) / nf;
+                    let f2 = habitual_term(o.usage, umax, scene.receptacles[r].accessibility) / nf;
+                    let f3 = -pair_coef
+                        * scene
+                            .partners(i)
+                            .iter()
+                            .filter_map(|&(j, sigma)| {
+                                let t = stand[j]?;
+                                Some(pair_penalty(sigma, (pos - scene.slots[t].position).norm()))
+                            })
+                            .sum::<f64>();
+                    let f4 = scene.commonsense_score(i, r) / nf;
+                    Some([f1, f2, f3, f4])
+                })
+                .collect();
+            (p.receptacle, row)
+        })
+        .collect()
+}
+
+fn log_likelihood(data: &[(usize, Vec<Option<[f64; 4]>>)], w: &[f64; 4], beta: f64) -> f64 {
+    let u = |g: &[f64; 4]| (0..4).map(|k| w[k] * g[k]).sum::<f64>() * beta;
+    let mut ll = 0.0;
+    for (chosen, row) in data {
+        let Some(Some(gc)) = row.get(*chosen) else {
+            continue;
+        };
+        let us: Vec<f64> = row.iter().flatten().map(u).collect();
+        let top = us.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let z: f64 = us.iter().map(|x| (x - top).exp()).sum();
+        ll += u(gc) - top - z.ln();
+    }
+    ll
+}
+
+/// The weights a demonstration implies (`None` when no shown object had a choice).
+pub fn infer(scene: &Scene, demo: &Demonstration) -> Option<Inferred> {
+    let data = contributions(scene, demo);
+    let choices = data
+        .iter()
+        .filter(|(_, row)| row.iter().flatten().count() > 1)
+        .count();
+    if choices == 0 {
+        return None;
+    }
+    let n = scene.n_objects() as f64;
+    let mut grid: Vec<([f64; 4], f64)> = Vec::new();
+    for a in 0..=STEP {
+        for b in 0..=STEP - a {
+            for c in 0..=STEP - a - b {
+                let d = STEP - a - b - c;
+                let w = [a, b, c, d].map(|x| x as f64 / STEP as f64);
+                let prior: f64 = w.iter().map(|x| x.max(1e-3).ln()).sum();
+                let ll = TAUS
+                    .iter()
+                    .map(|tau| log_likelihood(&data, &w, n / tau))
+                    .fold(f64::NEG_INFINITY, f64::max);
+                grid.push((w, ll + prior));
+            }
+        }
+    }
+    let (best, top) = grid.iter().cloned().max_by(|a, b| a.1.total_cmp(&b.1))?;
+    let total: f64 = grid.iter().map(|(_, l)| (l - top).exp()).sum();
+    let near: f64 = grid
+        .iter()
+        .filter(|(w, _)| (0..4).map(|k| (w[k] - best[k]).abs()).sum::<f64>() <= 0.2 + 1e-9)
+        .map(|(_, l)| (l - top).exp())
+        .sum();
+    Some(Inferred {
+        weights: Weights::new(best).ok()?,
+        confidence: (near / total).clamp(0.0, 1.0),
+        choices,
+    })
+}

@@ -1,0 +1,57 @@
+//! Rooms given as a list of names (`scene::names_only`): the shell embeds the names with
+//! the configured sentence-embedding backend (the local model when installed, else the
+//! lexical fallback; `WHERETO_EMBED` chooses) and hands the vectors to the core, which
+//! derives the scene. The backend used is recorded in the scene's provenance.
+
+use crate::dialogue::{Embeddings, VectorKind};
+use crate::embed::{EmbedSettings, Embedder, build_embedder};
+use whereto_core::scene::{Scene, SceneError, from_scene_file, names_only};
+
+/// Whether `bytes` hold a names-only scene (cheap: JSON shape only).
+pub fn is_names_only(bytes: &[u8]) -> Option<serde_json::Value> {
+    let text = std::str::from_utf8(bytes).ok()?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let v: serde_json::Value = serde_json::from_str(text).ok()?;
+    names_only::is_names_only(&v).then_some(v)
+}
+
+/// The vectors of `texts` from the default backend, or none (with the reason) when no
+/// backend can be built.
+fn vectors(texts: &[String]) -> Result<(Embeddings, String), String> {
+    let resolved = EmbedSettings::default()
+        .resolve()
+        .map_err(|e| e.to_string())?;
+    let (embedder, _notices) = build_embedder(&resolved).map_err(|e| e.to_string())?;
+    let kind = crate::chat::vector_kind(embedder.as_ref());
+    let refs: Vec<&str> = texts.iter().map(String::as_str).collect();
+    let vs = embedder.embed(&refs).map_err(|e| e.to_string())?;
+    let mut e = Embeddings::new(kind);
+    for (t, v) in texts.iter().zip(vs) {
+        e.insert(t, v);
+    }
+    Ok((e, embedder.model_id().to_string()))
+}
+
+/// Build the scene of a names-only file.
+pub fn scene(v: &serde_json::Value, source: &str) -> Result<Scene, SceneError> {
+    scene_with(v, source, true)
+}
+
+/// [`scene`], with Housekeep's votes used for commonsense or not.
+pub fn scene_with(
+    v: &serde_json::Value,
+    source: &str,
+    housekeep: bool,
+) -> Result<Scene, SceneError> {
+    let parsed = names_only::parse(v, source)?;
+    let texts = names_only::texts_needed(&parsed);
+    let (e, model) = match vectors(&texts) {
+        Ok(x) => x,
+        Err(why) => (Embeddings::new(VectorKind::None), format!("none ({why})")),
+    };
+    let derived = names_only::derive_with(&parsed, &e, housekeep);
+    let mut file = names_only::to_scene_file(&parsed, &derived, source)?;
+    file.provenance
+        .insert("vectors".into(), serde_json::json!(model));
+    from_scene_file(file, source)
+}
