@@ -17,29 +17,14 @@
 //! comes (λ = 0 is the plain per-object maximum). The auction's final assignment, when
 //! complete, is also a feasible arrangement — a good start for the planners.
 
-use super::Problem;
-use super::problem::TopK;
+use super::problem::{Problem, TopK};
 use crate::constructs::pair_penalty;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
-use std::time::{Duration, Instant};
+use std::sync::Arc;
+use std::time::Instant;
 
-/// An upper bound on R and the prices behind it.
-#[derive(Debug, Clone)]
-pub struct Relaxation {
-    /// Upper bound on R over every feasible arrangement.
-    pub bound: f64,
-    /// The bound without prices (each object at its own best slot).
-    pub bound_unpriced: f64,
-    /// Price of each slot (the sum of its cells' prices), in R units.
-    pub prices: Vec<f64>,
-    /// The auction's assignment when it placed every object (a feasible arrangement).
-    pub assignment: Option<Vec<usize>>,
-    /// Whether the auction reached its final ε (otherwise the deadline stopped it).
-    pub converged: bool,
-    pub phases: u32,
-    pub elapsed: Duration,
-}
+pub use super::relaxation::Relaxation;
 
 /// Largest bids per bidder per phase before a phase is given up: one-cell slots always
 /// settle; with blocks the auction is a heuristic that may cycle.
@@ -523,5 +508,30 @@ impl<'v, 'p, 'a> Auction<'v, 'p, 'a> {
         let n = self.vals.p.n();
         let a: Vec<usize> = self.held[..n].to_vec();
         a.iter().all(|&s| s != usize::MAX).then_some(a)
+    }
+}
+
+impl Problem<'_> {
+    /// The relaxation (bound and prices) within `deadline`: the one computed before when
+    /// it finished, otherwise computed now (the better bound is kept). `None` when the
+    /// deadline leaves no time for any bound.
+    pub(crate) fn relaxation(&self, deadline: Option<Instant>) -> Option<Arc<Relaxation>> {
+        let known = self.relaxation_if_known();
+        if known.as_ref().is_some_and(|r| r.converged) {
+            return known;
+        }
+        let fresh = relax(self, deadline).map(Arc::new);
+        let best = match (known, fresh) {
+            (Some(a), Some(b)) => Some(if b.converged || b.bound < a.bound {
+                b
+            } else {
+                a
+            }),
+            (a, b) => b.or(a),
+        };
+        if let (Ok(mut slot), Some(b)) = (self.relaxation.lock(), &best) {
+            *slot = Some(b.clone());
+        }
+        best
     }
 }

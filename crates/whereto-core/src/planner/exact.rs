@@ -8,9 +8,11 @@
 //! relaxations (ignoring conflicts between unplaced objects, and minimising each pair
 //! independently) can only overestimate R, so pruning on UB ≤ incumbent is safe.
 
+use super::greedy::greedy_until;
 use super::mcts::{MctsConfig, mcts_from};
 use super::occupancy::Occupancy;
-use super::{Budget, Plan, PlanStats, PlannerKind, Problem, greedy_until};
+use super::problem::Problem;
+use super::types::{Budget, Plan, PlanStats, PlannerKind};
 use crate::constructs::pair_penalty;
 use std::time::{Duration, Instant};
 

@@ -10,8 +10,9 @@
 //! only when the shortlist cannot decide. "Leaves room" is kept by a completion witness
 //! ([`super::witness`]), exact for one-cell slots.
 
+use super::problem::Problem;
+use super::types::{Plan, PlanStats, PlannerKind};
 use super::witness::Witness;
-use super::{Plan, PlanStats, PlannerKind, Problem};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::time::{Duration, Instant};

@@ -18,7 +18,8 @@
 
 use super::occupancy::Occupancy;
 use super::polish::Level;
-use super::{Budget, Plan, PlanStats, PlannerKind, Problem, Progress};
+use super::problem::Problem;
+use super::types::{Budget, DEFAULT_ITERATIONS, Plan, PlanStats, PlannerKind, Progress};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::time::{Duration, Instant};
@@ -67,7 +68,7 @@ impl Default for MctsConfig {
     fn default() -> Self {
         MctsConfig {
             seed: 7,
-            budget: Budget::iterations(super::DEFAULT_ITERATIONS),
+            budget: Budget::iterations(DEFAULT_ITERATIONS),
             c: std::f64::consts::FRAC_1_SQRT_2,
             rollout: Rollout::EpsilonGreedy(0.5),
             normalise_q: true,

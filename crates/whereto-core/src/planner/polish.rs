@@ -12,8 +12,8 @@
 //! (the pair terms of an object can change R by at most c·Σ|σ|). The deadline is checked
 //! inside every loop.
 
-use super::Problem;
 use super::occupancy::Occupancy;
+use super::problem::Problem;
 use std::time::Instant;
 
 const UNPLACED: usize = usize::MAX;

@@ -1,12 +1,11 @@
 //! A planning problem: scene + weights + hard constraints, with precomputed tables.
 
-use super::bound::Relaxation;
 use super::occupancy::Layout;
+use super::relaxation::Relaxation;
 use crate::constructs::{Evaluator, Weights};
 use crate::scene::Scene;
 use crate::scene::matching::{ARRANGE_NODES, Arranged, arrange};
 use std::sync::{Arc, Mutex, OnceLock};
-use std::time::Instant;
 
 /// Hard constraints a person stated: pins (object must go in receptacle) and bans
 /// (object must not go in receptacle). Indices into the scene.
@@ -82,7 +81,7 @@ pub struct Problem<'a> {
     shortlist: Arc<OnceLock<Shortlist>>,
     /// The relaxation bound and its prices (lazily built, redone with more time when a
     /// deadline cut it short; weight-dependent).
-    relaxation: Arc<Mutex<Option<Arc<Relaxation>>>>,
+    pub(super) relaxation: Arc<Mutex<Option<Arc<Relaxation>>>>,
 }
 
 /// Per object the `SHORTLIST` allowed slots with the largest unary term, best first (ties
@@ -280,29 +279,6 @@ impl<'a> Problem<'a> {
 
     pub(crate) fn shortlist(&self) -> &Shortlist {
         self.shortlist.get_or_init(|| build_shortlist(self))
-    }
-
-    /// The relaxation (bound and prices) within `deadline`: the one computed before when
-    /// it finished, otherwise computed now (the better bound is kept). `None` when the
-    /// deadline leaves no time for any bound.
-    pub(crate) fn relaxation(&self, deadline: Option<Instant>) -> Option<Arc<Relaxation>> {
-        let known = self.relaxation_if_known();
-        if known.as_ref().is_some_and(|r| r.converged) {
-            return known;
-        }
-        let fresh = super::bound::relax(self, deadline).map(Arc::new);
-        let best = match (known, fresh) {
-            (Some(a), Some(b)) => Some(if b.converged || b.bound < a.bound {
-                b
-            } else {
-                a
-            }),
-            (a, b) => b.or(a),
-        };
-        if let (Ok(mut slot), Some(b)) = (self.relaxation.lock(), &best) {
-            *slot = Some(b.clone());
-        }
-        best
     }
 
     /// The relaxation if it has been computed.

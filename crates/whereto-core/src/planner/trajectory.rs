@@ -4,7 +4,7 @@
 //! object in a free slot first). "Free" is about cells: a slot is free for an object when
 //! no other object holds any of its cells.
 
-use super::Plan;
+use super::types::Plan;
 use crate::scene::Scene;
 use crate::scene::matching::{ARRANGE_NODES, Arranged, arrange, perfect_matching};
 

@@ -6,8 +6,8 @@
 //! room has slack. With blocks it is sound: a refusal falls back to the block search
 //! ([`crate::scene::matching::arrange`]) before it is final.
 
-use super::Problem;
 use super::occupancy::Occupancy;
+use super::problem::Problem;
 use crate::scene::matching::{Arranged, arrange};
 
 /// Node limit of the block search behind a refused commit.
