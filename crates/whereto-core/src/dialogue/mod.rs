@@ -5,6 +5,7 @@
 //! Nothing here does IO: the REPL and the TUI drive [`machine::Conversation::handle`]
 //! and carry out the [`machine::Effect`]s it returns.
 
+mod examples;
 pub mod intent;
 pub mod machine;
 pub mod names;

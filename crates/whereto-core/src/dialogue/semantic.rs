@@ -258,7 +258,7 @@ pub fn vocabulary(scene: &Scene) -> Vec<String> {
     for (_, phrases) in CONSTRUCT_PHRASES {
         out.extend(phrases.iter().map(|p| p.to_string()));
     }
-    out.extend(super::parse::EXAMPLES.iter().map(|e| e.to_string()));
+    out.extend(super::examples::EXAMPLES.iter().map(|e| e.to_string()));
     let mut seen = BTreeSet::new();
     out.retain(|t| seen.insert(key(t)));
     out

@@ -2,12 +2,12 @@
 //! "prefer A to B", "A more than anything" (the most important), and relations: "A as
 //! important as B", "A twice as important as B".
 
-use super::Context;
 use super::constructs::{consume, described, mentions};
 use super::reading::{How, Part, descriptive, finish, less, more};
+use super::reading_types::Context;
+use super::reading_types::{Reading, refuse_with};
 use super::weight_words::LESS;
 use super::words::{find, has};
-use super::{Reading, refuse_with};
 use crate::constructs::Construct;
 use crate::dialogue::intent::{Direction, Intent};
 

@@ -3,7 +3,7 @@
 //! descriptions the lexicon does not know, similarity to each construct's description
 //! ([`crate::dialogue::semantic::CONSTRUCT_PHRASES`]).
 
-use super::Context;
+use super::reading_types::Context;
 use super::words::join;
 use crate::constructs::Construct::{self, Commonsense, Habitual, Semantic, Spatial};
 use crate::dialogue::semantic::constructs_by_similarity;

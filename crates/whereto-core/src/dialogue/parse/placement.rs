@@ -4,9 +4,9 @@
 //! anywhere").
 
 use super::constructs::mentions;
+use super::reading_types::{Context, Reading, refuse_with};
 use super::spans::{Found, content, object_of, split_prep, with_object, with_pair};
 use super::words::{find, starts};
-use super::{Context, Reading, refuse_with};
 use crate::dialogue::intent::Intent;
 
 #[derive(Clone, Copy, PartialEq)]

@@ -2,9 +2,9 @@
 //! "wouldn't the kettle be better in the drawers?", "could the cleaner go under the
 //! sink?", "where did you put the bananas?".
 
+use super::reading_types::{Context, Reading, refuse_with};
 use super::spans::{content, split_prep, with_object, with_pair, with_place};
 use super::words::{find, starts};
-use super::{Context, Reading, refuse_with};
 use crate::dialogue::intent::Intent;
 
 /// Leads of a "why not there?" question.

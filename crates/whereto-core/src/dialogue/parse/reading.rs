@@ -3,8 +3,8 @@
 //! constructs.
 
 use super::constructs::LEXICON;
+use super::reading_types::{Choice, NotUnderstood, Question, Reading, refuse_with};
 use super::weight_words::NOT_DESCRIPTIVE;
-use super::{Choice, NotUnderstood, Question, Reading, refuse_with};
 use crate::constructs::Construct;
 use crate::dialogue::intent::{Direction, Intent, WeightChange, check_consistent};
 use crate::dialogue::semantic::gloss;

@@ -3,8 +3,8 @@
 //! (words, plurals, typos), then sentence-embedding similarity ("the cleaning stuff",
 //! "mantelpiece"), then tags ("the fruit"). Two close candidates become a question back.
 
+use super::reading_types::{Choice, Context, NotUnderstood, Question, Reading, refuse_with};
 use super::words::{join, starts};
-use super::{Choice, Context, NotUnderstood, Question, Reading, refuse_with};
 use crate::dialogue::intent::Intent;
 use crate::dialogue::names::{Kind, NameError, by_tag, candidates, content_words, nearest};
 use crate::dialogue::semantic::{object_texts, ranked, receptacle_texts};

@@ -1,9 +1,9 @@
 //! Usage facts: "I use the tea towel every day", "I barely ever use the kettle", "like 5
 //! times a day", "every evening", "once a month", "every day, many times".
 
+use super::reading_types::{Context, NotUnderstood, Reading, refuse, refuse_with};
 use super::spans::{content, with_object};
 use super::words::starts;
-use super::{Context, NotUnderstood, Reading, refuse, refuse_with};
 use crate::dialogue::intent::{Intent, MAX_PER_WEEK};
 
 /// Verbs of using something; a frequency without one of these is not a usage fact

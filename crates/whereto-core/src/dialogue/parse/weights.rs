@@ -7,11 +7,11 @@
 use super::compare::{comparative, relation};
 use super::constructs::{Mention, consume, described, mentions};
 use super::reading::{How, Part, ask, descriptive, finish, more_or_less_of_what};
+use super::reading_types::{Context, NotUnderstood, Reading, refuse_with};
 use super::weight_words::{
     BOTTOM, LESS, LESS_OR_ZERO, MORE, NEGATIVE, STRONG, STRONG_MORE, TOP, WEAK, ZERO,
 };
 use super::words::has;
-use super::{Context, NotUnderstood, Reading, refuse_with};
 use crate::constructs::Construct;
 use crate::dialogue::intent::{Direction, Intent};
 
