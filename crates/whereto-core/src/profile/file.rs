@@ -5,7 +5,7 @@
 use super::derive::derive;
 use super::event::{Change, Event, EventId, Source, weights_from_json};
 use super::time::is_rfc3339;
-use super::validate_user_name;
+use super::user_name::validate_user_name;
 use crate::constructs::Weights;
 use crate::questionnaire::{Answers, item_index};
 use serde_json::{Map, Value};
