@@ -1,9 +1,9 @@
 //! Choosing the chat backend for a resolved `--llm` choice. Kept apart from
 //! [`super::client`] and [`super::replay`] so neither imports the other's module for it.
 
-use super::LlmError;
 use super::client::{ChatBackend, HttpBackend};
 use super::config::{LlmChoice, ResolvedLlm};
+use super::error::LlmError;
 use super::replay::{RecordingBackend, ReplayBackend};
 
 /// The backend for a resolved `--llm` choice; `None` for `off`.

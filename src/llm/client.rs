@@ -3,8 +3,9 @@
 //! [`super::backend::build_backend`].
 
 use super::config::LlmConfig;
+use super::error::{LlmError, Problem};
 use super::redact::Redactor;
-use super::{LlmError, Problem, sanitize_snippet};
+use crate::text::sanitize_snippet;
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 use sha2::{Digest, Sha256};

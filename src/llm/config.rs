@@ -21,7 +21,7 @@
 //! and is held in a [`Secret`] that prints as `[redacted]`. (The clap arguments live in
 //! the binary, `src/cli/llm_args.rs`; they convert into [`LlmOptions`].)
 
-use super::LlmError;
+use super::error::LlmError;
 use serde::Deserialize;
 use std::fmt;
 use std::path::{Path, PathBuf};

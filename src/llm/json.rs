@@ -4,7 +4,8 @@
 //! wrong. The working mode is remembered per (base URL, model) for the process.
 
 use super::client::{ChatBackend, ChatMessage, ChatRequest, mentions_response_format};
-use super::{LlmError, Problem, sanitize_snippet};
+use super::error::{LlmError, Problem};
+use crate::text::sanitize_snippet;
 use serde_json::{Value, json};
 use std::collections::HashMap;
 use std::sync::{Mutex, OnceLock};

@@ -23,7 +23,6 @@ pub mod prompt;
 pub mod redact;
 pub mod replay;
 
-use crate::text::sanitize_snippet;
 pub use backend::build_backend;
 pub use cache::{MemoryCache, PriorCache, cache_key};
 pub use client::{ChatBackend, ChatMessage, ChatReply, ChatRequest, HttpBackend, request_hash};

@@ -7,8 +7,8 @@ use super::cache::{PriorCache, cache_key};
 use super::client::{ChatBackend, hex_sha256};
 use super::json::{FormatMode, json_messages, json_request};
 use super::prompt::{COMMONSENSE_TEMPLATE, Template, data_json, render};
-use super::sanitize_snippet;
 use crate::scene::Scene;
+use crate::text::sanitize_snippet;
 use serde_json::{Map, Value, json};
 use std::collections::{BTreeMap, BTreeSet};
 

@@ -9,7 +9,8 @@
 //! response-format fallback replays too.
 
 use super::client::{ChatBackend, ChatReply, ChatRequest, error_detail, request_hash};
-use super::{LlmError, Problem, sanitize_snippet};
+use super::error::{LlmError, Problem};
+use crate::text::sanitize_snippet;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::io::Write;
