@@ -7,7 +7,7 @@
 //! length with an attention mask (masked keys get weight exactly 0 there), without the
 //! padding work.
 
-use super::EmbedError;
+use super::error::EmbedError;
 use nalgebra::{DMatrix, DMatrixView, DVector};
 use safetensors::{Dtype, SafeTensors};
 use serde_json::Value;

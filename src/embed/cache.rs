@@ -3,7 +3,8 @@
 //! [`EmbedCache`] (table `embed_cache`, see `store::embed_cache`); [`MemoryEmbedCache`]
 //! is the in-process one.
 
-use super::{EmbedError, Embedder};
+use super::embedder::Embedder;
+use super::error::EmbedError;
 use std::cell::Cell;
 use std::collections::HashMap;
 use std::sync::Mutex;

@@ -11,7 +11,7 @@
 //! archive), files are created exclusively (never through an existing link), and a
 //! target that is a symbolic link is refused.
 
-use super::EmbedError;
+use super::error::EmbedError;
 use super::http::Runner;
 use super::local::{MODEL_FILES, MODEL_NAME};
 use crate::llm::config::Backoff;

@@ -3,7 +3,9 @@
 //! word is hashed (FNV-1a, with a sign bit) into a fixed number of dimensions, so
 //! [`super::cosine`] of two texts measures their shared words. No model, no network.
 
-use super::{EmbedError, Embedder, l2_normalize};
+use super::embedder::Embedder;
+use super::error::EmbedError;
+use super::vector::l2_normalize;
 
 /// Dimensions of a lexical vector.
 pub const DIMENSIONS: usize = 512;

@@ -3,8 +3,10 @@
 //! `config.json`, `tokenizer.json` and `model.safetensors`.
 
 use super::bert::{Bert, BertConfig};
+use super::embedder::Embedder;
+use super::error::EmbedError;
 use super::tokenizer::WordPiece;
-use super::{EmbedError, Embedder, l2_normalize};
+use super::vector::l2_normalize;
 use sha2::{Digest, Sha256};
 use std::io::Read;
 use std::path::{Path, PathBuf};

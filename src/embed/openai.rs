@@ -7,8 +7,10 @@
 //! not, a timeout once. The reply is untrusted: count, dimension and finiteness are
 //! checked, and every vector is normalised here.
 
+use super::embedder::Embedder;
+use super::error::EmbedError;
 use super::http::Runner;
-use super::{EmbedError, Embedder, l2_normalize};
+use super::vector::l2_normalize;
 use crate::llm::client::{connect_detail, error_detail, retry_after};
 use crate::llm::{LlmConfig, Problem};
 use crate::text::sanitize_snippet;

@@ -6,10 +6,11 @@
 //! server settings (base URL, `OPENAI_API_KEY`, timeouts, retries) are the chat
 //! client's, resolved the same way.
 
+use super::embedder::Embedder;
+use super::error::EmbedError;
 use super::lexical::{LexicalEmbedder, fallback_notice};
 use super::local::{LocalEmbedder, MODEL_NAME, model_dir};
 use super::openai::{DEFAULT_OLLAMA_MODEL, DEFAULT_OPENAI_MODEL, OpenAiEmbedder};
-use super::{EmbedError, Embedder};
 use crate::llm::config::default_config_path;
 use crate::llm::{LlmChoice, LlmConfig, LlmOptions};
 use serde::Deserialize;

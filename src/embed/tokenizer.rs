@@ -42,8 +42,8 @@ pub struct WordPiece {
 
 impl WordPiece {
     /// Parse `tokenizer.json` text; `file` names it in errors.
-    pub fn from_json(text: &str, file: &Path) -> Result<Self, super::EmbedError> {
-        let bad = |d: String| super::EmbedError::bad_file(file, d);
+    pub fn from_json(text: &str, file: &Path) -> Result<Self, super::error::EmbedError> {
+        let bad = |d: String| super::error::EmbedError::bad_file(file, d);
         let v: Value = serde_json::from_str(text)
             .map_err(|e| bad(format!("not valid JSON ({e}); is it a tokenizer.json?")))?;
         let model = v

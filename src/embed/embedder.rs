@@ -1,0 +1,50 @@
+//! The [`Embedder`] trait every backend implements.
+
+use super::error::EmbedError;
+
+/// Something that turns texts into sentence embeddings.
+pub trait Embedder {
+    /// One L2-normalised vector per text, in order. All vectors of one backend have the
+    /// same dimension.
+    fn embed(&self, texts: &[&str]) -> Result<Vec<Vec<f32>>, EmbedError>;
+
+    /// The backend's identity, used as a cache key: changes whenever the vectors would
+    /// (e.g. `local:all-MiniLM-L6-v2:<digest>`, `openai:<base URL>:<model>`, `lexical:v1:512`).
+    fn model_id(&self) -> &str;
+
+    /// The vector length, when known before the first call.
+    fn dimension(&self) -> Option<usize> {
+        None
+    }
+
+    /// One text.
+    fn embed_one(&self, text: &str) -> Result<Vec<f32>, EmbedError> {
+        self.embed(&[text])?
+            .pop()
+            .ok_or_else(|| EmbedError::Config("the backend returned no vector".into()))
+    }
+}
+
+impl<E: Embedder + ?Sized> Embedder for Box<E> {
+    fn embed(&self, texts: &[&str]) -> Result<Vec<Vec<f32>>, EmbedError> {
+        (**self).embed(texts)
+    }
+    fn model_id(&self) -> &str {
+        (**self).model_id()
+    }
+    fn dimension(&self) -> Option<usize> {
+        (**self).dimension()
+    }
+}
+
+impl<E: Embedder + ?Sized> Embedder for &E {
+    fn embed(&self, texts: &[&str]) -> Result<Vec<Vec<f32>>, EmbedError> {
+        (**self).embed(texts)
+    }
+    fn model_id(&self) -> &str {
+        (**self).model_id()
+    }
+    fn dimension(&self) -> Option<usize> {
+        (**self).dimension()
+    }
+}
