@@ -1,9 +1,9 @@
 //! Answers that change nothing: why an object is where it is, why not somewhere else,
 //! what moved in the last replan, the weights and facts in force.
 
+use super::conversation::{Conversation, print};
+use super::events::Effect;
 use super::format::{at_place, fmt_num, fmt_r, weights_line};
-use super::{Conversation, print};
-use crate::dialogue::machine::Effect;
 use crate::explain::{self, ExplainError};
 use crate::situation::Situation;
 

@@ -2,11 +2,12 @@
 //! recorded with the person's words; questions go to the answers.
 
 use super::changes::{rank, relate, reweight, set_weight, what_matters, zeroed};
+use super::conversation::{Conversation, State, print};
+use super::events::Effect;
 use super::format::{
     at_place, describe_change, fmt_num, help_text, object_name, same_weights, weights_diff,
     weights_line,
 };
-use super::{Conversation, Effect, State, print};
 use crate::constructs::Weights;
 use crate::dialogue::intent::Intent;
 use crate::explain::{is_plural, usage_words};
