@@ -16,7 +16,7 @@ pub struct ChatArgs {
     #[command(flatten)]
     pub llm: super::llm_args::LlmArgs,
     #[command(flatten)]
-    pub embed: super::model::EmbedArgs,
+    pub embed: super::embed_args::EmbedArgs,
 }
 
 pub fn run(args: &ChatArgs, db: &Path) -> Result<()> {

@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod chat;
 pub mod common;
+pub mod embed_args;
 pub mod eval;
 pub mod explain;
 pub mod llm_args;
@@ -11,6 +12,7 @@ pub mod plan;
 pub mod priors;
 pub mod profile;
 pub mod questionnaire;
+pub mod reported;
 pub mod scene;
 pub mod tui;
 
@@ -18,6 +20,8 @@ use clap::{CommandFactory, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use whereto::store::Store;
+
+pub use reported::Reported;
 
 /// What `--help` ends with.
 const AFTER_HELP: &str = "\
@@ -76,18 +80,6 @@ pub enum Command {
     /// The sentence-embedding model: install, status, similarity.
     Model(model::ModelArgs),
 }
-
-/// An error that the command has already reported on stderr: exit 1, say nothing more.
-#[derive(Debug)]
-pub struct Reported;
-
-impl std::fmt::Display for Reported {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("(reported above)")
-    }
-}
-
-impl std::error::Error for Reported {}
 
 /// Parse the command line, run it, and report errors on stderr.
 pub fn main() -> ExitCode {

@@ -90,7 +90,7 @@ pub fn run_to(
     }
     if outcome.error.is_some() {
         // Already said above: exit 1 without repeating it.
-        return Err(super::Reported.into());
+        return Err(super::reported::Reported.into());
     }
     if let Some(path) = &args.write {
         write_scene(&scene, &outcome, path)?;

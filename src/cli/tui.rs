@@ -24,7 +24,7 @@ pub struct TuiArgs {
     #[command(flatten)]
     pub llm: super::llm_args::LlmArgs,
     #[command(flatten)]
-    pub embed: super::model::EmbedArgs,
+    pub embed: super::embed_args::EmbedArgs,
 }
 
 impl Default for PlannerArgs {
