@@ -3,7 +3,9 @@
 //! not hold `dim` finite numbers is ignored (the vector is recomputed and the row
 //! replaced), never trusted.
 
-use super::{Result, Store, now_rfc3339};
+use super::clock::now_rfc3339;
+use super::db::Store;
+use super::error::Result;
 use crate::embed::EmbedCache;
 use rusqlite::{OptionalExtension, params};
 

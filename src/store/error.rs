@@ -84,6 +84,19 @@ pub enum StoreError {
         field: String,
         message: String,
     },
+    #[error("{}", unknown_demo_message(user, *id, known))]
+    UnknownDemo {
+        user: String,
+        id: i64,
+        /// The ids of the user's demonstrations in force.
+        known: Vec<i64>,
+    },
+    #[error(
+        "demonstration #{id} of user '{}' is {why}; `whereto demo list --user {}` shows those in force",
+        snippet(user),
+        snippet(user)
+    )]
+    DemoNotInForce { user: String, id: i64, why: String },
     #[error("corrupt event {id} in the database: {message}")]
     CorruptEvent { id: i64, message: String },
     #[error(transparent)]
@@ -106,6 +119,21 @@ fn unknown_user_message(name: &str, known: &[String]) -> String {
     } else {
         let known: Vec<String> = known.iter().map(|k| snippet(k)).collect();
         format!("unknown user '{name}'; known users: {}", known.join(", "))
+    }
+}
+
+fn unknown_demo_message(user: &str, id: i64, known: &[i64]) -> String {
+    let user = snippet(user);
+    if known.is_empty() {
+        format!(
+            "user '{user}' has no demonstration #{id}; they have none yet (add one with whereto demo add --user {user} --scene SCENE FILE)"
+        )
+    } else {
+        let known: Vec<String> = known.iter().map(|k| format!("#{k}")).collect();
+        format!(
+            "user '{user}' has no demonstration #{id}; theirs are: {}",
+            known.join(", ")
+        )
     }
 }
 

@@ -1,6 +1,7 @@
 use super::*;
+use crate::constructs::Weights;
 use crate::questionnaire::{Answers, ITEMS, weights_from_answers};
-use serde_json::json;
+use serde_json::{Value, json};
 
 const P24: [u8; 12] = [4, 4, 5, 5, 5, 5, 2, 2, 3, 1, 1, 1];
 
@@ -409,4 +410,196 @@ fn weights_for_explains_missing_weights() {
         s.weights_for("p24", Some("kitchen")).unwrap(),
         p24_weights()
     );
+}
+
+fn kitchen() -> crate::scene::Scene {
+    crate::scene::reference("kitchen")
+        .expect("a reference scene")
+        .expect("valid")
+}
+
+fn demo_of(scene: &crate::scene::Scene, pairs: &[(&str, &str)]) -> crate::learn::Demonstration {
+    let list: Vec<Value> = pairs
+        .iter()
+        .map(|(o, r)| json!({"object": o, "receptacle": r}))
+        .collect();
+    let text = json!({"placements": list}).to_string();
+    crate::learn::Demonstration::parse(&text, scene, "test").unwrap()
+}
+
+#[test]
+fn demonstrations_add_list_delete_and_undo() {
+    let s = store_with_p24();
+    let k = kitchen();
+    let a = s
+        .add_demo(
+            "p24",
+            &k,
+            &demo_of(&k, &[("apples", "fridge_interior")]),
+            Source::Manual,
+            Some("a.json"),
+        )
+        .unwrap();
+    let b = s
+        .add_demo(
+            "p24",
+            &k,
+            &demo_of(
+                &k,
+                &[("cutlery", "drawers"), ("Bananas", "fridge_interior")],
+            ),
+            Source::Manual,
+            None,
+        )
+        .unwrap();
+    let ids = |v: Vec<StoredDemo>| v.into_iter().map(|d| d.id).collect::<Vec<_>>();
+    assert_eq!(ids(s.demos("p24", Some("kitchen")).unwrap()), [a, b]);
+    assert!(s.demos("p24", Some("living_room")).unwrap().is_empty());
+    let st = s.state("p24", Some("kitchen")).unwrap();
+    assert_eq!(st.demonstrations.len(), 2);
+    assert_eq!(st.demonstrations[1].placements[1].object, "bananas");
+    assert_eq!(st.weights, Some(p24_weights()), "weights untouched");
+    let h = s.history("p24").unwrap();
+    assert_eq!(h[h.len() - 2].scope.as_deref(), Some("kitchen"));
+    assert_eq!(h[h.len() - 2].words.as_deref(), Some("a.json"));
+
+    let gone = s.delete_demo("p24", a, Source::Manual).unwrap();
+    assert_eq!(gone.id, a);
+    assert_eq!(ids(s.demos("p24", None).unwrap()), [b]);
+    assert_eq!(
+        s.demo("p24", a).unwrap().status,
+        DemoStatus::Deleted { by: a + 2 }
+    );
+    let e = s.delete_demo("p24", a, Source::Manual).unwrap_err();
+    assert!(matches!(e, StoreError::DemoNotInForce { .. }), "{e}");
+    assert!(e.to_string().contains("deleted (event #"), "{e}");
+    let e = s.delete_demo("p24", 1, Source::Manual).unwrap_err();
+    assert!(
+        e.to_string().contains("no demonstration #1; theirs are: #"),
+        "{e}"
+    );
+    // Undo the delete, then the second add.
+    s.undo_last("p24", None, Source::Manual, None).unwrap();
+    assert_eq!(ids(s.demos("p24", None).unwrap()), [a, b]);
+    s.undo_last("p24", None, Source::Manual, None).unwrap();
+    assert_eq!(ids(s.demos("p24", None).unwrap()), [a]);
+    assert_eq!(s.demo("p24", b).unwrap().status, DemoStatus::Undone);
+    assert_eq!(s.demo("p24", b).unwrap().demo.placements.len(), 2);
+}
+
+#[test]
+fn demonstration_events_must_agree_with_the_history() {
+    let s = store_with_p24();
+    let k = kitchen();
+    let payload = demo_of(&k, &[("apples", "fridge_interior")]).to_json(&k);
+    let change = Change::from_parts("demo_add", &payload).unwrap();
+    let e = s
+        .record(
+            "p24",
+            NewEvent::new(change.clone(), Source::Manual).scoped(Some("living_room")),
+        )
+        .unwrap_err();
+    assert!(matches!(e, StoreError::InvalidEvent { .. }), "{e}");
+    let e = s
+        .record("p24", NewEvent::new(change, Source::Manual))
+        .unwrap_err();
+    assert!(e.to_string().contains("scope"), "{e}");
+    let e = s
+        .record(
+            "p24",
+            NewEvent::new(Change::DemoDelete { of: 3 }, Source::Manual).scoped(Some("kitchen")),
+        )
+        .unwrap_err();
+    assert!(matches!(e, StoreError::UnknownDemo { .. }), "{e}");
+    assert!(s.demos("p24", None).unwrap().is_empty());
+}
+
+#[test]
+fn demonstrations_survive_export_and_import() {
+    let s = store_with_p24();
+    let k = kitchen();
+    let one = demo_of(&k, &[("apples", "fridge_interior")]);
+    let two = demo_of(&k, &[("cutlery", "drawers")]);
+    let a = s
+        .add_demo("p24", &k, &one, Source::Manual, Some("one.json"))
+        .unwrap();
+    s.add_demo("p24", &k, &two, Source::Manual, Some("two.json"))
+        .unwrap();
+    s.delete_demo("p24", a, Source::Manual).unwrap();
+    let file = s.export_profile("p24").unwrap();
+    // A second person first, so that the imported events get other ids.
+    s.ensure_user("someone").unwrap();
+    s.add_demo("someone", &k, &one, Source::Manual, None)
+        .unwrap();
+    let name = s
+        .import_profile(
+            &file,
+            &ImportOptions {
+                rename: Some("copy".into()),
+                replace: false,
+            },
+        )
+        .unwrap();
+    let copied = s.demos(&name, Some("kitchen")).unwrap();
+    assert_eq!(copied.len(), 1, "the deleted one stays deleted");
+    assert_eq!(copied[0].words.as_deref(), Some("two.json"));
+    assert_eq!(copied[0].placements[0].object, "cutlery");
+    let original = s.demos("p24", Some("kitchen")).unwrap();
+    assert_ne!(copied[0].id, original[0].id);
+    // And again: the export of the import imports.
+    let again = s.export_profile(&name).unwrap();
+    let name = s
+        .import_profile(
+            &again,
+            &ImportOptions {
+                rename: Some("copy2".into()),
+                replace: false,
+            },
+        )
+        .unwrap();
+    assert_eq!(s.demos(&name, None).unwrap().len(), 1);
+}
+
+#[test]
+fn a_damaged_demonstration_is_left_out_of_the_export_with_its_deletion() {
+    let s = store_with_p24();
+    let k = kitchen();
+    let a = s
+        .add_demo(
+            "p24",
+            &k,
+            &demo_of(&k, &[("apples", "fridge_interior")]),
+            Source::Manual,
+            None,
+        )
+        .unwrap();
+    s.delete_demo("p24", a, Source::Manual).unwrap();
+    s.undo_last("p24", None, Source::Manual, None).unwrap();
+    s.conn
+        .execute(
+            "UPDATE events SET payload = '{\"scene\": 7}' WHERE id = ?1",
+            [a],
+        )
+        .unwrap();
+    let file = s.export_profile("p24").unwrap();
+    let kinds: Vec<&str> = file["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|e| e["kind"].as_str())
+        .collect();
+    assert!(!kinds.contains(&"demo_add") && !kinds.contains(&"demo_delete"));
+    assert!(
+        !kinds.contains(&"undo"),
+        "the undo of the deletion goes too"
+    );
+    assert!(!s.take_warnings().is_empty());
+    s.import_profile(
+        &file,
+        &ImportOptions {
+            rename: Some("restored".into()),
+            replace: false,
+        },
+    )
+    .unwrap();
 }

@@ -14,11 +14,16 @@
 //! - Facts: `usage_set` overrides usage; `pin` maps object → receptacle (a later pin of
 //!   the object replaces it, `unpin` removes it); `ban`/`unban` add/remove
 //!   (object, receptacle) pairs.
+//! - Demonstrations ([`demonstrations`]): a `demo_add` of S counts unless it is undone
+//!   or deleted by a `demo_delete` that is not itself undone; they are kept in id order.
+//!   A demonstration belongs to one room, so the state for all rooms has none.
 
+use super::demo::DemoPlacement;
 use super::event::{Change, Event, EventId, Source};
 use super::facts::Facts;
 use crate::constructs::Weights;
 use crate::questionnaire::{Answers, weights_from_answers};
+use serde_json::Value;
 use std::collections::BTreeSet;
 use std::fmt;
 
@@ -66,6 +71,33 @@ pub struct ProfileState {
     pub complete: bool,
     /// Usage, pins and bans in force for the scope.
     pub facts: Facts,
+    /// The scene's demonstrations in force, oldest first (none for all rooms).
+    pub demonstrations: Vec<StoredDemo>,
+}
+
+/// A stored demonstration: a `demo_add` event's content and provenance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StoredDemo {
+    /// The id of its `demo_add` event: the demonstration's id.
+    pub id: EventId,
+    pub at: String,
+    pub source: Source,
+    /// The person's words (for `whereto demo add`: the file's name).
+    pub words: Option<String>,
+    pub scene: String,
+    pub placements: Vec<DemoPlacement>,
+}
+
+impl StoredDemo {
+    /// The demonstration by ids, `{"scene", "placements"}`, as stored (what
+    /// `learn::Demonstration::parse` reads back against the scene).
+    pub fn to_json(&self) -> Value {
+        Change::DemoAdd {
+            scene: self.scene.clone(),
+            placements: self.placements.clone(),
+        }
+        .payload()
+    }
 }
 
 impl ProfileState {
@@ -117,7 +149,49 @@ pub fn derive(events: &[Event], scene: Option<&str>) -> ProfileState {
             d.apply(e);
         }
     }
-    d.finish()
+    let mut st = d.finish();
+    if scene.is_some() {
+        st.demonstrations = demonstrations(events, scene);
+    }
+    st
+}
+
+/// The demonstrations in force, oldest first: of `scene`, or of every scene with
+/// `None`. One counts when its `demo_add` is not undone and no `demo_delete` of it
+/// (itself not undone, of any scope) exists; a `demo_add` whose scope is another scene
+/// than its payload's is not a demonstration of either.
+pub fn demonstrations(events: &[Event], scene: Option<&str>) -> Vec<StoredDemo> {
+    let undone = undone_ids(events);
+    let live = |e: &&Event| !undone.contains(&e.id);
+    let deleted: BTreeSet<EventId> = events
+        .iter()
+        .filter(live)
+        .filter_map(|e| match e.change {
+            Change::DemoDelete { of } => Some(of),
+            _ => None,
+        })
+        .collect();
+    events
+        .iter()
+        .filter(live)
+        .filter(|e| !deleted.contains(&e.id))
+        .filter_map(|e| match &e.change {
+            Change::DemoAdd {
+                scene: s,
+                placements,
+            } if scene.is_none_or(|x| x == s) && e.scope.as_deref().is_none_or(|x| x == s) => {
+                Some(StoredDemo {
+                    id: e.id,
+                    at: e.at.clone(),
+                    source: e.source,
+                    words: e.words.clone(),
+                    scene: s.clone(),
+                    placements: placements.clone(),
+                })
+            }
+            _ => None,
+        })
+        .collect()
 }
 
 struct Deriver<'a> {
@@ -200,6 +274,7 @@ impl<'a> Deriver<'a> {
             scene: self.scene.map(|_| self.scene_answers),
             complete: false,
             facts: self.facts,
+            demonstrations: Vec::new(),
         };
         st.complete = st.answers().0.complete();
         st
@@ -431,6 +506,62 @@ mod tests {
             None,
         );
         assert_eq!(undo_target(&s.0), None);
+    }
+
+    fn demo(scene: &str, object: &str) -> Change {
+        Change::DemoAdd {
+            scene: scene.into(),
+            placements: vec![DemoPlacement {
+                object: object.into(),
+                receptacle: "shelf".into(),
+                position: None,
+            }],
+        }
+    }
+
+    fn ids(v: &[StoredDemo]) -> Vec<EventId> {
+        v.iter().map(|d| d.id).collect()
+    }
+
+    #[test]
+    fn demonstrations_in_force_follow_adds_deletes_and_undos() {
+        let mut s = Stream::default();
+        let a = s.push(demo("kitchen", "mug"), Some("kitchen"));
+        let b = s.push(demo("kitchen", "plate"), Some("kitchen"));
+        let c = s.push(demo("living_room", "book"), Some("living_room"));
+        assert_eq!(ids(&derive(&s.0, Some("kitchen")).demonstrations), [a, b]);
+        assert_eq!(ids(&derive(&s.0, Some("living_room")).demonstrations), [c]);
+        assert!(derive(&s.0, None).demonstrations.is_empty());
+        assert_eq!(ids(&demonstrations(&s.0, None)), [a, b, c]);
+        // Deleting one, undoing the delete, undoing the add.
+        s.push(Change::DemoDelete { of: a }, Some("kitchen"));
+        assert_eq!(ids(&derive(&s.0, Some("kitchen")).demonstrations), [b]);
+        s.push(Change::Undo, None);
+        assert_eq!(ids(&derive(&s.0, Some("kitchen")).demonstrations), [a, b]);
+        // The next undo reverts the latest change left: the living room's demonstration.
+        s.push(Change::Undo, None);
+        assert!(derive(&s.0, Some("living_room")).demonstrations.is_empty());
+        assert_eq!(ids(&derive(&s.0, Some("kitchen")).demonstrations), [a, b]);
+        s.push(Change::Undo, None);
+        assert_eq!(ids(&derive(&s.0, Some("kitchen")).demonstrations), [a]);
+        // A delete of any scope counts; a demo_add scoped to another scene does not.
+        let d = s.push(demo("kitchen", "cup"), Some("living_room"));
+        s.push(Change::DemoDelete { of: a }, None);
+        assert!(derive(&s.0, Some("kitchen")).demonstrations.is_empty());
+        assert!(ids(&demonstrations(&s.0, None)).iter().all(|&i| i != d));
+        let st = derive(&s.0, Some("kitchen"));
+        assert_eq!(st.weights, None, "demonstrations are not weights");
+    }
+
+    #[test]
+    fn a_stored_demonstration_reads_back_as_its_payload() {
+        let mut s = Stream::default();
+        s.push(demo("kitchen", "mug"), Some("kitchen"));
+        let d = &derive(&s.0, Some("kitchen")).demonstrations[0];
+        assert_eq!(
+            Change::from_parts("demo_add", &d.to_json()).unwrap(),
+            demo("kitchen", "mug")
+        );
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //!
 //! A row is `(kind, payload JSON)`; [`Change`] is its typed form and converts both ways.
 
+use super::demo::{self, DemoPlacement};
 use crate::constructs::{Construct, Weights, WeightsError};
 use crate::questionnaire::{self, ITEMS};
 use serde_json::{Value, json};
@@ -88,6 +89,15 @@ pub enum Change {
         description: Option<String>,
         events: usize,
     },
+    /// `demo_add {scene, placements}`: how the person arranges (part of) a room — a
+    /// demonstration by ids (the form of `learn::Demonstration::to_json`). Scoped to
+    /// that scene; the event id is the demonstration's id.
+    DemoAdd {
+        scene: String,
+        placements: Vec<DemoPlacement>,
+    },
+    /// `demo_delete {of}`: the demonstration added by event `of` no longer counts.
+    DemoDelete { of: EventId },
 }
 
 /// Why a stored or imported `(kind, payload)` is not a valid [`Change`]; `field` is the
@@ -108,7 +118,7 @@ fn bad(field: &str, message: impl Into<String>) -> ChangeError {
 
 impl Change {
     /// Every kind, as stored in the `kind` column.
-    pub const KINDS: [&'static str; 11] = [
+    pub const KINDS: [&'static str; 13] = [
         "answer",
         "questionnaire_restart",
         "weights_set",
@@ -120,6 +130,8 @@ impl Change {
         "unban",
         "undo",
         "imported",
+        "demo_add",
+        "demo_delete",
     ];
 
     /// The stored kind name.
@@ -136,10 +148,13 @@ impl Change {
             Change::Unban { .. } => "unban",
             Change::Undo => "undo",
             Change::Imported { .. } => "imported",
+            Change::DemoAdd { .. } => "demo_add",
+            Change::DemoDelete { .. } => "demo_delete",
         }
     }
 
-    /// Whether an `undo` may revert this event.
+    /// Whether an `undo` may revert this event (every change but `undo` and
+    /// `imported`, demonstrations and their deletion included).
     pub fn undoable(&self) -> bool {
         !matches!(self, Change::Undo | Change::Imported { .. })
     }
@@ -160,6 +175,8 @@ impl Change {
                 description,
                 events,
             } => json!({"description": description, "events": events}),
+            Change::DemoAdd { scene, placements } => demo::payload(scene, placements),
+            Change::DemoDelete { of } => json!({"of": of}),
             Change::QuestionnaireRestart | Change::WeightsReset | Change::Undo => json!({}),
         }
     }
@@ -198,6 +215,17 @@ impl Change {
             },
             "undo" => Change::Undo,
             "imported" => parse_imported(payload)?,
+            "demo_add" => {
+                let (scene, placements) =
+                    demo::parse(payload).map_err(|(field, message)| bad(&field, message))?;
+                Change::DemoAdd { scene, placements }
+            }
+            "demo_delete" => Change::DemoDelete {
+                of: payload["of"]
+                    .as_i64()
+                    .filter(|&id| id > 0)
+                    .ok_or_else(|| bad("of", "must be the id of a demo_add event"))?,
+            },
             other => {
                 return Err(bad(
                     "",
@@ -235,6 +263,12 @@ impl Change {
                 Some(d) => format!("imported profile ({events} events): {d}"),
                 None => format!("imported profile ({events} events)"),
             },
+            Change::DemoAdd { scene, placements } => {
+                let n = placements.len();
+                let s = if n == 1 { "" } else { "s" };
+                format!("added a demonstration of {scene} ({n} placement{s})")
+            }
+            Change::DemoDelete { of } => format!("deleted demonstration #{of}"),
         }
     }
 }
@@ -443,6 +477,36 @@ mod tests {
             description: Some("x".into()),
             events: 3,
         });
+        roundtrip(Change::DemoAdd {
+            scene: "kitchen".into(),
+            placements: vec![
+                DemoPlacement {
+                    object: "apples".into(),
+                    receptacle: "fridge_interior".into(),
+                    position: None,
+                },
+                DemoPlacement {
+                    object: "cutlery".into(),
+                    receptacle: "drawers".into(),
+                    position: Some([0.5, -1.25, 0.9]),
+                },
+            ],
+        });
+        roundtrip(Change::DemoDelete { of: 12 });
+    }
+
+    #[test]
+    fn demonstration_deletes_name_an_event() {
+        let e = Change::from_parts("demo_delete", &json!({"of": "seven"})).unwrap_err();
+        assert_eq!(e.field, "of");
+        assert!(Change::from_parts("demo_delete", &json!({"of": 0})).is_err());
+        assert!(Change::DemoDelete { of: 3 }.undoable());
+        let e = Change::from_parts(
+            "demo_add",
+            &json!({"scene": "k", "placements": [{"object": "a"}]}),
+        )
+        .unwrap_err();
+        assert_eq!(e.field, "placements[0].receptacle");
     }
 
     #[test]

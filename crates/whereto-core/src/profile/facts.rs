@@ -42,7 +42,9 @@ impl Facts {
             | Change::WeightsSet { .. }
             | Change::WeightsReset
             | Change::Undo
-            | Change::Imported { .. } => {}
+            | Change::Imported { .. }
+            | Change::DemoAdd { .. }
+            | Change::DemoDelete { .. } => {}
         }
     }
 

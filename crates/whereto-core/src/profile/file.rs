@@ -285,15 +285,53 @@ fn parse_event(
         message: e.message,
     })?;
     let undoes = parse_undoes(obj.get("undoes"), &change, &f("undoes"), file_ids, earlier)?;
+    let scope = parse_scope(obj.get("scope"), &f("scope"))?;
+    let change = check_demo(change, scope.as_deref(), &f, file_ids, earlier)?;
     Ok(Event {
         id,
         at,
-        scope: parse_scope(obj.get("scope"), &f("scope"))?,
+        scope,
         source,
         words: optional_string(obj.get("words"), &f("words"))?,
         change,
         undoes,
     })
+}
+
+/// A `demo_add` is scoped to its own scene; a `demo_delete` names an earlier `demo_add`
+/// by its file id (turned into the event's place in the file, as `undoes` is).
+fn check_demo(
+    change: Change,
+    scope: Option<&str>,
+    f: &dyn Fn(&str) -> String,
+    file_ids: &BTreeMap<i64, EventId>,
+    earlier: &[Event],
+) -> Result<Change, FieldError> {
+    match change {
+        Change::DemoAdd { ref scene, .. } if scope != Some(scene.as_str()) => err(
+            f("scope"),
+            format!(
+                "a demo_add must be scoped to its scene, \"{}\"",
+                crate::text::sanitize_snippet(scene, 80)
+            ),
+        ),
+        Change::DemoDelete { of } => {
+            let id = file_ids
+                .get(&of)
+                .copied()
+                .filter(|id| {
+                    earlier
+                        .iter()
+                        .any(|e| e.id == *id && matches!(e.change, Change::DemoAdd { .. }))
+                })
+                .ok_or_else(|| FieldError {
+                    field: f("payload.of"),
+                    message: format!("no earlier demo_add event has id {of}"),
+                })?;
+            Ok(Change::DemoDelete { of: id })
+        }
+        other => Ok(other),
+    }
 }
 
 /// An `undo` must name an earlier, undoable, not yet undone event by its file id; other
@@ -479,6 +517,34 @@ mod tests {
         assert_eq!(parse(&json!([1])).unwrap_err().field, "(top level)");
         let none = json!({"format": "whereto-profile", "version": 1, "user": "x"});
         assert_eq!(field_of(none), "weights");
+    }
+
+    #[test]
+    fn demonstration_events_are_checked_and_renumbered() {
+        let demo = |id: i64, scope: Value| {
+            json!({"id": id, "at": "2025-01-01T00:00:00Z", "kind": "demo_add", "source": "manual",
+                   "scope": scope, "words": "mine.json",
+                   "payload": {"scene": "kitchen", "placements": [{"object": "apples", "receptacle": "fridge_interior"}]}})
+        };
+        let delete = |id: i64, of: i64| {
+            json!({"id": id, "at": "2025-01-01T00:00:01Z", "kind": "demo_delete", "source": "manual",
+                   "scope": "kitchen", "payload": {"of": of}})
+        };
+        let mut f = minimal();
+        f["weights"] = Value::Null;
+        f["events"] = json!([demo(40, json!("kitchen")), delete(41, 40)]);
+        let parsed = parse(&f).unwrap();
+        let events = parsed.events.unwrap();
+        assert_eq!(events[1].change, Change::DemoDelete { of: 1 });
+        assert!(super::super::derive::demonstrations(&events, None).is_empty());
+        f["events"] = json!([demo(40, json!("living_room"))]);
+        assert_eq!(field_of(f.clone()), "events[0].scope");
+        f["events"] = json!([demo(40, Value::Null)]);
+        assert_eq!(field_of(f.clone()), "events[0].scope");
+        f["events"] = json!([delete(41, 40), demo(40, json!("kitchen"))]);
+        assert_eq!(field_of(f.clone()), "events[0].payload.of");
+        f["events"] = json!([demo(40, json!("kitchen")), delete(41, 41)]);
+        assert_eq!(field_of(f), "events[1].payload.of");
     }
 
     #[test]

@@ -4,6 +4,7 @@
 //! (`profiles/README.md`) is [`file`]. Pure: the store (`whereto::store`) persists the
 //! events in SQLite.
 
+mod demo;
 mod derive;
 mod event;
 mod facts;
@@ -11,7 +12,10 @@ pub mod file;
 pub mod time;
 mod words;
 
-pub use derive::{ProfileState, WeightsSource, derive, undo_target, undone_ids};
+pub use demo::{DemoPlacement, MAX_DEMO_PLACEMENTS};
+pub use derive::{
+    ProfileState, StoredDemo, WeightsSource, demonstrations, derive, undo_target, undone_ids,
+};
 pub use event::{Change, ChangeError, Event, EventId, NewEvent, Source};
 pub use facts::{Facts, Preferences};
 pub use file::{FORMAT as PROFILE_FORMAT, FieldError, ProfileFile, VERSION as PROFILE_VERSION};

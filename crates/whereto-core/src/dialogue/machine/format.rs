@@ -106,6 +106,8 @@ pub fn describe_change(scene: &Scene, change: &Change, words: Option<&str>) -> S
         Change::QuestionnaireRestart => "restart of the questionnaire".into(),
         Change::Undo => "undo".into(),
         Change::Imported { .. } => "profile import".into(),
+        Change::DemoAdd { .. } => "demonstration of the room".into(),
+        Change::DemoDelete { .. } => "deletion of a demonstration".into(),
     }
 }
 
