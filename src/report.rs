@@ -139,7 +139,19 @@ pub fn plan_json(session: &Session, outcome: &PlanOutcome) -> Value {
             "bans": c.bans.iter().map(|&(o, r)| json!({"object": scene.objects[o].id, "receptacle": scene.receptacles[r].id})).collect::<Vec<_>>(),
         },
         "notices": session.notices,
+        "demonstration": demonstration_json(session),
     })
+}
+
+/// `demonstration` of `plan --json`: how many distinct objects the person's
+/// demonstrations show and where they came from (joined with " + "), or `null` without
+/// any.
+fn demonstration_json(session: &Session) -> Value {
+    if session.demonstrations.is_empty() {
+        return Value::Null;
+    }
+    let merged = crate::learn::Demonstration::merge(&session.demonstrations);
+    json!({"objects": merged.placements.len(), "source": merged.source})
 }
 
 /// `scene show --json`: the scene exactly as the planner uses it, every prior included.

@@ -113,7 +113,8 @@ impl Session {
     }
 
     /// The session of a stored person for `scene`: their weights for it, usage facts,
-    /// pins and bans (what `plan --user`, `chat --user` and the TUI plan with).
+    /// pins and bans, and their demonstrations of it (what `plan --user`, `chat --user`
+    /// and the TUI plan with).
     pub fn for_user(scene: Scene, store: &Store, user: &str) -> Result<Session, SessionError> {
         let state = store.state(user, Some(&scene.id))?;
         let weights = store.weights_for(user, Some(&scene.id))?;
@@ -122,14 +123,16 @@ impl Session {
             weights,
             facts: state.facts,
         };
-        let (situation, notices) = Situation::new(Arc::new(scene), preferences)?;
+        let (demonstrations, demo_notices) = stored_demonstrations(&scene, &state.demonstrations);
+        let (situation, mut notices) = Situation::new(Arc::new(scene), preferences)?;
+        notices.extend(demo_notices);
         Ok(Session {
             situation: situation.with_questionnaire(questionnaire),
             user: Some(user.to_string()),
             config: PlannerConfig::default(),
             priors_source: "curated".into(),
             notices,
-            demonstrations: Vec::new(),
+            demonstrations,
         })
     }
 
@@ -214,4 +217,34 @@ impl Session {
             explanations,
         })
     }
+}
+
+/// A person's stored demonstrations of a room, read again against the room as it is now
+/// (in order, each named `stored #ID` plus the person's words). One that no longer
+/// fits — an object or receptacle renamed away — is left out with a notice saying why,
+/// never an error.
+pub fn stored_demonstrations(
+    scene: &Scene,
+    stored: &[crate::profile::StoredDemo],
+) -> (Vec<crate::learn::Demonstration>, Vec<String>) {
+    let mut demos = Vec::with_capacity(stored.len());
+    let mut notices = Vec::new();
+    for d in stored {
+        let source = match &d.words {
+            Some(w) => format!(
+                "stored #{} ({})",
+                d.id,
+                crate::text::sanitize_snippet(w, 80)
+            ),
+            None => format!("stored #{}", d.id),
+        };
+        match crate::learn::Demonstration::parse(&d.to_json().to_string(), scene, &source) {
+            Ok(demo) => demos.push(demo),
+            Err(e) => notices.push(format!(
+                "a stored demonstration no longer fits {} and was left out ({e}); `whereto demo delete` removes it",
+                scene.id
+            )),
+        }
+    }
+    (demos, notices)
 }

@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod chat;
 pub mod common;
+pub mod demo;
 pub mod eval;
 pub mod explain;
 pub mod llm_args;
@@ -49,6 +50,8 @@ pub enum Command {
     Questionnaire(questionnaire::QuestionnaireArgs),
     /// List, show, change, export, import and delete profiles.
     Profile(profile::ProfileArgs),
+    /// Show whereto how you arrange a room: store, list, show and delete demonstrations.
+    Demo(demo::DemoArgs),
     /// Plan where everything goes, and show the trajectory.
     Plan(plan::PlanArgs),
     /// List or show scenes (every prior the planner uses).
@@ -130,6 +133,7 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
     match command {
         Command::Questionnaire(a) => questionnaire::run(a, &db),
         Command::Profile(a) => profile::run(a, &db),
+        Command::Demo(a) => demo::run(a, &db),
         Command::Plan(a) => plan::run(a, &db),
         Command::Scene(a) => scene::run(a, &db),
         Command::Eval(a) => eval::run(a, &db),

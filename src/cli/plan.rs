@@ -22,6 +22,11 @@ pub struct PlanArgs {
     /// FILE (a regular file or a new one), or onto stdout with `-` (then nothing else is).
     #[arg(long, value_name = "FILE|-")]
     pub svg: Option<PathBuf>,
+    /// A demonstration of the room: where you put (some of) its objects, as `whereto demo
+    /// add` reads it. Repeatable; used after the person's stored ones, a later one
+    /// winning per object.
+    #[arg(long = "demo", value_name = "FILE")]
+    pub demos: Vec<PathBuf>,
 }
 
 pub fn run(args: &PlanArgs, db: &Path) -> Result<()> {
@@ -30,6 +35,10 @@ pub fn run(args: &PlanArgs, db: &Path) -> Result<()> {
         bail!("--svg - and --json both write to stdout: give --svg a file name");
     }
     let mut session = args.target.session(db)?;
+    for path in &args.demos {
+        let demo = super::demo::read_demo_file(path, session.priors_scene())?;
+        session.demonstrations.push(demo);
+    }
     super::common::apply_llm(&mut session, &args.llm, db)?;
     for n in &session.notices {
         eprintln!("note: {}", whereto::text::sanitize(n));

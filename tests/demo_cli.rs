@@ -1,0 +1,560 @@
+//! Demonstrations through the binary and the library (issue 11, "Using a
+//! demonstration"): `whereto demo add/list/show/delete`, undo, profile files, `plan
+//! --demo`, and the stored ones in every session of the person. Everything runs in
+//! temporary directories.
+
+mod common;
+
+use common::{new_user, whereto};
+use serde_json::{Value, json};
+use std::path::{Path, PathBuf};
+use whereto::session::{Session, Whose};
+use whereto::store::Store;
+
+/// Run and return (success, stdout, stderr).
+fn run(db: &Path, args: &[&str]) -> (bool, String, String) {
+    let out = whereto(db).args(args).output().expect("runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn ok(db: &Path, args: &[&str]) -> String {
+    let (success, out, err) = run(db, args);
+    assert!(success, "{args:?} failed: {err}");
+    out
+}
+
+fn fails(db: &Path, args: &[&str]) -> String {
+    let (success, out, err) = run(db, args);
+    assert!(!success, "{args:?} succeeded: {out}");
+    err
+}
+
+fn write(dir: &Path, name: &str, v: &Value) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, v.to_string()).unwrap();
+    p
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// A kitchen demonstration by names and ids, partial.
+fn mine() -> Value {
+    json!({"scene": "kitchen", "placements": [
+        {"object": "Apples", "receptacle": "fridge interior"},
+        {"object": "cutlery", "receptacle": "drawers", "position": [1.0, 2.0, 0.9]}
+    ]})
+}
+
+fn list_json(db: &Path, user: &str) -> Vec<Value> {
+    serde_json::from_str(&ok(db, &["demo", "list", "--user", user, "--json"])).unwrap()
+}
+
+#[test]
+fn add_list_show_delete_undo_round_trip() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    new_user(&db, "ann");
+    let file = write(dir.path(), "mine.json", &mine());
+    let out = ok(
+        &db,
+        &[
+            "demo",
+            "add",
+            "--user",
+            "ann",
+            "--scene",
+            "kitchen",
+            s(&file),
+        ],
+    );
+    assert!(
+        out.contains("stored demonstration #13 of kitchen for ann: 2 placements from mine.json"),
+        "{out}"
+    );
+
+    let list = list_json(&db, "ann");
+    assert_eq!(list.len(), 1);
+    assert_eq!(list[0]["id"], 13);
+    assert_eq!(list[0]["scene"], "kitchen");
+    assert_eq!(list[0]["placements"], 2);
+    assert_eq!(list[0]["words"], "mine.json");
+    assert!(list[0]["at"].as_str().is_some_and(|a| a.ends_with('Z')));
+    let text = ok(
+        &db,
+        &["demo", "list", "--user", "ann", "--scene", "kitchen"],
+    );
+    assert!(
+        text.starts_with("#13") && text.contains("2 placements"),
+        "{text}"
+    );
+    assert!(
+        ok(
+            &db,
+            &["demo", "list", "--user", "ann", "--scene", "living_room"]
+        )
+        .contains("no demonstrations of living_room")
+    );
+
+    let shown: Value = serde_json::from_str(&ok(
+        &db,
+        &["demo", "show", "--user", "ann", "#13", "--json"],
+    ))
+    .unwrap();
+    assert_eq!(shown["status"], "in force");
+    assert_eq!(
+        shown["demonstration"],
+        json!({"scene": "kitchen", "placements": [
+            {"object": "apples", "receptacle": "fridge_interior"},
+            {"object": "cutlery", "receptacle": "drawers", "position": [1.0, 2.0, 0.9]}]})
+    );
+    // The shown demonstration is a file `demo add` reads.
+    let again = write(dir.path(), "again.json", &shown["demonstration"]);
+    ok(
+        &db,
+        &[
+            "demo",
+            "add",
+            "--user",
+            "ann",
+            "--scene",
+            "kitchen",
+            s(&again),
+        ],
+    );
+    let text = ok(&db, &["demo", "show", "--user", "ann", "13"]);
+    assert!(
+        text.contains("apples → fridge_interior")
+            && text.contains("cutlery → drawers  at (1, 2, 0.9)"),
+        "{text}"
+    );
+
+    let out = ok(&db, &["demo", "delete", "--user", "ann", "13"]);
+    assert!(
+        out.contains("deleted demonstration #13 of kitchen"),
+        "{out}"
+    );
+    assert_eq!(list_json(&db, "ann").len(), 1);
+    assert!(ok(&db, &["demo", "show", "--user", "ann", "13"]).contains("deleted (event #15)"));
+    let err = fails(&db, &["demo", "delete", "--user", "ann", "13"]);
+    assert!(
+        err.contains("demonstration #13 of user 'ann' is deleted (event #15)"),
+        "{err}"
+    );
+    assert!(
+        fails(&db, &["demo", "delete", "--user", "ann", "99"])
+            .contains("no demonstration #99; theirs are: #14")
+    );
+    assert!(
+        run(&db, &["demo", "show", "--user", "ann", "twelve"])
+            .2
+            .contains("expected a demonstration id")
+    );
+
+    // Undo the delete, then the second add: back to the first alone.
+    assert!(ok(&db, &["profile", "undo", "ann"]).contains("deleted demonstration #13"));
+    let ids: Vec<i64> = list_json(&db, "ann")
+        .iter()
+        .filter_map(|d| d["id"].as_i64())
+        .collect();
+    assert_eq!(ids, [13, 14]);
+    assert!(ok(&db, &["profile", "undo", "ann"]).contains("added a demonstration of kitchen"));
+    let ids: Vec<i64> = list_json(&db, "ann")
+        .iter()
+        .filter_map(|d| d["id"].as_i64())
+        .collect();
+    assert_eq!(ids, [13]);
+    let history = ok(&db, &["profile", "history", "ann"]);
+    assert!(
+        history.contains(
+            "[kitchen]  added a demonstration of kitchen (2 placements)  — \"mine.json\""
+        ),
+        "{history}"
+    );
+}
+
+#[test]
+fn bad_files_are_clear_errors_and_store_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    new_user(&db, "ann");
+    let add = |file: &str| {
+        fails(
+            &db,
+            &["demo", "add", "--user", "ann", "--scene", "kitchen", file],
+        )
+    };
+
+    let f = write(
+        dir.path(),
+        "typo.json",
+        &json!({"placements": [{"object": "aples", "receptacle": "fridge_interior"}]}),
+    );
+    let e = add(s(&f));
+    assert!(
+        e.contains(
+            "typo.json: placements[0].object: no object 'aples' in kitchen; the nearest are: apples"
+        ),
+        "{e}"
+    );
+    let f = write(
+        dir.path(),
+        "shelf.json",
+        &json!({"placements": [{"object": "apples", "receptacle": "top shelf"}]}),
+    );
+    assert!(add(s(&f)).contains("shelf.json: placements[0].receptacle: no receptacle 'top shelf' in kitchen; the nearest are:"));
+    let f = write(
+        dir.path(),
+        "room.json",
+        &json!({"scene": "living_room", "placements": [{"object": "apples", "receptacle": "drawers"}]}),
+    );
+    let e = add(s(&f));
+    assert!(
+        e.contains(
+            "room.json: scene: this demonstration is of the scene 'living_room', not 'kitchen'"
+        ),
+        "{e}"
+    );
+    let f = dir.path().join("text.json");
+    std::fs::write(&f, "apples go in the fridge").unwrap();
+    assert!(add(s(&f)).contains("text.json: (file): not JSON"));
+    let f = write(dir.path(), "empty.json", &json!({"placements": []}));
+    assert!(add(s(&f)).contains("empty.json: placements: empty"));
+    let f = write(
+        dir.path(),
+        "twice.json",
+        &json!({"placements": [
+        {"object": "apples", "receptacle": "drawers"}, {"object": "apples", "receptacle": "countertop"}]}),
+    );
+    assert!(add(s(&f)).contains("twice.json: placements[1].object"));
+    let f = write(
+        dir.path(),
+        "far.json",
+        &json!({"placements": [{"object": "apples", "receptacle": "drawers", "position": [1e9, 0, 0]}]}),
+    );
+    assert!(add(s(&f)).contains("far.json: placements[0].position"));
+    let e = add("/dev/zero");
+    assert!(
+        e.contains("cannot read the demonstration file /dev/zero: not a regular file"),
+        "{e}"
+    );
+    assert!(
+        add(s(&dir.path().join("missing.json"))).contains("cannot read the demonstration file")
+    );
+    assert!(
+        fails(
+            &db,
+            &["demo", "add", "--user", "ann", "--scene", "attic", s(&f)]
+        )
+        .contains("attic")
+    );
+    assert!(list_json(&db, "ann").is_empty(), "nothing stored");
+    // The same checks for plan --demo, naming the file.
+    let f = write(
+        dir.path(),
+        "typo2.json",
+        &json!({"placements": [{"object": "kettel", "receptacle": "countertop"}]}),
+    );
+    let e = fails(
+        &db,
+        &[
+            "plan",
+            "--scene",
+            "kitchen",
+            "--profile",
+            "balanced",
+            "--demo",
+            s(&f),
+        ],
+    );
+    let said = "typo2.json: placements[0].object: no object 'kettel' in kitchen; the nearest are:";
+    assert!(e.contains(said) && e.contains("electric kettle"), "{e}");
+}
+
+#[test]
+fn plan_uses_the_stored_demonstrations_then_the_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    new_user(&db, "ann");
+    let stored = write(dir.path(), "mine.json", &mine());
+    ok(
+        &db,
+        &[
+            "demo",
+            "add",
+            "--user",
+            "ann",
+            "--scene",
+            "kitchen",
+            s(&stored),
+        ],
+    );
+    let one = write(
+        dir.path(),
+        "one.json",
+        &json!({"placements": [
+        {"object": "apples", "receptacle": "bowl_on_kitchen_island"},
+        {"object": "electric kettle", "receptacle": "countertop"}]}),
+    );
+    let two = write(
+        dir.path(),
+        "two.json",
+        &json!({"placements": [{"object": "tea towel", "receptacle": "oven handle bar"}]}),
+    );
+    let plan = |extra: &[&str]| -> Value {
+        let mut args = vec!["plan", "--scene", "kitchen", "--iterations", "50", "--json"];
+        args.extend_from_slice(extra);
+        serde_json::from_str(&ok(&db, &args)).unwrap()
+    };
+    let p = plan(&["--user", "ann", "--demo", s(&one), "--demo", s(&two)]);
+    assert_eq!(
+        p["demonstration"],
+        json!({"objects": 4, "source": format!("stored #13 (mine.json) + {} + {}", s(&one), s(&two))})
+    );
+    assert_eq!(plan(&["--user", "ann"])["demonstration"]["objects"], 2);
+    assert_eq!(
+        plan(&["--profile", "balanced", "--demo", s(&two)])["demonstration"]["objects"],
+        1
+    );
+    assert_eq!(
+        plan(&["--profile", "balanced"])["demonstration"],
+        Value::Null
+    );
+    // Another room has none of them.
+    let p: Value = serde_json::from_str(&ok(
+        &db,
+        &[
+            "plan",
+            "--scene",
+            "living_room",
+            "--user",
+            "ann",
+            "--iterations",
+            "50",
+            "--json",
+        ],
+    ))
+    .unwrap();
+    assert_eq!(p["demonstration"], Value::Null);
+}
+
+#[test]
+fn a_stored_demonstration_that_no_longer_fits_is_a_notice() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    new_user(&db, "ann");
+    ok(
+        &db,
+        &[
+            "demo",
+            "add",
+            "--user",
+            "ann",
+            "--scene",
+            "kitchen",
+            s(&write(dir.path(), "mine.json", &mine())),
+        ],
+    );
+    ok(
+        &db,
+        &[
+            "demo",
+            "add",
+            "--user",
+            "ann",
+            "--scene",
+            "kitchen",
+            s(&write(
+                dir.path(),
+                "towel.json",
+                &json!({"placements": [{"object": "tea_towel", "receptacle": "oven_handle_bar"}]}),
+            )),
+        ],
+    );
+    // The same kitchen with the cutlery renamed away.
+    let text = whereto::scene::REFERENCE_SCENES[0]
+        .1
+        .replace("\"cutlery\"", "\"forks\"");
+    let scene = dir.path().join("kitchen2.json");
+    std::fs::write(&scene, text).unwrap();
+    let (success, out, err) = run(
+        &db,
+        &[
+            "plan",
+            "--scene",
+            s(&scene),
+            "--user",
+            "ann",
+            "--iterations",
+            "50",
+            "--json",
+        ],
+    );
+    assert!(success, "{err}");
+    let p: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(
+        p["demonstration"],
+        json!({"objects": 1, "source": "stored #14 (towel.json)"})
+    );
+    let notices: Vec<&str> = p["notices"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(Value::as_str)
+        .collect();
+    assert!(
+        notices.iter().any(|n| n
+            .contains("a stored demonstration no longer fits kitchen and was left out")
+            && n.contains("stored #13 (mine.json): placements[1].object: no object 'cutlery'")),
+        "{notices:?}"
+    );
+    assert!(
+        err.contains("note: a stored demonstration no longer fits kitchen"),
+        "{err}"
+    );
+    // demo list still shows both (it does not read the room).
+    assert_eq!(list_json(&db, "ann").len(), 2);
+    assert_eq!(
+        ok(
+            &db,
+            &[
+                "demo",
+                "list",
+                "--user",
+                "ann",
+                "--scene",
+                s(&scene),
+                "--json"
+            ]
+        )
+        .matches("\"id\"")
+        .count(),
+        2
+    );
+}
+
+#[test]
+fn profile_files_carry_demonstrations() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    new_user(&db, "ann");
+    let f = write(dir.path(), "mine.json", &mine());
+    ok(
+        &db,
+        &["demo", "add", "--user", "ann", "--scene", "kitchen", s(&f)],
+    );
+    ok(
+        &db,
+        &["demo", "add", "--user", "ann", "--scene", "kitchen", s(&f)],
+    );
+    ok(&db, &["demo", "delete", "--user", "ann", "13"]);
+    let file = dir.path().join("ann.json");
+    ok(&db, &["profile", "export", "ann", "--out", s(&file)]);
+    let exported: Value = serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    let kinds: Vec<&str> = exported["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|e| e["kind"].as_str())
+        .collect();
+    assert_eq!(kinds.iter().filter(|k| **k == "demo_add").count(), 2);
+    assert!(kinds.contains(&"demo_delete"));
+
+    // Into another database, where ids start afresh, and into this one under a new name.
+    let other = dir.path().join("other.db");
+    new_user(&other, "zed");
+    ok(&other, &["profile", "import", s(&file), "--as", "ann"]);
+    ok(&db, &["profile", "import", s(&file), "--as", "ann2"]);
+    for (d, user) in [(&other, "ann"), (&db, "ann2")] {
+        let list = list_json(d, user);
+        assert_eq!(list.len(), 1, "{user}: the deleted one stays deleted");
+        assert_eq!(list[0]["placements"], 2);
+        assert_eq!(list[0]["words"], "mine.json");
+        // And undo still walks back through them.
+        ok(
+            d,
+            &["demo", "delete", "--user", user, &list[0]["id"].to_string()],
+        );
+        assert!(list_json(d, user).is_empty());
+        ok(d, &["profile", "undo", user]);
+        assert_eq!(list_json(d, user).len(), 1);
+    }
+    // A file whose deletion names no demonstration is refused, naming the field.
+    let mut bad = exported.clone();
+    let events = bad["events"].as_array_mut().unwrap();
+    let k = events
+        .iter()
+        .position(|e| e["kind"] == "demo_delete")
+        .unwrap();
+    events[k]["payload"]["of"] = json!(1);
+    let badf = write(dir.path(), "bad.json", &bad);
+    let e = fails(&db, &["profile", "import", s(&badf), "--as", "ann3"]);
+    assert!(
+        e.contains(&format!(
+            "events[{k}].payload.of: no earlier demo_add event has id 1"
+        )),
+        "{e}"
+    );
+}
+
+#[test]
+fn reading_commands_create_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("none.db");
+    let e = fails(&db, &["demo", "list", "--user", "ann"]);
+    assert!(e.contains("unknown user 'ann'"), "{e}");
+    assert!(!db.exists(), "a read-only command created the database");
+}
+
+#[test]
+fn every_session_of_the_person_has_their_demonstrations() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    new_user(&db, "ann");
+    let f = write(dir.path(), "mine.json", &mine());
+    ok(
+        &db,
+        &["demo", "add", "--user", "ann", "--scene", "kitchen", s(&f)],
+    );
+    let towel = write(
+        dir.path(),
+        "towel.json",
+        &json!({"placements": [{"object": "apples", "receptacle": "countertop"}]}),
+    );
+    ok(
+        &db,
+        &[
+            "demo",
+            "add",
+            "--user",
+            "ann",
+            "--scene",
+            "kitchen",
+            s(&towel),
+        ],
+    );
+    let store = Store::open_read_only(&db).unwrap();
+    let session = Session::open("kitchen", Whose::User("ann".into()), Some(&store)).unwrap();
+    assert_eq!(session.demonstrations.len(), 2);
+    assert_eq!(session.demonstrations[0].source, "stored #13 (mine.json)");
+    assert_eq!(session.demonstrations[1].source, "stored #14 (towel.json)");
+    // Later wins per object: the apples on the countertop.
+    let merged = whereto::learn::Demonstration::merge(&session.demonstrations);
+    let k = session.scene();
+    let apples = k.objects.iter().position(|o| o.id == "apples").unwrap();
+    let counter = k
+        .receptacles
+        .iter()
+        .position(|r| r.id == "countertop")
+        .unwrap();
+    assert_eq!(merged.receptacle_of(k.n_objects())[apples], Some(counter));
+    let other = Session::open("living_room", Whose::User("ann".into()), Some(&store)).unwrap();
+    assert!(other.demonstrations.is_empty());
+    let nobody = Session::open("kitchen", Whose::Default, None).unwrap();
+    assert!(nobody.demonstrations.is_empty());
+}
