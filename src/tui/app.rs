@@ -12,6 +12,7 @@ use super::screens::plan::PlanScreen;
 use super::screens::profile::ProfileScreen;
 use super::screens::questionnaire::QuestionnaireScreen;
 use super::screens::scenes::ScenesScreen;
+use super::screens::show_me::{DemoRoom, ShowMeScreen};
 use super::screens::user::UserScreen;
 use super::screens::{Action, Component, Context, KeyHelp, SceneChoice, Screen};
 use super::text::sanitize_line;
@@ -56,6 +57,16 @@ pub enum AppCommand {
     Chat(String),
     /// Save the plan as JSON and its picture as SVG (to this path, or a fresh name).
     Save(Option<PathBuf>),
+    /// Load the room (and where the person's stored demonstrations put things) for
+    /// "Show me"; the answer comes back through [`App::on_show_me`].
+    OpenShowMe { user: String, scene: String },
+    /// Store what the person showed as a demonstration of the scene (object id,
+    /// receptacle id pairs); then [`App::on_demo_stored`].
+    StoreDemo {
+        user: String,
+        scene: String,
+        placements: Vec<(String, String)>,
+    },
 }
 
 impl AppCommand {
@@ -71,6 +82,15 @@ impl AppCommand {
             }
             AppCommand::Chat(l) => format!("chat: {l}"),
             AppCommand::Save(p) => format!("save to {p:?}"),
+            AppCommand::OpenShowMe { user, scene } => format!("show me {scene} for {user}"),
+            AppCommand::StoreDemo {
+                user,
+                scene,
+                placements,
+            } => format!(
+                "store a demonstration of {scene} for {user} ({} placements)",
+                placements.len()
+            ),
         }
     }
 }
@@ -99,6 +119,9 @@ pub struct App {
     profile: ProfileScreen,
     scenes: ScenesScreen,
     plan: PlanScreen,
+    show_me: ShowMeScreen,
+    /// The screen "Show me" was opened from (it goes back there).
+    show_me_from: Screen,
 }
 
 impl App {
@@ -118,6 +141,8 @@ impl App {
             profile: ProfileScreen::default(),
             scenes: ScenesScreen::new(opts.scenes),
             plan: PlanScreen::default(),
+            show_me: ShowMeScreen::default(),
+            show_me_from: Screen::Scenes,
         }
     }
 
@@ -146,6 +171,9 @@ impl App {
     }
     pub fn plan_screen(&self) -> &PlanScreen {
         &self.plan
+    }
+    pub fn show_me(&self) -> &ShowMeScreen {
+        &self.show_me
     }
     /// The plan on show, once there is one.
     pub fn plan(&self) -> Option<&PlanView> {
@@ -182,6 +210,7 @@ impl App {
             Screen::Profile => &self.profile,
             Screen::Scenes => &self.scenes,
             Screen::Plan => &self.plan,
+            Screen::ShowMe => &self.show_me,
         }
     }
 
@@ -215,6 +244,7 @@ impl App {
             Screen::Profile => self.profile.on_key(key, &cx),
             Screen::Scenes => self.scenes.on_key(key, &cx),
             Screen::Plan => self.plan.on_key(key, &cx),
+            Screen::ShowMe => self.show_me.on_key(key, &cx),
         };
         self.apply(action)
     }
@@ -256,7 +286,52 @@ impl App {
             Action::Plan(scene) => self.start_plan(scene),
             Action::Chat(line) => vec![AppCommand::Chat(line)],
             Action::Save(path) => vec![AppCommand::Save(path)],
+            Action::ShowMe(scene) => match self.user.clone() {
+                Some(user) => {
+                    self.show_me_from = self.screen;
+                    vec![AppCommand::OpenShowMe { user, scene }]
+                }
+                None => {
+                    self.error = Some("Choose a person first: a demonstration is theirs.".into());
+                    Vec::new()
+                }
+            },
+            Action::StoreDemo { scene, placements } => match self.user.clone() {
+                Some(user) => vec![AppCommand::StoreDemo {
+                    user,
+                    scene,
+                    placements,
+                }],
+                None => Vec::new(),
+            },
         }
+    }
+
+    /// The room for "Show me" is loaded: show it.
+    pub fn on_show_me(&mut self, room: DemoRoom) {
+        self.show_me = ShowMeScreen::open(room, self.show_me_from);
+        self.screen = Screen::ShowMe;
+    }
+
+    /// The demonstration is stored (as event `id`, `n` placements): plan `scene` again
+    /// with it — keeping the conversation when it came from that scene's plan.
+    pub fn on_demo_stored(&mut self, id: i64, scene: String, n: usize) -> Vec<AppCommand> {
+        let note = format!(
+            "Stored your demonstration #{id} ({n} object{} shown); planning again with it.",
+            if n == 1 { "" } else { "s" }
+        );
+        self.show_me = ShowMeScreen::default();
+        if self.show_me_from == Screen::Plan && self.plan.scene() == Some(scene.as_str()) {
+            self.screen = Screen::Plan;
+            self.plan.restart(note);
+            return vec![AppCommand::Plan {
+                user: self.user.clone(),
+                scene,
+            }];
+        }
+        let cmds = self.start_plan(scene);
+        self.plan.note(note);
+        cmds
     }
 
     fn start_plan(&mut self, scene: String) -> Vec<AppCommand> {

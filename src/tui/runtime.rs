@@ -6,6 +6,8 @@
 use super::app::{App, AppCommand};
 use super::log;
 use super::model::WorkerMsg;
+use super::screens::show_me::DemoRoom;
+use super::text::sanitize_line;
 use super::ui;
 use super::worker::{self, ConversationFactory, MsgSink, WorkerCmd};
 use crate::session::Whose;
@@ -18,6 +20,9 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender};
 use std::time::Duration;
+
+/// How a demonstration made in "Show me" is named (its `words` in the store).
+pub const DEMO_SOURCE: &str = "shown in the TUI";
 
 /// Errors of the terminal interface.
 #[derive(Debug, thiserror::Error)]
@@ -153,7 +158,65 @@ impl Runtime {
                 self.worker.send(WorkerCmd::Save(path))?;
                 Ok(Vec::new())
             }
+            AppCommand::OpenShowMe { user, scene } => {
+                app.on_show_me(self.demo_room(&user, &scene)?);
+                Ok(Vec::new())
+            }
+            AppCommand::StoreDemo {
+                user,
+                scene,
+                placements,
+            } => {
+                let (id, n) = self.store_demo(&user, &scene, &placements)?;
+                log::line(&format!("stored demonstration #{id} of {scene} for {user}"));
+                Ok(app.on_demo_stored(id, scene, n))
+            }
         }
+    }
+
+    /// The room for "Show me": its objects and receptacles, and where the person's
+    /// stored demonstrations of it put things (a stored one that no longer fits is left
+    /// out, and the person told).
+    fn demo_room(&self, user: &str, scene_arg: &str) -> Result<DemoRoom, String> {
+        let scene = crate::input::load_scene(scene_arg).map_err(|e| e.to_string())?;
+        let state = self
+            .store
+            .state(user, Some(&scene.id))
+            .map_err(|e| e.to_string())?;
+        let (demos, notices) = crate::session::stored_demonstrations(&scene, &state.demonstrations);
+        let before = crate::learn::Demonstration::merge(&demos).receptacle_of(scene.n_objects());
+        let mut room = DemoRoom::new(scene_arg, &scene, before);
+        room.notices = notices.iter().map(|n| sanitize_line(n)).collect();
+        Ok(room)
+    }
+
+    /// Store what the person showed as a demonstration of the scene (read against the
+    /// scene as it is now, as a file would be): its id and how many placements.
+    fn store_demo(
+        &self,
+        user: &str,
+        scene_arg: &str,
+        placements: &[(String, String)],
+    ) -> Result<(i64, usize), String> {
+        let scene = crate::input::load_scene(scene_arg).map_err(|e| e.to_string())?;
+        let list: Vec<serde_json::Value> = placements
+            .iter()
+            .map(|(o, r)| serde_json::json!({"object": o, "receptacle": r}))
+            .collect();
+        let text = serde_json::json!({"scene": scene.id, "placements": list}).to_string();
+        let demo = crate::learn::Demonstration::parse(&text, &scene, DEMO_SOURCE)
+            .map_err(|e| format!("the room changed while you showed it: {e}"))?;
+        let id = self
+            .store
+            .add_demo(
+                user,
+                &scene,
+                &demo,
+                crate::store::Source::Manual,
+                Some(DEMO_SOURCE),
+            )
+            .map_err(|e| e.to_string())?;
+        Ok((id, demo.placements.len()))
     }
 
     /// The session for a stored person (their weights for the scene, usage, pins and

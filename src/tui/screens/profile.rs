@@ -1,6 +1,6 @@
 //! The profile: the four weights as bars, and in plain words.
 
-use super::{Action, Component, Context, KeyHelp};
+use super::component::{Action, Component, Context, KeyHelp};
 use crate::constructs::{Construct, Weights};
 use crossterm::event::{KeyCode, KeyEvent};
 use ratatui::Frame;

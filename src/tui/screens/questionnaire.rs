@@ -1,7 +1,7 @@
 //! The questionnaire: one statement per screen, the five labelled answers. Each answer
 //! is stored the moment it is given; ← goes back to change one.
 
-use super::{Action, Component, Context, KeyHelp};
+use super::component::{Action, Component, Context, KeyHelp};
 use crate::questionnaire::{self, Answers, ITEMS, Item, LIKERT, N_ITEMS};
 use crossterm::event::{KeyCode, KeyEvent};
 use ratatui::Frame;

@@ -1,6 +1,6 @@
 //! Choose the room to plan.
 
-use super::{Action, Component, Context, KeyHelp, SceneChoice, Screen};
+use super::component::{Action, Component, Context, KeyHelp, SceneChoice, Screen};
 use crossterm::event::{KeyCode, KeyEvent};
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
@@ -44,6 +44,11 @@ impl Component for ScenesScreen {
                     return Action::Plan(s.arg.clone());
                 }
             }
+            KeyCode::Char('d') => {
+                if let Some(s) = self.scenes.get(self.selected) {
+                    return Action::ShowMe(s.arg.clone());
+                }
+            }
             KeyCode::Left | KeyCode::Backspace => return Action::Goto(Screen::Profile),
             KeyCode::Char('q') => return Action::Quit,
             _ => {}
@@ -82,6 +87,7 @@ impl Component for ScenesScreen {
         vec![
             ("↑↓", "choose"),
             ("Enter", "plan"),
+            ("d", "show me where things go"),
             ("←", "back"),
             ("q", "quit"),
         ]

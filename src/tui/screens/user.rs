@@ -1,6 +1,6 @@
 //! Choose or create a person: type a new name (an editable line) or pick someone stored.
 
-use super::{Action, Component, Context, KeyHelp};
+use super::component::{Action, Component, Context, KeyHelp};
 use crate::tui::input::LineInput;
 use crate::tui::text::sanitize_line;
 use crossterm::event::{KeyCode, KeyEvent};

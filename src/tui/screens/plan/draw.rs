@@ -13,7 +13,7 @@ use super::picture::{self, PictureView};
 use super::state::{Focus, PlanScreen, Who};
 use crate::constructs::{Construct, Weights};
 use crate::tui::model::PlanView;
-use crate::tui::screens::Context;
+use crate::tui::screens::component::Context;
 use crate::tui::text::{truncate, wrap};
 use crate::tui::theme::Theme;
 use ratatui::Frame;

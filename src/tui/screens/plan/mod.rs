@@ -17,7 +17,7 @@ mod state;
 pub use picture::PictureView;
 pub use state::{ChatLine, Focus, MAX_INPUT, MAX_PATH, PlanScreen, Who};
 
-use super::{Action, Component, Context, KeyHelp};
+use crate::tui::screens::component::{Action, Component, Context, KeyHelp};
 use crossterm::event::KeyEvent;
 use ratatui::Frame;
 use ratatui::layout::Rect;

@@ -6,7 +6,7 @@ use super::picture::PictureView;
 use crate::planner::Progress;
 use crate::tui::input::LineInput;
 use crate::tui::model::{PlanView, WorkerMsg, default_save_name};
-use crate::tui::screens::{Action, KeyHelp};
+use crate::tui::screens::component::{Action, KeyHelp};
 use crate::tui::text::{sanitize_line, sanitize_text};
 use crossterm::event::{KeyCode, KeyEvent};
 use std::cell::Cell;
@@ -103,6 +103,34 @@ impl PlanScreen {
         };
     }
 
+    /// Plan the same scene again after a change made outside the chat (a
+    /// demonstration), keeping the conversation, the selection and the view, with a
+    /// note saying why.
+    pub fn restart(&mut self, note: String) {
+        let chat = std::mem::take(&mut self.chat);
+        let selected = self.selected;
+        let scene = self.scene.take().unwrap_or_default();
+        self.start(scene);
+        self.chat = chat;
+        self.selected = selected;
+        self.note(note);
+    }
+
+    /// A note in the conversation (and the status line).
+    pub fn note(&mut self, text: String) {
+        let text = sanitize_line(&text);
+        self.chat.push(ChatLine {
+            who: Who::Note,
+            text: text.clone(),
+        });
+        self.status = Some(text);
+    }
+
+    /// The scene being planned, as given (an id or a path).
+    pub fn scene(&self) -> Option<&str> {
+        self.scene.as_deref()
+    }
+
     /// Whether the worker is busy (planning, or answering in the chat).
     pub fn busy(&self) -> bool {
         self.pending > 0
@@ -197,6 +225,11 @@ impl PlanScreen {
             KeyCode::Char('r') if has_plan => return self.chat_send("replan".into()),
             KeyCode::Char('u') if has_plan => return self.chat_send("undo".into()),
             KeyCode::Char('?') if has_plan => return self.chat_send("help".into()),
+            KeyCode::Char('d') => {
+                if let Some(scene) = &self.scene {
+                    return Action::ShowMe(scene.clone());
+                }
+            }
             KeyCode::Char('q') => return Action::Quit,
             _ => {}
         }
@@ -304,6 +337,7 @@ impl PlanScreen {
                 ("s/e", "save/as"),
                 ("u", "undo"),
                 ("r", "replan"),
+                ("d", "show me"),
                 ("q", "quit"),
                 ("PgUp/Dn", "why"),
             ],

@@ -1,0 +1,580 @@
+//! "Show me" — the study's Task 1: the person puts each object of the room, one at a
+//! time, where they would put it (↑↓ and Enter, or its number; `s` skips an object, ←
+//! goes back to the one before, Esc leaves without saving), seeing "n / N" as they go.
+//! At the end Enter stores what they showed as their demonstration of the room (the
+//! app asks the runtime to) and the plan is made again with it.
+
+use super::component::{Action, Component, Context, KeyHelp, Screen};
+use crate::scene::Scene;
+use crate::tui::text::{sanitize_line, truncate};
+use crossterm::event::{KeyCode, KeyEvent};
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Layout, Margin, Rect};
+use ratatui::style::Style;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Borders, List, ListItem, ListState, Paragraph, Wrap};
+
+/// Receptacles moved by PgUp / PgDn.
+const PAGE: usize = 5;
+
+/// The room as "Show me" presents it: names made safe to draw, ids to store.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DemoRoom {
+    /// The scene as given (a reference id or a path), to plan it again.
+    pub scene: String,
+    pub scene_id: String,
+    pub scene_name: String,
+    pub object_ids: Vec<String>,
+    pub objects: Vec<String>,
+    /// Whether each object's name is plural ("the bananas go").
+    pub plural: Vec<bool>,
+    pub receptacle_ids: Vec<String>,
+    pub receptacles: Vec<String>,
+    /// Where the person's stored demonstrations put each object, if anywhere (where the
+    /// choice starts).
+    pub before: Vec<Option<usize>>,
+    /// What to tell the person (a stored demonstration that no longer fits).
+    pub notices: Vec<String>,
+}
+
+impl DemoRoom {
+    /// The room of `scene` (loaded from `scene_arg`); `before` per object.
+    pub fn new(scene_arg: &str, scene: &Scene, before: Vec<Option<usize>>) -> DemoRoom {
+        let n_r = scene.n_receptacles();
+        DemoRoom {
+            scene: scene_arg.to_string(),
+            scene_id: scene.id.clone(),
+            scene_name: sanitize_line(&scene.name),
+            object_ids: scene.objects.iter().map(|o| o.id.clone()).collect(),
+            objects: scene
+                .objects
+                .iter()
+                .map(|o| sanitize_line(&o.name))
+                .collect(),
+            plural: scene
+                .objects
+                .iter()
+                .map(crate::explain::is_plural)
+                .collect(),
+            receptacle_ids: scene.receptacles.iter().map(|r| r.id.clone()).collect(),
+            receptacles: scene
+                .receptacles
+                .iter()
+                .map(|r| sanitize_line(&r.name))
+                .collect(),
+            before: (0..scene.n_objects())
+                .map(|i| before.get(i).copied().flatten().filter(|&r| r < n_r))
+                .collect(),
+            notices: Vec::new(),
+        }
+    }
+}
+
+/// The "Show me" screen: the room, the object on show, the choices so far.
+#[derive(Debug, Clone, Default)]
+pub struct ShowMeScreen {
+    room: Option<DemoRoom>,
+    /// The object on show (`n` once every object had its turn).
+    pos: usize,
+    /// The receptacle chosen for each object (`None`: skipped or not yet).
+    choices: Vec<Option<usize>>,
+    /// Whether each object had its turn.
+    seen: Vec<bool>,
+    /// The receptacle highlighted.
+    cursor: usize,
+    /// A receptacle number being typed.
+    digits: String,
+    /// Where Esc (and storing) goes back to.
+    back_to: Option<Screen>,
+    status: Option<String>,
+}
+
+impl ShowMeScreen {
+    /// Start with the room's first object; Esc goes back to `back_to`.
+    pub fn open(room: DemoRoom, back_to: Screen) -> ShowMeScreen {
+        let n = room.objects.len();
+        let mut s = ShowMeScreen {
+            status: room.notices.first().cloned(),
+            room: Some(room),
+            pos: 0,
+            choices: vec![None; n],
+            seen: vec![false; n],
+            cursor: 0,
+            digits: String::new(),
+            back_to: Some(back_to),
+        };
+        s.cursor = s.start_cursor(0);
+        s
+    }
+
+    pub fn room(&self) -> Option<&DemoRoom> {
+        self.room.as_ref()
+    }
+    /// The object on show (the number of objects once all had their turn).
+    pub fn pos(&self) -> usize {
+        self.pos
+    }
+    /// The receptacle chosen for each object so far.
+    pub fn choices(&self) -> &[Option<usize>] {
+        &self.choices
+    }
+    /// The receptacle highlighted.
+    pub fn cursor(&self) -> usize {
+        self.cursor
+    }
+    /// Where Esc goes.
+    pub fn back_to(&self) -> Screen {
+        self.back_to.unwrap_or(Screen::Scenes)
+    }
+    /// Whether every object had its turn (the summary is on show).
+    pub fn done(&self) -> bool {
+        self.pos >= self.n_objects()
+    }
+
+    fn n_objects(&self) -> usize {
+        self.room.as_ref().map_or(0, |r| r.objects.len())
+    }
+    fn n_receptacles(&self) -> usize {
+        self.room.as_ref().map_or(0, |r| r.receptacles.len())
+    }
+
+    /// Where the highlight starts for object `i`: its choice, else where the stored
+    /// demonstrations put it, else the top.
+    fn start_cursor(&self, i: usize) -> usize {
+        let before = self
+            .room
+            .as_ref()
+            .and_then(|r| r.before.get(i).copied().flatten());
+        self.choices
+            .get(i)
+            .copied()
+            .flatten()
+            .or(before)
+            .unwrap_or(0)
+    }
+
+    fn goto(&mut self, pos: usize) {
+        self.pos = pos.min(self.n_objects());
+        self.digits.clear();
+        if !self.done() {
+            self.cursor = self.start_cursor(self.pos);
+        }
+    }
+
+    fn choose(&mut self, r: Option<usize>) {
+        if let (Some(c), Some(s)) = (self.choices.get_mut(self.pos), self.seen.get_mut(self.pos)) {
+            *c = r;
+            *s = true;
+            self.status = None;
+            self.goto(self.pos + 1);
+        }
+    }
+
+    /// A digit of a receptacle number: chosen as soon as no longer number can follow.
+    fn digit(&mut self, d: char) {
+        self.digits.push(d);
+        let n_r = self.n_receptacles();
+        match self.digits.parse::<usize>() {
+            Ok(n) if (1..=n_r).contains(&n) => {
+                if n * 10 > n_r {
+                    self.choose(Some(n - 1));
+                } else {
+                    self.cursor = n - 1;
+                }
+            }
+            _ => {
+                self.status = Some(format!(
+                    "There is no receptacle {}: the numbers go from 1 to {n_r}.",
+                    self.digits
+                ));
+                self.digits.clear();
+            }
+        }
+    }
+
+    /// The (object id, receptacle id) pairs chosen, in the order shown.
+    fn placements(&self) -> Vec<(String, String)> {
+        let Some(room) = &self.room else {
+            return Vec::new();
+        };
+        self.choices
+            .iter()
+            .enumerate()
+            .filter_map(|(i, c)| {
+                let r = (*c)?;
+                Some((
+                    room.object_ids.get(i)?.clone(),
+                    room.receptacle_ids.get(r)?.clone(),
+                ))
+            })
+            .collect()
+    }
+
+    fn finish(&mut self) -> Action {
+        let placements = self.placements();
+        let Some(room) = &self.room else {
+            return Action::None;
+        };
+        if placements.is_empty() {
+            self.status = Some(
+                "Nothing was put anywhere, so there is nothing to store: ← goes back, Esc leaves."
+                    .into(),
+            );
+            return Action::None;
+        }
+        Action::StoreDemo {
+            scene: room.scene.clone(),
+            placements,
+        }
+    }
+
+    fn key_choosing(&mut self, key: KeyEvent) -> Action {
+        let n_r = self.n_receptacles();
+        match key.code {
+            KeyCode::Up | KeyCode::Char('k') => self.cursor = self.cursor.saturating_sub(1),
+            KeyCode::Down | KeyCode::Char('j') if self.cursor + 1 < n_r => self.cursor += 1,
+            KeyCode::PageUp => self.cursor = self.cursor.saturating_sub(PAGE),
+            KeyCode::PageDown => self.cursor = (self.cursor + PAGE).min(n_r.saturating_sub(1)),
+            KeyCode::Home => self.cursor = 0,
+            KeyCode::End => self.cursor = n_r.saturating_sub(1),
+            KeyCode::Char(d) if d.is_ascii_digit() => self.digit(d),
+            KeyCode::Enter => {
+                let typed = self
+                    .digits
+                    .parse::<usize>()
+                    .ok()
+                    .filter(|n| (1..=n_r).contains(n));
+                let r = typed.map_or(self.cursor, |n| n - 1);
+                if r < n_r {
+                    self.choose(Some(r));
+                }
+            }
+            KeyCode::Char('s') | KeyCode::Char(' ') => self.choose(None),
+            KeyCode::Backspace if !self.digits.is_empty() => {
+                self.digits.pop();
+            }
+            KeyCode::Left | KeyCode::Backspace => self.goto(self.pos.saturating_sub(1)),
+            KeyCode::Esc => return Action::Goto(self.back_to()),
+            _ => {}
+        }
+        Action::None
+    }
+
+    fn key_done(&mut self, key: KeyEvent) -> Action {
+        match key.code {
+            KeyCode::Enter => return self.finish(),
+            KeyCode::Left | KeyCode::Backspace => self.goto(self.pos.saturating_sub(1)),
+            KeyCode::Esc => return Action::Goto(self.back_to()),
+            _ => {}
+        }
+        Action::None
+    }
+
+    /// "apples → fridge interior", "bananas: skipped", or the object alone (not yet).
+    fn so_far_line(&self, room: &DemoRoom, i: usize, width: usize) -> Line<'static> {
+        let name = room.objects.get(i).cloned().unwrap_or_default();
+        let text = match (
+            self.seen.get(i).copied().unwrap_or(false),
+            self.choices.get(i),
+        ) {
+            (true, Some(Some(r))) => format!(
+                "{name} → {}",
+                room.receptacles.get(*r).map_or("?", String::as_str)
+            ),
+            (true, _) => format!("{name}: skipped"),
+            (false, _) => name,
+        };
+        Line::from(truncate(&text, width))
+    }
+}
+
+impl Component for ShowMeScreen {
+    fn on_key(&mut self, key: KeyEvent, _cx: &Context) -> Action {
+        if self.room.is_none() {
+            return Action::Goto(self.back_to());
+        }
+        if self.done() {
+            self.key_done(key)
+        } else {
+            self.key_choosing(key)
+        }
+    }
+
+    fn draw(&self, f: &mut Frame, area: Rect, cx: &Context) {
+        let theme = cx.theme;
+        let Some(room) = &self.room else {
+            return;
+        };
+        let n = room.objects.len();
+        let [head, ask, main, keys, foot] = Layout::vertical([
+            Constraint::Length(1),
+            Constraint::Length(2),
+            Constraint::Min(3),
+            Constraint::Length(1),
+            Constraint::Length(1),
+        ])
+        .areas(area);
+        let progress = format!("{} / {n}", (self.pos + 1).min(n));
+        let title_w = (head.width as usize).saturating_sub(progress.chars().count() + 2);
+        let title = truncate(
+            &format!(" Show me where things go: {}", room.scene_name),
+            title_w,
+        );
+        let gap = (head.width as usize)
+            .saturating_sub(title.chars().count() + progress.chars().count() + 1);
+        f.render_widget(
+            Paragraph::new(Line::from(vec![
+                Span::styled(title, theme.accent()),
+                Span::raw(" ".repeat(gap)),
+                Span::styled(progress, theme.accent()),
+            ])),
+            head,
+        );
+        let question = if self.done() {
+            let placed = self.choices.iter().flatten().count();
+            format!(
+                "Done: {placed} of {n} put somewhere, {} skipped. Enter stores this as your demonstration of the {} and plans again.",
+                n - placed,
+                room.scene_name
+            )
+        } else {
+            let object = room.objects.get(self.pos).map_or("", String::as_str);
+            let verb = if room.plural.get(self.pos).copied().unwrap_or(false) {
+                "do"
+            } else {
+                "does"
+            };
+            format!("Where {verb} the {object} go?")
+        };
+        f.render_widget(
+            Paragraph::new(question).wrap(Wrap { trim: true }),
+            ask.inner(Margin::new(1, 0)),
+        );
+
+        let right_w = (main.width * 45 / 100).clamp(20, 44);
+        let [left, right] =
+            Layout::horizontal([Constraint::Min(20), Constraint::Length(right_w)]).areas(main);
+        // The receptacles (dimmed on the summary).
+        let inner_w = left.width.saturating_sub(4) as usize;
+        let before = room.before.get(self.pos).copied().flatten();
+        let items: Vec<ListItem> = room
+            .receptacles
+            .iter()
+            .enumerate()
+            .map(|(k, name)| {
+                let mark = if Some(k) == before { " (before)" } else { "" };
+                ListItem::new(truncate(&format!("{:>2} {name}{mark}", k + 1), inner_w))
+            })
+            .collect();
+        let mut state = ListState::default();
+        if !self.done() && !room.receptacles.is_empty() {
+            state.select(Some(self.cursor.min(room.receptacles.len() - 1)));
+        }
+        let list_style = if self.done() {
+            theme.dim()
+        } else {
+            Style::new()
+        };
+        f.render_stateful_widget(
+            List::new(items)
+                .style(list_style)
+                .block(
+                    Block::default()
+                        .borders(Borders::ALL)
+                        .border_style(if self.done() {
+                            Style::new()
+                        } else {
+                            theme.focused_border()
+                        })
+                        .title(" Put it in / on "),
+                )
+                .highlight_style(theme.selected())
+                .highlight_symbol("▸ "),
+            left,
+            &mut state,
+        );
+        // What was shown so far; the object on show is selected.
+        let w = right.width.saturating_sub(4) as usize;
+        let lines: Vec<ListItem> = (0..n)
+            .map(|i| ListItem::new(self.so_far_line(room, i, w)))
+            .collect();
+        let mut so_far = ListState::default();
+        if n > 0 {
+            so_far.select(Some(self.pos.min(n - 1)));
+        }
+        f.render_stateful_widget(
+            List::new(lines)
+                .block(Block::default().borders(Borders::ALL).title(" So far "))
+                .highlight_style(if self.done() {
+                    Style::new()
+                } else {
+                    theme.accent()
+                })
+                .highlight_symbol(if self.done() { "  " } else { "▸ " }),
+            right,
+            &mut so_far,
+        );
+        let key_line = if self.done() {
+            " Enter: store and plan again   ←: back   Esc: leave without saving".to_string()
+        } else {
+            format!(
+                " Enter or 1–{}: put it there   s: skip   ←: back   Esc: leave without saving",
+                room.receptacles.len().max(1)
+            )
+        };
+        f.render_widget(
+            Paragraph::new(Span::styled(
+                truncate(&key_line, keys.width as usize),
+                theme.dim(),
+            )),
+            keys,
+        );
+        let footer = if !self.digits.is_empty() {
+            format!(" number: {}_  (Enter)", self.digits)
+        } else {
+            self.status.clone().unwrap_or_default()
+        };
+        f.render_widget(
+            Paragraph::new(truncate(
+                &format!(" {}", footer.trim_start()),
+                foot.width as usize,
+            )),
+            foot,
+        );
+    }
+
+    fn help(&self) -> Vec<KeyHelp> {
+        if self.done() {
+            vec![("Enter", "store & plan"), ("←", "back"), ("Esc", "discard")]
+        } else {
+            vec![
+                ("↑↓", "choose"),
+                ("Enter", "put here"),
+                ("0-9", "number"),
+                ("s", "skip"),
+                ("←", "back"),
+                ("Esc", "discard"),
+            ]
+        }
+    }
+
+    fn title(&self) -> &'static str {
+        "show me"
+    }
+
+    fn status(&self) -> Option<&str> {
+        self.status.as_deref()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tui::theme::Theme;
+    use crossterm::event::KeyModifiers;
+
+    fn room(n_objects: usize, n_receptacles: usize) -> DemoRoom {
+        DemoRoom {
+            scene: "room.json".into(),
+            scene_id: "room".into(),
+            scene_name: "Room".into(),
+            object_ids: (0..n_objects).map(|i| format!("o{i}")).collect(),
+            objects: (0..n_objects).map(|i| format!("object {i}")).collect(),
+            plural: vec![false; n_objects],
+            receptacle_ids: (0..n_receptacles).map(|j| format!("r{j}")).collect(),
+            receptacles: (0..n_receptacles).map(|j| format!("place {j}")).collect(),
+            before: vec![None; n_objects],
+            notices: Vec::new(),
+        }
+    }
+
+    fn press(s: &mut ShowMeScreen, code: KeyCode) -> Action {
+        let cx = Context {
+            user: Some("u"),
+            weights: None,
+            scene_fixed: false,
+            theme: Theme { color: false },
+        };
+        s.on_key(KeyEvent::new(code, KeyModifiers::NONE), &cx)
+    }
+
+    #[test]
+    fn numbers_of_two_digits_wait_for_the_second_or_enter() {
+        let mut s = ShowMeScreen::open(room(4, 12), Screen::Plan);
+        // "1" could be 1, 10, 11 or 12: it waits.
+        press(&mut s, KeyCode::Char('1'));
+        assert_eq!((s.pos(), s.cursor()), (0, 0));
+        press(&mut s, KeyCode::Char('2'));
+        assert_eq!(s.choices()[0], Some(11));
+        // "3" cannot grow (30 > 12): chosen at once.
+        press(&mut s, KeyCode::Char('3'));
+        assert_eq!(s.choices()[1], Some(2));
+        // "1" then Enter is 1.
+        press(&mut s, KeyCode::Char('1'));
+        press(&mut s, KeyCode::Enter);
+        assert_eq!(s.choices()[2], Some(0));
+        // "0" and "13" are no receptacle.
+        press(&mut s, KeyCode::Char('0'));
+        assert!(s.status().is_some_and(|m| m.contains("from 1 to 12")));
+        press(&mut s, KeyCode::Char('1'));
+        press(&mut s, KeyCode::Char('3'));
+        assert_eq!(s.pos(), 3, "nothing chosen");
+        // Backspace takes back a digit before it goes back an object.
+        press(&mut s, KeyCode::Char('1'));
+        press(&mut s, KeyCode::Backspace);
+        assert_eq!(s.pos(), 3);
+        press(&mut s, KeyCode::Backspace);
+        assert_eq!(s.pos(), 2);
+        assert_eq!(s.cursor(), 0, "the highlight is on its choice");
+    }
+
+    #[test]
+    fn skip_back_and_the_end() {
+        let mut r = room(3, 3);
+        r.before = vec![None, Some(2), None];
+        let mut s = ShowMeScreen::open(r, Screen::Scenes);
+        press(&mut s, KeyCode::Char('s'));
+        assert_eq!(
+            s.cursor(),
+            2,
+            "starts where the stored demonstration put it"
+        );
+        press(&mut s, KeyCode::Enter);
+        press(&mut s, KeyCode::Char(' '));
+        assert!(s.done());
+        assert_eq!(s.choices(), [None, Some(2), None]);
+        // Enter stores the one placement.
+        assert_eq!(
+            press(&mut s, KeyCode::Enter),
+            Action::StoreDemo {
+                scene: "room.json".into(),
+                placements: vec![("o1".into(), "r2".into())],
+            }
+        );
+        press(&mut s, KeyCode::Left);
+        assert_eq!(s.pos(), 2);
+        press(&mut s, KeyCode::Up);
+        assert_eq!(
+            press(&mut s, KeyCode::Esc),
+            Action::Goto(Screen::Scenes),
+            "Esc leaves without saving"
+        );
+    }
+
+    #[test]
+    fn nothing_shown_stores_nothing() {
+        let mut s = ShowMeScreen::open(room(2, 2), Screen::Scenes);
+        press(&mut s, KeyCode::Char('s'));
+        press(&mut s, KeyCode::Char('s'));
+        assert_eq!(press(&mut s, KeyCode::Enter), Action::None);
+        assert!(s.status().is_some_and(|m| m.contains("nothing to store")));
+    }
+
+    #[test]
+    fn an_empty_room_goes_back() {
+        let mut s = ShowMeScreen::open(room(0, 2), Screen::Plan);
+        assert!(s.done());
+        assert_eq!(press(&mut s, KeyCode::Enter), Action::None);
+        assert_eq!(press(&mut s, KeyCode::Esc), Action::Goto(Screen::Plan));
+    }
+}

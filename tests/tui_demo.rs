@@ -1,0 +1,283 @@
+//! "Show me" in the TUI (the study's Task 1), driven key by key through the real runtime
+//! with the database in a temporary directory: the person puts each object of the room
+//! somewhere, the result is stored as their demonstration (what `whereto demo list`
+//! shows) and the plan is made again with it.
+
+mod common;
+mod tui_common;
+
+use crossterm::event::KeyCode;
+use ratatui::style::Color;
+use tui_common::{Harness, answer_for, harness_in_color};
+use whereto::questionnaire::N_ITEMS;
+use whereto::session::{Session, Whose};
+use whereto::store::Source;
+use whereto::tui::SceneChoice;
+use whereto::tui::app::Who;
+use whereto::tui::screens::Screen;
+
+fn rooms() -> Vec<SceneChoice> {
+    vec![
+        SceneChoice {
+            arg: "kitchen".into(),
+            label: "Kitchen — 10 objects, 9 receptacles".into(),
+        },
+        SceneChoice {
+            arg: "living_room".into(),
+            label: "Living room — 10 objects, 8 receptacles".into(),
+        },
+    ]
+}
+
+/// A person with their questionnaire done, on the rooms screen.
+fn at_rooms(color: bool) -> Harness {
+    let mut h = harness_in_color(Some("dora"), None, rooms(), color);
+    for _ in 0..N_ITEMS {
+        let item = h.app.questionnaire().item().id;
+        h.key(KeyCode::Char(answer_for(item)));
+    }
+    h.key(KeyCode::Enter);
+    assert_eq!(h.app.screen(), Screen::Scenes);
+    h
+}
+
+/// Where `dora` put the kitchen's things, by key: apples 1 (fridge), potatoes ↓×6 Enter
+/// (lower cabinet), bananas 8 (the bowl), cracker box skipped, cutlery 4 (drawers),
+/// kettle 5 then ← and 3 (island), bags skipped, spice jar 6, cleaner 7, tea towel 9.
+fn show_the_kitchen(h: &mut Harness) {
+    h.key(KeyCode::Char('1'));
+    for _ in 0..6 {
+        h.key(KeyCode::Down);
+    }
+    h.key(KeyCode::Enter);
+    h.key(KeyCode::Char('8'));
+    h.key(KeyCode::Char('s'));
+    h.key(KeyCode::Char('4'));
+    h.key(KeyCode::Char('5'));
+    h.key(KeyCode::Left);
+    h.key(KeyCode::Char('3'));
+    h.key(KeyCode::Char(' '));
+    for k in ['6', '7', '9'] {
+        h.key(KeyCode::Char(k));
+    }
+}
+
+const SHOWN: [(&str, &str); 8] = [
+    ("apples", "fridge_interior"),
+    ("bag_of_potatoes", "lower_cabinet"),
+    ("bananas", "bowl_on_kitchen_island"),
+    ("cutlery", "drawers"),
+    ("electric_kettle", "kitchen_island"),
+    ("spice_jar", "upper_cupboards"),
+    ("surface_cleaner_bottle", "lower_cabinet"),
+    ("tea_towel", "oven_handle_bar"),
+];
+
+#[test]
+fn scripted_show_me_stores_a_demonstration_that_demo_list_shows() {
+    let mut h = at_rooms(false);
+    h.key(KeyCode::Char('d'));
+    assert_eq!(h.app.screen(), Screen::ShowMe);
+    assert_eq!(h.app.show_me().pos(), 0);
+    assert!(h.screen(80, 24).contains("1 / 10"));
+    show_the_kitchen(&mut h);
+    assert!(h.app.show_me().done());
+    assert!(h.screen(80, 24).contains("10 / 10"));
+    assert!(h.store().demos("dora", None).unwrap().is_empty(), "not yet");
+    h.key(KeyCode::Enter);
+    assert!(h.app.error.is_none(), "{:?}", h.app.error);
+    assert_eq!(h.app.screen(), Screen::Plan);
+    h.settle();
+    assert!(h.app.plan().is_some(), "planned again");
+
+    let store = h.store();
+    let demos = store.demos("dora", Some("kitchen")).unwrap();
+    assert_eq!(demos.len(), 1);
+    let d = &demos[0];
+    assert_eq!(d.source, Source::Manual);
+    assert_eq!(d.words.as_deref(), Some(whereto::tui::runtime::DEMO_SOURCE));
+    let got: Vec<(&str, &str)> = d
+        .placements
+        .iter()
+        .map(|p| (p.object.as_str(), p.receptacle.as_str()))
+        .collect();
+    assert_eq!(got, SHOWN);
+    // What the plan is made with from now on.
+    let session = Session::open("kitchen", Whose::User("dora".into()), Some(&store)).unwrap();
+    assert_eq!(session.demonstrations.len(), 1);
+    assert_eq!(session.demonstrations[0].placements.len(), 8);
+
+    let db = h.dir.path().join("whereto.db");
+    let out = common::whereto(&db)
+        .args(["demo", "list", "--user", "dora"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains(&format!("#{}", d.id)), "{text}");
+    assert!(
+        text.contains("kitchen")
+            && text.contains("8 placements")
+            && text.contains("shown in the TUI"),
+        "{text}"
+    );
+}
+
+#[test]
+fn esc_leaves_without_saving_and_the_plan_screen_opens_it_too() {
+    let mut h = at_rooms(false);
+    h.key(KeyCode::Char('d'));
+    h.key(KeyCode::Char('1'));
+    h.key(KeyCode::Esc);
+    assert_eq!(h.app.screen(), Screen::Scenes);
+    assert!(h.store().demos("dora", None).unwrap().is_empty());
+
+    // From the plan: the stored choices come back as the starting point, and storing
+    // keeps the conversation.
+    h.key(KeyCode::Enter);
+    h.settle();
+    assert_eq!(h.app.screen(), Screen::Plan);
+    h.key(KeyCode::Char('d'));
+    assert_eq!(h.app.screen(), Screen::ShowMe);
+    show_the_kitchen(&mut h);
+    h.key(KeyCode::Enter);
+    h.settle();
+    let chat_before = h.app.plan_screen().chat().len();
+    assert!(chat_before > 0);
+    h.key(KeyCode::Char('d'));
+    h.key(KeyCode::Enter);
+    assert_eq!(
+        h.app.show_me().cursor(),
+        6,
+        "the potatoes start in the lower cabinet"
+    );
+    h.key(KeyCode::Esc);
+    assert_eq!(h.app.screen(), Screen::Plan, "back where it was opened");
+    assert_eq!(h.store().demos("dora", None).unwrap().len(), 1);
+
+    h.key(KeyCode::Char('d'));
+    for _ in 0..10 {
+        h.key(KeyCode::Char('s'));
+    }
+    h.key(KeyCode::Enter);
+    assert_eq!(h.app.screen(), Screen::ShowMe, "nothing to store");
+    assert!(
+        h.app
+            .status()
+            .is_some_and(|s| s.contains("nothing to store"))
+    );
+    h.key(KeyCode::Left);
+    h.key(KeyCode::Char('2'));
+    h.key(KeyCode::Enter);
+    assert_eq!(h.app.screen(), Screen::Plan);
+    h.settle();
+    let chat = h.app.plan_screen().chat();
+    assert!(chat.len() > chat_before, "the conversation is kept");
+    assert!(
+        chat.iter()
+            .any(|l| l.who == Who::Note && l.text.contains("Stored your demonstration")),
+        "{chat:?}"
+    );
+    let demos = h.store().demos("dora", Some("kitchen")).unwrap();
+    assert_eq!(demos.len(), 2);
+    assert_eq!(demos[1].placements.len(), 1);
+    assert_eq!(demos[1].placements[0].object, "tea_towel");
+    // And `profile undo` takes it back like any change.
+    h.store()
+        .undo_last("dora", None, Source::Manual, None)
+        .unwrap();
+    assert_eq!(h.store().demos("dora", None).unwrap().len(), 1);
+}
+
+#[test]
+fn snapshot_show_me() {
+    let mut h = at_rooms(false);
+    h.key(KeyCode::Char('d'));
+    h.key(KeyCode::Char('1'));
+    for _ in 0..6 {
+        h.key(KeyCode::Down);
+    }
+    h.key(KeyCode::Enter);
+    h.key(KeyCode::Down);
+    assert_eq!(h.app.show_me().pos(), 2);
+    insta::assert_snapshot!("show_me_80x24", h.screen(80, 24));
+    insta::assert_snapshot!("show_me_120x40", h.screen(120, 40));
+    // With 9 receptacles "1" is chosen at once; "0" is no receptacle.
+    h.key(KeyCode::Char('1'));
+    h.key(KeyCode::Char('0'));
+    assert_eq!(h.app.show_me().pos(), 3);
+    insta::assert_snapshot!("show_me_no_such_number_80x24", h.screen(80, 24));
+    for _ in 3..10 {
+        h.key(KeyCode::Char('s'));
+    }
+    h.key(KeyCode::Char('5'));
+    assert!(h.app.show_me().done());
+    insta::assert_snapshot!("show_me_done_80x24", h.screen(80, 24));
+    insta::assert_snapshot!("show_me_done_120x40", h.screen(120, 40));
+}
+
+fn colours(b: &ratatui::buffer::Buffer) -> bool {
+    b.content()
+        .iter()
+        .any(|c| c.fg != Color::Reset || c.bg != Color::Reset)
+}
+
+#[test]
+fn no_color_draws_show_me_without_colours() {
+    for color in [false, true] {
+        let mut h = at_rooms(color);
+        h.key(KeyCode::Char('d'));
+        h.key(KeyCode::Char('3'));
+        assert_eq!(colours(&h.buffer(80, 24)), color, "colour {color}");
+        // Without colour the selection is still visible (reverse video).
+        if !color {
+            let b = h.buffer(80, 24);
+            assert!(
+                b.content()
+                    .iter()
+                    .any(|c| c.modifier.contains(ratatui::style::Modifier::REVERSED))
+            );
+        }
+    }
+}
+
+#[test]
+fn a_stored_demonstration_that_no_longer_fits_is_told_not_fatal() {
+    let dir = tempfile::tempdir().unwrap();
+    let v: serde_json::Value = serde_json::from_str(whereto::scene::REFERENCE_SCENES[0].1).unwrap();
+    let path = dir.path().join("kitchen.json");
+    std::fs::write(&path, v.to_string()).unwrap();
+    let path = path.to_str().unwrap().to_string();
+    let mut h = harness_in_color(
+        Some("erin"),
+        None,
+        vec![SceneChoice {
+            arg: path.clone(),
+            label: "my kitchen".into(),
+        }],
+        false,
+    );
+    for _ in 0..N_ITEMS {
+        h.key(KeyCode::Char('3'));
+    }
+    h.key(KeyCode::Enter);
+    h.key(KeyCode::Char('d'));
+    h.key(KeyCode::Char('1'));
+    for _ in 1..10 {
+        h.key(KeyCode::Char('s'));
+    }
+    h.key(KeyCode::Enter);
+    h.settle();
+    assert_eq!(h.store().demos("erin", None).unwrap().len(), 1);
+    // The apples are renamed away in the file: the stored demonstration no longer fits.
+    let renamed = v.to_string().replace("\"apples\"", "\"green_apples\"");
+    std::fs::write(&path, renamed).unwrap();
+    h.key(KeyCode::Char('d'));
+    assert!(h.app.error.is_none(), "{:?}", h.app.error);
+    assert_eq!(h.app.screen(), Screen::ShowMe);
+    assert!(
+        h.app.status().is_some_and(|s| s.contains("no longer fits")),
+        "{:?}",
+        h.app.status()
+    );
+}
