@@ -130,7 +130,11 @@ impl Session {
     pub fn open(scene_arg: &str, whose: Whose, store: Option<&Store>) -> anyhow::Result<Session> {
         let scene = crate::input::load_scene(scene_arg)?;
         Ok(match (whose, store) {
-            (Whose::User(user), Some(store)) => Session::for_user(scene, store, &user)?,
+            (Whose::User(user), Some(store)) => {
+                let mut s = Session::for_user(scene, store, &user)?;
+                s.learn(Some(store));
+                s
+            }
             (Whose::User(user), None) => {
                 anyhow::bail!("cannot use the preferences of '{user}' without a database")
             }
@@ -148,7 +152,8 @@ impl Session {
     }
 
     /// The session of a stored person for `scene`: their weights for it, usage facts,
-    /// pins and bans (what `plan --user`, `chat --user` and the TUI plan with).
+    /// pins and bans, and their demonstrations of it (what `plan --user`, `chat --user`
+    /// and the TUI plan with).
     pub fn for_user(scene: Scene, store: &Store, user: &str) -> Result<Session, SessionError> {
         let state = store.state(user, Some(&scene.id))?;
         let weights = store.weights_for(user, Some(&scene.id))?;
@@ -157,14 +162,16 @@ impl Session {
             weights,
             facts: state.facts,
         };
-        let (situation, notices) = Situation::new(Arc::new(scene), preferences)?;
+        let (demonstrations, demo_notices) = stored_demonstrations(&scene, &state.demonstrations);
+        let (situation, mut notices) = Situation::new(Arc::new(scene), preferences)?;
+        notices.extend(demo_notices);
         Ok(Session {
             situation: situation.with_questionnaire(questionnaire),
             user: Some(user.to_string()),
             config: PlannerConfig::default(),
             priors_source: "curated".into(),
             notices,
-            demonstrations: Vec::new(),
+            demonstrations,
             weights_origin: WeightsOrigin::User,
             learned: None,
             population: None,
@@ -190,6 +197,11 @@ impl Session {
     /// person when the LLM could not be used and what was used instead.
     pub fn apply_priors(&mut self, outcome: &crate::llm::PriorsOutcome) {
         self.situation.set_commonsense(&outcome.scores);
+        if let Some(population) = &mut self.population {
+            for &(o, r, score) in &outcome.scores {
+                population.set_commonsense(o, r, score);
+            }
+        }
         self.priors_source = outcome.source.as_str().to_string();
         for w in &outcome.warnings {
             self.notices.push(format!("priors: {w}"));
@@ -300,4 +312,34 @@ impl Session {
             explanations,
         })
     }
+}
+
+/// A person's stored demonstrations of a room, read again against the room as it is now
+/// (in order, each named `stored #ID` plus the person's words). One that no longer
+/// fits — an object or receptacle renamed away — is left out with a notice saying why,
+/// never an error.
+pub fn stored_demonstrations(
+    scene: &Scene,
+    stored: &[crate::profile::StoredDemo],
+) -> (Vec<crate::learn::Demonstration>, Vec<String>) {
+    let mut demos = Vec::with_capacity(stored.len());
+    let mut notices = Vec::new();
+    for d in stored {
+        let source = match &d.words {
+            Some(w) => format!(
+                "stored #{} ({})",
+                d.id,
+                crate::text::sanitize_snippet(w, 80)
+            ),
+            None => format!("stored #{}", d.id),
+        };
+        match crate::learn::Demonstration::parse(&d.to_json().to_string(), scene, &source) {
+            Ok(demo) => demos.push(demo),
+            Err(e) => notices.push(format!(
+                "a stored demonstration no longer fits {} and was left out ({e}); `whereto demo delete` removes it",
+                scene.id
+            )),
+        }
+    }
+    (demos, notices)
 }

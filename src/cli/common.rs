@@ -183,7 +183,7 @@ pub fn apply_llm(
 /// installed).
 pub fn embedder(
     session: &mut Session,
-    embed: &super::model::EmbedArgs,
+    embed: &super::embed_args::EmbedArgs,
     llm: &super::llm_args::LlmArgs,
 ) -> Result<whereto::chat::SharedVectors> {
     let (embedder, notices) = embedder_alone(embed, llm)?;
@@ -193,7 +193,7 @@ pub fn embedder(
 
 /// The sentence-embedding backend and what to tell the person about it.
 pub fn embedder_alone(
-    embed: &super::model::EmbedArgs,
+    embed: &super::embed_args::EmbedArgs,
     llm: &super::llm_args::LlmArgs,
 ) -> Result<(whereto::chat::SharedVectors, Vec<String>)> {
     let resolved = embed.settings(llm.config.clone()).resolve()?;

@@ -15,9 +15,7 @@ use whereto::embed::{
 };
 use whereto::text::sanitize;
 
-// Also named here (as `model::EmbedArgs`) for the callers that have not moved to
-// `embed_args`.
-pub use super::embed_args::EmbedArgs;
+use super::embed_args::EmbedArgs;
 
 #[derive(clap::Args, Debug)]
 pub struct ModelArgs {
