@@ -10,7 +10,7 @@ use std::io::Write;
 use whereto::embed::{Embedder, LexicalEmbedder, LocalEmbedder, model_dir};
 
 fn kitchen_names() -> Vec<String> {
-    let scene = whereto::input::load_scene("kitchen").expect("reference scene");
+    let scene = whereto::scenes::load_scene("kitchen").expect("reference scene");
     scene
         .objects
         .iter()

@@ -4,11 +4,11 @@
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use whereto::constructs::{Incremental, Weights};
-use whereto::input::load_scene as load;
 use whereto::planner::bound::relax;
 use whereto::planner::mcts::{Actions, Rollout};
 use whereto::planner::{Budget, Constraints, MctsConfig, Problem, greedy, mcts, solve_exact};
 use whereto::scene::{from_scene_file, synthetic::synthetic};
+use whereto::scenes::load_scene as load;
 
 fn reference(c: &mut Criterion) {
     for id in ["kitchen", "living_room"] {

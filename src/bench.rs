@@ -334,14 +334,14 @@ pub fn run(opts: BenchOptions) -> Value {
     }
     let mut reference = Vec::new();
     for (id, _) in scene::REFERENCE_SCENES {
-        let s = crate::input::load_scene(id).expect("reference scenes load");
+        let s = crate::scenes::load_scene(id).expect("reference scenes load");
         for (name, w) in PROFILES {
             reference.push(reference_row(&s, name, w, opts.seeds));
         }
     }
     let ten = scene::from_scene_file(synthetic(10, 9, 1), "synthetic").expect("valid");
     let p10 = Problem::new(&ten, Weights::uniform(), Constraints::default()).expect("satisfiable");
-    let kitchen = crate::input::load_scene("kitchen").expect("loads");
+    let kitchen = crate::scenes::load_scene("kitchen").expect("loads");
     let pk =
         Problem::new(&kitchen, Weights::uniform(), Constraints::default()).expect("satisfiable");
     let iters = if opts.quick { 20_000 } else { 200_000 };

@@ -11,7 +11,7 @@
 
 use crate::constructs::Weights;
 use crate::dialogue::{
-    Conversation, Effect, Embeddings, Event, IntentModel, Undone, VectorKind, describe_change,
+    Conversation, Effect, Embeddings, Event, IntentModel, Undone, describe_change,
 };
 use crate::embed::{CachedEmbedder, Embedder};
 use crate::profile::{NewEvent, Preferences, Source};
@@ -73,14 +73,7 @@ pub struct ChatDriver {
 /// An embedding backend shared by the conversations of one process.
 pub type SharedVectors = Arc<dyn Embedder + Send + Sync>;
 
-/// How far vectors from this backend can be trusted (see `dialogue::semantic`).
-pub fn vector_kind(e: &dyn Embedder) -> VectorKind {
-    if e.model_id().starts_with("lexical") {
-        VectorKind::Lexical
-    } else {
-        VectorKind::Model
-    }
-}
+pub use crate::embed::vector_kind;
 
 impl ChatDriver {
     /// A driver for `session`, whose user (if any) must exist in `store`. Without a

@@ -8,7 +8,6 @@ use std::io::Read;
 use std::path::Path;
 use whereto_core::constructs::Weights;
 use whereto_core::profiles::{self, ProfileError};
-use whereto_core::scene::{self, Scene, SceneError};
 
 /// Why a file could not be read.
 #[derive(Debug)]
@@ -159,43 +158,6 @@ pub fn read_line_lossy(
         buf.pop();
     }
     Ok(Some(String::from_utf8_lossy(&buf).into_owned()))
-}
-
-/// A reference scene by id, or a scene file by path.
-pub fn load_scene(id_or_path: &str) -> Result<Scene, SceneError> {
-    if let Some(scene) = scene::reference(id_or_path) {
-        return scene;
-    }
-    let path = Path::new(id_or_path);
-    if std::fs::symlink_metadata(path).is_err() {
-        return Err(scene::not_found(id_or_path));
-    }
-    scene_file(path)
-}
-
-/// A scene file by path.
-pub fn scene_file(path: &Path) -> Result<Scene, SceneError> {
-    let shown = path.display().to_string();
-    match read_bounded(path, scene::MAX_FILE_BYTES) {
-        Ok(bytes) => match crate::names_scene::is_names_only(&bytes) {
-            Some(v) => crate::names_scene::scene(&v, &shown),
-            None => scene::from_json_bytes(&bytes, &shown),
-        },
-        Err(ReadError::Io(error)) => Err(SceneError::Io { path: shown, error }),
-        Err(ReadError::TooLarge { limit, size }) => Err(SceneError::Invalid {
-            source_name: shown,
-            field: "(file)".into(),
-            problem: match size {
-                Some(n) => format!("file is {n} bytes; scene files are limited to {limit}"),
-                None => format!("file is larger than the limit of {limit} bytes for scene files"),
-            },
-        }),
-        Err(e @ ReadError::NotRegular(_)) => Err(SceneError::Invalid {
-            source_name: shown,
-            field: "(file)".into(),
-            problem: format!("{e}; give a scene file"),
-        }),
-    }
 }
 
 /// Largest profile file read.

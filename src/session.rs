@@ -128,7 +128,7 @@ impl Session {
     /// The session for `scene_arg` (a reference scene or a scene file) and `whose`
     /// preferences: what `plan`, `explain`, `chat` and the TUI all build.
     pub fn open(scene_arg: &str, whose: Whose, store: Option<&Store>) -> anyhow::Result<Session> {
-        let scene = crate::input::load_scene(scene_arg)?;
+        let scene = crate::scenes::load_scene(scene_arg)?;
         Ok(match (whose, store) {
             (Whose::User(user), Some(store)) => {
                 let mut s = Session::for_user(scene, store, &user)?;

@@ -62,7 +62,7 @@ impl Respond for PretendModel {
             .to_string();
         let content = if user.contains("JSON graph") {
             // Priors: every candidate pair of the kitchen, the curated score nudged.
-            let scene = whereto::input::load_scene("kitchen").expect("kitchen");
+            let scene = whereto::scenes::load_scene("kitchen").expect("kitchen");
             let scores: Vec<Value> = whereto::llm::priors::candidate_pairs(&scene)
                 .into_iter()
                 .flat_map(|(i, rs)| rs.into_iter().map(move |j| (i, j)))

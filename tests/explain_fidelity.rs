@@ -7,9 +7,9 @@
 use std::time::Duration;
 use whereto::constructs::{Construct, Weights, scores};
 use whereto::explain::{explain_all, explain_versus};
-use whereto::input::load_scene as load;
 use whereto::planner::{Budget, Constraints, PlanOptions, PlannerKind, Problem, plan, solve_exact};
 use whereto::scene::{REFERENCE_SCENES, Scene};
+use whereto::scenes::load_scene as load;
 
 const PROFILES: [[f64; 4]; 4] = [
     [0.37, 0.29, 0.17, 0.17],

@@ -290,7 +290,7 @@ fn json_form_has_the_fields_plan_json_needs() {
 #[test]
 fn receptacles_take_the_right_preposition() {
     use whereto::explain::preposition;
-    let kitchen = whereto::input::load_scene("kitchen").expect("kitchen");
+    let kitchen = whereto::scenes::load_scene("kitchen").expect("kitchen");
     let prep =
         |id: &str| preposition(&kitchen.receptacles[kitchen.receptacle_index(id).expect("id")]);
     assert_eq!(prep("countertop"), "on");
@@ -318,8 +318,8 @@ fn receptacles_take_the_right_preposition() {
 #[test]
 fn plural_objects_read_as_plurals() {
     use whereto::explain::is_plural;
-    let kitchen = whereto::input::load_scene("kitchen").expect("kitchen");
-    let living = whereto::input::load_scene("living_room").expect("living room");
+    let kitchen = whereto::scenes::load_scene("kitchen").expect("kitchen");
+    let living = whereto::scenes::load_scene("living_room").expect("living room");
     let plural = |s: &whereto::scene::Scene, id: &str| {
         is_plural(&s.objects[s.object_index(id).expect("id")])
     };

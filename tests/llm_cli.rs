@@ -114,7 +114,7 @@ fn priors_write_gives_a_loadable_scene_with_llm_provenance() {
         .assert()
         .success()
         .stderr(predicate::str::contains("provenance llm:fixture-model"));
-    let scene = whereto::input::scene_file(&file).unwrap();
+    let scene = whereto::scenes::scene_file(&file).unwrap();
     assert_eq!(scene.provenance["commonsense"], "llm:fixture-model");
     let (i, j) = (
         scene.object_index("apples").unwrap(),

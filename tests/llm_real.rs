@@ -62,7 +62,7 @@ fn priors_against_a_real_local_model() {
     eprintln!("--- whereto priors stderr ---\n{stderr}");
     let v: Value = serde_json::from_slice(&out.stdout)
         .unwrap_or_else(|e| panic!("priors printed no JSON ({e}); stderr:\n{stderr}"));
-    let scene = whereto::input::load_scene("kitchen").unwrap();
+    let scene = whereto::scenes::load_scene("kitchen").unwrap();
     let cs = v["commonsense"].as_array().expect("a commonsense array");
     assert_eq!(cs.len(), scene.n_objects() * scene.n_receptacles());
     for e in cs {

@@ -18,7 +18,7 @@ const FIXTURE: &str = "tests/fixtures/kitchen_priors.jsonl";
 const FIXTURE_MODEL: &str = "fixture-model";
 
 fn fixture_scene() -> Scene {
-    whereto::input::scene_file(Path::new("tests/fixtures/kitchen_scene.json")).unwrap()
+    whereto::scenes::scene_file(Path::new("tests/fixtures/kitchen_scene.json")).unwrap()
 }
 
 fn handwritten_reply() -> String {

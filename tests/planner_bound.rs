@@ -72,7 +72,7 @@ fn the_bound_is_never_below_the_optimum() {
 #[test]
 fn reference_scenes_stay_certified_and_the_bound_holds() {
     for id in ["kitchen", "living_room"] {
-        let scene = whereto::input::load_scene(id).expect("reference scene");
+        let scene = whereto::scenes::load_scene(id).expect("reference scene");
         let p = Problem::new(&scene, Weights::uniform(), Constraints::default()).expect("ok");
         let exact = solve_exact(&p, None);
         assert_eq!(exact.stats.certified, Some(true), "{id}");
@@ -120,7 +120,7 @@ fn plan_json_reports_the_bound_and_how_things_are_put_down() {
     let (b, gap) = (planner["bound"].as_f64(), planner["gap"].as_f64());
     let r = v["reward"].as_f64().expect("reward");
     assert!((b.expect("bound") - r).abs() < 1e-9 && gap.expect("gap") < 1e-9);
-    let scene = whereto::input::load_scene("living_room").expect("scene");
+    let scene = whereto::scenes::load_scene("living_room").expect("scene");
     for p in v["placements"].as_array().expect("placements") {
         let o = scene
             .object_index(p["object"].as_str().expect("id"))

@@ -17,7 +17,7 @@ const PROFILES: [[f64; 4]; 6] = [
 #[test]
 fn mcts_default_budget_finds_the_certified_optimum() {
     for id in ["kitchen", "living_room"] {
-        let scene = whereto::input::load_scene(id).expect("reference scene loads");
+        let scene = whereto::scenes::load_scene(id).expect("reference scene loads");
         for w in PROFILES {
             let p = Problem::new(
                 &scene,
@@ -47,7 +47,7 @@ fn mcts_default_budget_finds_the_certified_optimum() {
 
 #[test]
 fn same_seed_same_plan_different_seed_still_optimal() {
-    let scene = whereto::input::load_scene("kitchen").expect("loads");
+    let scene = whereto::scenes::load_scene("kitchen").expect("loads");
     let p = Problem::new(&scene, Weights::uniform(), Constraints::default()).expect("satisfiable");
     let a = mcts(
         &p,

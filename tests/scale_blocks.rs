@@ -107,7 +107,7 @@ fn run_all(scene: &Scene, weights: Weights, constraints: Constraints, label: &st
 
 #[test]
 fn the_throw_pillow_fits_the_side_table_top_as_a_block() {
-    let l = whereto::input::load_scene("living_room").expect("living room");
+    let l = whereto::scenes::load_scene("living_room").expect("living room");
     let pillow = l.object_index("throw_pillow").expect("pillow");
     let side = l.receptacle_index("side_table").expect("side table");
     let on_side: Vec<usize> = l.fits[pillow]
@@ -126,7 +126,7 @@ fn the_throw_pillow_fits_the_side_table_top_as_a_block() {
     assert!((slot.cell[0] - 0.45).abs() < E && (slot.cell[1] - 0.45).abs() < E);
     assert_eq!(l.rotated(pillow, on_side[0]), Some(false));
     // A fruit bowl is not a flat surface: nothing spans its cells.
-    let k = whereto::input::load_scene("kitchen").expect("kitchen");
+    let k = whereto::scenes::load_scene("kitchen").expect("kitchen");
     let bowl = k.receptacle_index("bowl_on_kitchen_island").expect("bowl");
     assert!(
         k.slots
@@ -139,7 +139,7 @@ fn the_throw_pillow_fits_the_side_table_top_as_a_block() {
 #[test]
 fn only_place_it_fits_is_physically_true() {
     for id in ["kitchen", "living_room"] {
-        let scene = whereto::input::load_scene(id).expect("reference scene");
+        let scene = whereto::scenes::load_scene(id).expect("reference scene");
         let w = Weights::uniform();
         let p = Problem::new(&scene, w, Constraints::default()).expect("satisfiable");
         let pl = plan(
@@ -174,7 +174,7 @@ fn only_place_it_fits_is_physically_true() {
 
 #[test]
 fn every_planner_packs_blocks_feasibly() {
-    let l = whereto::input::load_scene("living_room").expect("living room");
+    let l = whereto::scenes::load_scene("living_room").expect("living room");
     for w in [[0.25; 4], [0.1, 0.1, 0.1, 0.7], [0.7, 0.1, 0.1, 0.1]] {
         run_all(
             &l,

@@ -75,7 +75,7 @@ fn scene_synthetic_writes_a_thousand_objects_the_loader_reads() {
     let size = std::fs::metadata(&path).expect("metadata").len();
     assert!(size < MAX_FILE_BYTES / 3, "{size} bytes");
     // Through the shell's bounded reader, exactly as `plan --scene FILE` reads it.
-    let scene = whereto::input::scene_file(&path).expect("the loader accepts it");
+    let scene = whereto::scenes::scene_file(&path).expect("the loader accepts it");
     assert_eq!(scene.n_objects(), 1000);
     assert_eq!(scene.n_receptacles(), 200);
     // The compact commonsense table becomes the per-pair list in the kept file, so a

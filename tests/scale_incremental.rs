@@ -136,7 +136,7 @@ fn incremental_matches_recomputation_with_blocks_and_reference_scenes() {
     );
     check(&big, Weights::uniform(), 20_000, 11);
     for id in ["kitchen", "living_room"] {
-        let scene = whereto::input::load_scene(id).expect("reference scene");
+        let scene = whereto::scenes::load_scene(id).expect("reference scene");
         check(
             &scene,
             Weights::new([0.34, 0.40, 0.18, 0.08]).expect("valid"),

@@ -42,7 +42,7 @@ const PROVENANCE_KEYS: &[&str] = &[
 ];
 
 fn load(id: &str) -> Scene {
-    match whereto::input::load_scene(id) {
+    match whereto::scenes::load_scene(id) {
         Ok(s) => s,
         Err(e) => panic!("reference scene {id} must load: {e}"),
     }

@@ -201,7 +201,12 @@ type Embed<'a> = &'a dyn Fn(&[String]) -> Vec<Vec<f32>>;
 fn score(file: &str, kind: VectorKind, embed: Option<Embed>) -> (Score, Vec<String>) {
     let scenes: BTreeMap<&str, Scene> = ["kitchen", "living_room"]
         .into_iter()
-        .map(|id| (id, whereto::input::load_scene(id).expect("reference scene")))
+        .map(|id| {
+            (
+                id,
+                whereto::scenes::load_scene(id).expect("reference scene"),
+            )
+        })
         .collect();
     let mut vectors: BTreeMap<&str, Embeddings> = BTreeMap::new();
     for (id, scene) in &scenes {

@@ -131,7 +131,7 @@ pub fn read_demo_file(path: &Path, scene: &Scene) -> Result<Demonstration> {
 }
 
 fn add(store: &Store, user: &str, scene_arg: &str, file: &Path, out: &mut dyn Write) -> Result<()> {
-    let scene = whereto::input::load_scene(scene_arg)?;
+    let scene = whereto::scenes::load_scene(scene_arg)?;
     let demo = read_demo_file(file, &scene)?;
     let existed = store.has_user(user)?;
     store.ensure_user(user)?;
@@ -170,7 +170,7 @@ fn placements(n: usize) -> String {
 /// The scene id a `--scene` names: a scene file's own id, else the text itself.
 fn scene_id(arg: &str) -> Result<String> {
     if whereto::scene::reference(arg).is_none() && Path::new(arg).is_file() {
-        return Ok(whereto::input::load_scene(arg)?.id);
+        return Ok(whereto::scenes::load_scene(arg)?.id);
     }
     Ok(arg.to_string())
 }

@@ -46,7 +46,7 @@ pub fn run_to(
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> anyhow::Result<()> {
-    let scene = whereto::input::load_scene(&args.scene)
+    let scene = whereto::scenes::load_scene(&args.scene)
         .with_context(|| format!("cannot load scene {:?}", args.scene))?;
     let resolved = args.llm.resolve()?;
     for w in &resolved.warnings {
@@ -260,7 +260,7 @@ pub fn write_scene(
     );
     let text = serde_json::to_string_pretty(&file)? + "\n";
     whereto::output::write_file(path, text.as_bytes())?;
-    whereto::input::scene_file(path)
+    whereto::scenes::scene_file(path)
         .with_context(|| format!("the written scene {} does not load", path.display()))?;
     Ok(())
 }

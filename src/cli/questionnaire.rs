@@ -77,7 +77,7 @@ fn run_with(
 /// The id of the scene `--scene` names (a reference scene or a scene file).
 fn existing_scene_id(arg: &str) -> anyhow::Result<String> {
     let shown = whereto::text::sanitize_snippet(arg, 80);
-    match whereto::input::load_scene(arg) {
+    match whereto::scenes::load_scene(arg) {
         Ok(scene) => Ok(scene.id),
         Err(whereto::scene::SceneError::NotFound { known, .. }) => anyhow::bail!(
             "--scene '{shown}': there is no such scene; answers for one room need an existing scene: {} or the path of a scene file",

@@ -46,7 +46,7 @@ pub fn run(args: &SceneArgs, db: &Path) -> Result<()> {
     match &args.command {
         SceneCommand::List => {
             for (id, _) in whereto::scene::REFERENCE_SCENES {
-                let s = whereto::input::load_scene(id)?;
+                let s = whereto::scenes::load_scene(id)?;
                 println!(
                     "{id:<12} {} objects, {} receptacles, {} slots — {}",
                     s.n_objects(),
@@ -83,7 +83,7 @@ pub fn run(args: &SceneArgs, db: &Path) -> Result<()> {
             Ok(())
         }
         SceneCommand::Show { scene, user, json } => {
-            let mut scene = whereto::input::load_scene(scene)?;
+            let mut scene = whereto::scenes::load_scene(scene)?;
             if let Some(u) = user {
                 let store = open_store(db)?;
                 let state = store.state(u, Some(&scene.id))?;

@@ -45,7 +45,7 @@ pub fn on_terminal() -> bool {
 
 /// The scenes offered: the reference scenes, then the files given.
 fn scene_choices(files: &[String]) -> Vec<SceneChoice> {
-    let label = |arg: &str| match whereto::input::load_scene(arg) {
+    let label = |arg: &str| match whereto::scenes::load_scene(arg) {
         Ok(s) => format!(
             "{} — {} objects, {} receptacles{}",
             s.name,
@@ -77,7 +77,7 @@ pub fn run(args: &TuiArgs, db: &Path) -> Result<()> {
     let config = args.planner.config()?;
     if let Some(s) = &args.scene {
         // Fail before the screen is taken over.
-        whereto::input::load_scene(s).with_context(|| format!("--scene {s}"))?;
+        whereto::scenes::load_scene(s).with_context(|| format!("--scene {s}"))?;
     }
     let log_path = tui::log::path_for_db(db);
     if let Err(e) = tui::log::init(&log_path) {

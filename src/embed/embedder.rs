@@ -48,3 +48,13 @@ impl<E: Embedder + ?Sized> Embedder for &E {
         (**self).dimension()
     }
 }
+
+/// How far vectors from this backend can be trusted (see `dialogue::semantic`).
+pub fn vector_kind(e: &dyn Embedder) -> whereto_core::dialogue::VectorKind {
+    use whereto_core::dialogue::VectorKind;
+    if e.model_id().starts_with("lexical") {
+        VectorKind::Lexical
+    } else {
+        VectorKind::Model
+    }
+}

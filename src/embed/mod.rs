@@ -31,7 +31,7 @@ mod unicode_tables;
 mod vector;
 
 pub use cache::{CacheStats, CachedEmbedder, EmbedCache, MemoryEmbedCache};
-pub use embedder::Embedder;
+pub use embedder::{Embedder, vector_kind};
 pub use error::EmbedError;
 pub use lexical::LexicalEmbedder;
 pub use local::{LocalEmbedder, MODEL_DIR_ENV, MODEL_NAME, default_model_dir, model_dir};

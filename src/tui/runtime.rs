@@ -178,7 +178,7 @@ impl Runtime {
     /// stored demonstrations of it put things (a stored one that no longer fits is left
     /// out, and the person told).
     fn demo_room(&self, user: &str, scene_arg: &str) -> Result<DemoRoom, String> {
-        let scene = crate::input::load_scene(scene_arg).map_err(|e| e.to_string())?;
+        let scene = crate::scenes::load_scene(scene_arg).map_err(|e| e.to_string())?;
         let state = self
             .store
             .state(user, Some(&scene.id))
@@ -198,7 +198,7 @@ impl Runtime {
         scene_arg: &str,
         placements: &[(String, String)],
     ) -> Result<(i64, usize), String> {
-        let scene = crate::input::load_scene(scene_arg).map_err(|e| e.to_string())?;
+        let scene = crate::scenes::load_scene(scene_arg).map_err(|e| e.to_string())?;
         let list: Vec<serde_json::Value> = placements
             .iter()
             .map(|(o, r)| serde_json::json!({"object": o, "receptacle": r}))

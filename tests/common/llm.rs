@@ -50,7 +50,7 @@ pub fn completion(content: &str) -> Value {
 }
 
 pub fn kitchen() -> Scene {
-    whereto::input::load_scene("kitchen").unwrap()
+    whereto::scenes::load_scene("kitchen").unwrap()
 }
 
 /// All candidate pairs of a scene as (object id, receptacle id).

@@ -143,6 +143,21 @@ pub fn number(x: f64) -> String {
     }
 }
 
+/// The head noun of a name ("dark purple shirt" → "shirt", "bag of potatoes" → "bag").
+pub fn head_noun(name: &str) -> String {
+    let words: Vec<String> = name
+        .to_lowercase()
+        .split(|c: char| !c.is_alphanumeric())
+        .filter(|w| !w.is_empty())
+        .map(str::to_string)
+        .collect();
+    let cut = words
+        .iter()
+        .position(|w| matches!(w.as_str(), "of" | "for" | "with" | "on" | "in"))
+        .unwrap_or(words.len());
+    words[..cut].last().cloned().unwrap_or_default()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -23,7 +23,7 @@ pub enum Screen {
 /// A scene the person can choose.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneChoice {
-    /// What [`crate::input::load_scene`] is given (a reference id or a path).
+    /// What [`crate::scenes::load_scene`] is given (a reference id or a path).
     pub arg: String,
     /// How it is shown (sanitized).
     pub label: String,

@@ -91,7 +91,7 @@ impl Table {
         if let Some(hit) = names.clone().find(|n| n.replace(' ', "_") == joined) {
             return Some(hit.clone());
         }
-        let head = crate::scene::names_only::head_noun(name);
+        let head = crate::text::head_noun(name);
         let hits: Vec<&String> = names
             .filter(|n| {
                 let n = n.replace(' ', "_");

@@ -301,20 +301,7 @@ pub fn parse(v: &Value, source: &str) -> Result<NamesOnly, SceneError> {
     })
 }
 
-/// The head noun of a name ("dark purple shirt" → "shirt", "bag of potatoes" → "bag").
-pub fn head_noun(name: &str) -> String {
-    let words: Vec<String> = name
-        .to_lowercase()
-        .split(|c: char| !c.is_alphanumeric())
-        .filter(|w| !w.is_empty())
-        .map(str::to_string)
-        .collect();
-    let cut = words
-        .iter()
-        .position(|w| matches!(w.as_str(), "of" | "for" | "with" | "on" | "in"))
-        .unwrap_or(words.len());
-    words[..cut].last().cloned().unwrap_or_default()
-}
+pub use crate::text::head_noun;
 
 /// The texts whose vectors [`derive`] reads: the names and their head nouns.
 pub fn texts_needed(n: &NamesOnly) -> Vec<String> {

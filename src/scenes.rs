@@ -1,11 +1,13 @@
-//! Rooms given as a list of names (`scene::names_only`): the shell embeds the names with
-//! the configured sentence-embedding backend (the local model when installed, else the
+//! Loading scenes: a reference scene by id, a metric scene file, or a room given as a
+//! list of names (`scene::names_only`), for which the shell embeds the names with the
+//! configured sentence-embedding backend (the local model when installed, else the
 //! lexical fallback; `WHERETO_EMBED` chooses) and hands the vectors to the core, which
 //! derives the scene. The backend used is recorded in the scene's provenance.
 
 use crate::dialogue::{Embeddings, VectorKind};
 use crate::embed::{EmbedSettings, Embedder, build_embedder};
-use whereto_core::scene::{Scene, SceneError, from_scene_file, names_only};
+use std::path::Path;
+use whereto_core::scene::{self as core_scene, Scene, SceneError, from_scene_file, names_only};
 
 /// Whether `bytes` hold a names-only scene (cheap: JSON shape only).
 pub fn is_names_only(bytes: &[u8]) -> Option<serde_json::Value> {
@@ -22,7 +24,7 @@ fn vectors(texts: &[String]) -> Result<(Embeddings, String), String> {
         .resolve()
         .map_err(|e| e.to_string())?;
     let (embedder, _notices) = build_embedder(&resolved).map_err(|e| e.to_string())?;
-    let kind = crate::chat::vector_kind(embedder.as_ref());
+    let kind = crate::embed::vector_kind(embedder.as_ref());
     let refs: Vec<&str> = texts.iter().map(String::as_str).collect();
     let vs = embedder.embed(&refs).map_err(|e| e.to_string())?;
     let mut e = Embeddings::new(kind);
@@ -54,4 +56,41 @@ pub fn scene_with(
     file.provenance
         .insert("vectors".into(), serde_json::json!(model));
     from_scene_file(file, source)
+}
+
+/// A reference scene by id, or a scene file by path.
+pub fn load_scene(id_or_path: &str) -> Result<Scene, SceneError> {
+    if let Some(scene) = core_scene::reference(id_or_path) {
+        return scene;
+    }
+    let path = Path::new(id_or_path);
+    if std::fs::symlink_metadata(path).is_err() {
+        return Err(core_scene::not_found(id_or_path));
+    }
+    scene_file(path)
+}
+
+/// A scene file by path.
+pub fn scene_file(path: &Path) -> Result<Scene, SceneError> {
+    let shown = path.display().to_string();
+    match crate::input::read_bounded(path, core_scene::MAX_FILE_BYTES) {
+        Ok(bytes) => match is_names_only(&bytes) {
+            Some(v) => scene(&v, &shown),
+            None => core_scene::from_json_bytes(&bytes, &shown),
+        },
+        Err(crate::input::ReadError::Io(error)) => Err(SceneError::Io { path: shown, error }),
+        Err(crate::input::ReadError::TooLarge { limit, size }) => Err(SceneError::Invalid {
+            source_name: shown,
+            field: "(file)".into(),
+            problem: match size {
+                Some(n) => format!("file is {n} bytes; scene files are limited to {limit}"),
+                None => format!("file is larger than the limit of {limit} bytes for scene files"),
+            },
+        }),
+        Err(e @ crate::input::ReadError::NotRegular(_)) => Err(SceneError::Invalid {
+            source_name: shown,
+            field: "(file)".into(),
+            problem: format!("{e}; give a scene file"),
+        }),
+    }
 }
