@@ -2,7 +2,7 @@
 //! costs O(affinity degree + 1): f1, f2 and f4 are sums over objects (one table look-up
 //! each), and f3 is a sum over pairs of which only those with σ ≠ 0 cost anything.
 
-use super::Evaluator;
+use super::evaluator::Evaluator;
 
 const UNPLACED: usize = usize::MAX;
 

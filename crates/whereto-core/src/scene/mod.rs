@@ -107,8 +107,8 @@ impl Object {
     /// [`crate::constructs::NEUTRAL_SPATIAL`] when it has no spatial prior.
     pub fn spatial_term(&self, position: &Vector3<f64>) -> f64 {
         match &self.spatial_prior {
-            Some(prior) => crate::constructs::spatial_term(position, prior),
-            None => crate::constructs::NEUTRAL_SPATIAL,
+            Some(prior) => crate::constructs::terms::spatial_term(position, prior),
+            None => crate::constructs::terms::NEUTRAL_SPATIAL,
         }
     }
 }
