@@ -1,7 +1,7 @@
 //! Geometry: placement slots on surfaces and the ergonomic reach model.
 
-use super::model::ReachFile;
-use super::{Access, Object, Receptacle};
+use super::model::{Access, ReachFile};
+use super::objects::{Object, Receptacle};
 use nalgebra::Vector3;
 
 /// One cell of a surface's placement grid.

@@ -1,7 +1,8 @@
 //! A person's own usage frequencies applied to a scene: the one place a usage rule
 //! takes effect.
 
-use super::{Scene, SceneError};
+use super::error::SceneError;
+use super::room::Scene;
 use std::collections::BTreeMap;
 
 impl Scene {

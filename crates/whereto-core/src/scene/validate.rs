@@ -1,9 +1,12 @@
 //! Loading and validating scene files. Every error names the file and the field.
 
+use super::affinity::Affinity;
+use super::error::SceneError;
 use super::geometry::{self, Cell, Reach, Slot};
 use super::matching::{ARRANGE_NODES, Arranged, arrange};
 use super::model::*;
-use super::{AccessibilitySource, Affinity, Object, Receptacle, Scene, Surface};
+use super::objects::{AccessibilitySource, Object, Receptacle, Surface};
+use super::room::Scene;
 use nalgebra::Vector3;
 use std::collections::{BTreeMap, HashMap};
 
@@ -15,22 +18,6 @@ pub const MAX_SLOTS: usize = 5000;
 /// Scene files are read up to this size. The largest scene `scene synthetic` writes
 /// (MAX_OBJECTS × MAX_RECEPTACLES, see `synthetic::synthetic`) fits well under it.
 pub const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
-
-#[derive(Debug, thiserror::Error)]
-pub enum SceneError {
-    #[error("no scene named '{name}': give a reference scene ({}) or the path of a scene file", known.join(", "))]
-    NotFound { name: String, known: Vec<String> },
-    #[error("{path}: cannot read scene file: {error}")]
-    Io { path: String, error: std::io::Error },
-    #[error("{source_name}: not a valid scene file: {error}")]
-    Parse { source_name: String, error: String },
-    #[error("{source_name}: {field}: {problem}")]
-    Invalid {
-        source_name: String,
-        field: String,
-        problem: String,
-    },
-}
 
 /// Parse and validate a scene file's bytes (a UTF-8 byte-order mark is allowed);
 /// `source_name` is what errors call the file.
