@@ -2,8 +2,9 @@
 //! scene's priors (usage, accessibility, affinities, commonsense notes and scores, the
 //! spatial prior) for the placement X and the alternative X'.
 
+use super::compare::Comparison;
 use super::templates::templates;
-use super::{Alternative, Comparison, EPS, WEIGHT_TOLERANCE};
+use super::types::{Alternative, EPS, WEIGHT_TOLERANCE};
 use crate::constructs::{Construct, pair_penalty};
 use crate::scene::Scene;
 

@@ -1,0 +1,200 @@
+//! The alternative an explanation compares against: the runner-up of a placement, or
+//! the best placement of the object in a named receptacle (a free slot, else a swap).
+
+use super::compare::apply;
+use super::evidence::{is_plural, preposition};
+use super::types::{Alternative, ExplainError};
+use crate::constructs::{Weights, pair_penalty, scores};
+use crate::planner::Constraints;
+use crate::scene::Scene;
+
+/// A slot's placement point as an array.
+pub fn position(scene: &Scene, slot: usize) -> [f64; 3] {
+    let p = &scene.slots[slot].position;
+    [p.x, p.y, p.z]
+}
+
+/// The change in R (up to a constant) of object `object` at slot `s`, others fixed:
+/// its unary terms plus its full share of the f3 pair penalties.
+fn local_reward(
+    scene: &Scene,
+    w: &[f64; 4],
+    arrangement: &[usize],
+    object: usize,
+    s: usize,
+) -> f64 {
+    let n = scene.n_objects() as f64;
+    let o = &scene.objects[object];
+    let slot = &scene.slots[s];
+    let rec = &scene.receptacles[slot.receptacle];
+    let f1 = o.spatial_term(&slot.position);
+    let f2 = crate::constructs::habitual_term(o.usage, scene.usage_max(), rec.accessibility);
+    let f4 = scene.commonsense_score(object, slot.receptacle);
+    let mut pen = 0.0;
+    if n >= 2.0 {
+        for &(j, sigma) in scene.partners(object) {
+            let d = (slot.position - scene.slots[arrangement[j]].position).norm();
+            pen += pair_penalty(sigma, d);
+        }
+        pen *= 2.0 / (n * (n - 1.0));
+    }
+    (w[0] * f1 + w[1] * f2 + w[3] * f4) / n - w[2] * pen
+}
+
+/// Free slots the object fits, outside receptacle `exclude`, passing `keep`.
+fn free_slots<'a>(
+    scene: &'a Scene,
+    arrangement: &'a [usize],
+    object: usize,
+    keep: impl Fn(usize) -> bool + 'a,
+) -> impl Iterator<Item = usize> + 'a {
+    // Free: no cell of the slot is taken by another object.
+    let mut taken = vec![false; scene.cells.len()];
+    for (j, &s) in arrangement.iter().enumerate() {
+        if j != object {
+            for &c in &scene.slots[s].cells {
+                taken[c] = true;
+            }
+        }
+    }
+    scene.fits[object].iter().copied().filter(move |s| {
+        scene.slots[*s].cells.iter().all(|&c| !taken[c]) && keep(scene.slots[*s].receptacle)
+    })
+}
+
+/// The best free slot by R among `candidates` (first on ties).
+fn best_by_reward(
+    scene: &Scene,
+    weights: &Weights,
+    arrangement: &[usize],
+    object: usize,
+    candidates: impl Iterator<Item = usize>,
+) -> Option<usize> {
+    let w = weights.as_array();
+    let mut best: Option<(usize, f64)> = None;
+    for s in candidates {
+        let r = local_reward(scene, &w, arrangement, object, s);
+        if best.is_none_or(|(_, b)| r > b) {
+            best = Some((s, r));
+        }
+    }
+    best.map(|(s, _)| s)
+}
+
+fn alternative_at(scene: &Scene, slot: usize, swap_with: Option<usize>) -> Alternative {
+    Alternative {
+        receptacle: scene.slots[slot].receptacle,
+        slot,
+        position: position(scene, slot),
+        swap_with,
+    }
+}
+
+/// The runner-up of a placement: best free, allowed slot in another receptacle (the
+/// object's own pin is ignored; its bans are not).
+pub fn best_alternative(
+    scene: &Scene,
+    weights: &Weights,
+    arrangement: &[usize],
+    object: usize,
+    constraints: &Constraints,
+) -> Option<Alternative> {
+    let current = scene.slots[arrangement[object]].receptacle;
+    let keep = move |r: usize| r != current && !constraints.banned(object, r);
+    let candidates = free_slots(scene, arrangement, object, keep);
+    best_by_reward(scene, weights, arrangement, object, candidates)
+        .map(|s| alternative_at(scene, s, None))
+}
+
+/// The best placement of the object in `receptacle`: a free slot, else a swap.
+pub(super) fn versus_alternative(
+    scene: &Scene,
+    weights: &Weights,
+    arrangement: &[usize],
+    object: usize,
+    receptacle: usize,
+) -> Result<Alternative, ExplainError> {
+    let fitting: Vec<usize> = scene.fits[object]
+        .iter()
+        .copied()
+        .filter(|&s| scene.slots[s].receptacle == receptacle)
+        .collect();
+    if fitting.is_empty() {
+        return Err(ExplainError::DoesNotFit {
+            object: scene.objects[object].name.clone(),
+            receptacle: scene.receptacles[receptacle].name.clone(),
+            at: at_place(scene, receptacle),
+            why: why_not_fit(scene, object, receptacle),
+        });
+    }
+    let free = free_slots(scene, arrangement, object, move |r| r == receptacle);
+    if let Some(s) = best_by_reward(scene, weights, arrangement, object, free) {
+        return Ok(alternative_at(scene, s, None));
+    }
+    best_swap(scene, weights, arrangement, object, &fitting).ok_or_else(|| ExplainError::NoRoom {
+        object: scene.objects[object].name.clone(),
+        receptacle: scene.receptacles[receptacle].name.clone(),
+        at: at_place(scene, receptacle),
+        plural: is_plural(&scene.objects[object]),
+    })
+}
+
+/// The best swap with an occupant of one of `fitting` that fits the object's slot.
+fn best_swap(
+    scene: &Scene,
+    weights: &Weights,
+    arrangement: &[usize],
+    object: usize,
+    fitting: &[usize],
+) -> Option<Alternative> {
+    let here = arrangement[object];
+    let mut best: Option<(Alternative, f64)> = None;
+    for &s in fitting {
+        let Some(occupant) = arrangement.iter().position(|&t| t == s) else {
+            continue;
+        };
+        if !scene.fits[occupant].contains(&here) {
+            continue;
+        }
+        let alt = alternative_at(scene, s, Some(occupant));
+        let r = scores(scene, &apply(arrangement, object, &alt)).reward(weights);
+        if best.as_ref().is_none_or(|(_, b)| r > *b) {
+            best = Some((alt, r));
+        }
+    }
+    best.map(|(a, _)| a)
+}
+
+/// "in the drawers", "on the countertop": a receptacle with its preposition.
+pub fn at_place(scene: &Scene, receptacle: usize) -> String {
+    let r = &scene.receptacles[receptacle];
+    format!("{} the {}", preposition(r), r.name)
+}
+
+/// Why an object fits no slot of a receptacle: too tall, or too big.
+fn why_not_fit(scene: &Scene, object: usize, receptacle: usize) -> String {
+    let it_is = if is_plural(&scene.objects[object]) {
+        "they are"
+    } else {
+        "it is"
+    };
+    let [w, d, h] = scene.objects[object].size;
+    let rec = &scene.receptacles[receptacle];
+    let footprint_fits = |cell: [f64; 2]| {
+        const E: f64 = 1e-9;
+        (w <= cell[0] + E && d <= cell[1] + E) || (d <= cell[0] + E && w <= cell[1] + E)
+    };
+    let slots: Vec<_> = scene
+        .slots
+        .iter()
+        .filter(|s| s.receptacle == receptacle && footprint_fits(s.cell))
+        .collect();
+    if slots.is_empty() {
+        return format!("{it_is} too big ({w:.2} × {d:.2} m) for any spot there");
+    }
+    let room = slots
+        .iter()
+        .filter_map(|s| rec.surfaces[s.surface].clearance)
+        .fold(0.0, f64::max);
+    format!("{it_is} too tall ({h:.2} m; there is {room:.2} m of room)")
+}
