@@ -5,10 +5,13 @@
 //! population evidence for rooms given as a list of names.
 
 pub mod demo;
+pub mod generalise;
 pub mod housekeep;
 pub mod personal;
+pub mod similarity;
 pub mod weights;
 
 pub use demo::{DemoError, Demonstration, Placement};
-pub use personal::{Learned, Similarity, personalize};
+pub use personal::{Learned, personalize};
+pub use similarity::Similarity;
 pub use weights::{Inferred, infer};

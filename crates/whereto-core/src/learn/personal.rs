@@ -24,6 +24,7 @@
 //! anchor), so explanations cite the demonstration when it decided.
 
 use super::demo::Demonstration;
+use super::similarity::Similarity;
 use crate::scene::names_only::sigma_from_cosine;
 use crate::scene::{Affinity, Scene};
 use nalgebra::Vector3;
@@ -35,34 +36,6 @@ pub const KAPPA_AFFINITY: f64 = 0.5;
 pub const KAPPA_ACCESSIBILITY: f64 = 2.0;
 /// Two shown objects this close on one surface count as together.
 pub const TOGETHER_DISTANCE: f64 = 0.6;
-
-/// Cosine similarity of the objects' descriptions, row-major N×N (from the shell's
-/// sentence embeddings).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Similarity {
-    n: usize,
-    cos: Vec<f32>,
-    heads: Vec<f32>,
-}
-
-impl Similarity {
-    /// `full[i][j]`: the descriptions' cosine; `heads[i][j]`: the head nouns'.
-    pub fn new(full: Vec<Vec<f32>>, heads: Vec<Vec<f32>>) -> Option<Similarity> {
-        let n = full.len();
-        if heads.len() != n || full.iter().chain(&heads).any(|r| r.len() != n) {
-            return None;
-        }
-        Some(Similarity {
-            n,
-            cos: full.into_iter().flatten().collect(),
-            heads: heads.into_iter().flatten().collect(),
-        })
-    }
-
-    pub fn get(&self, i: usize, j: usize) -> (f32, f32) {
-        (self.cos[i * self.n + j], self.heads[i * self.n + j])
-    }
-}
 
 /// What was learned, for reports and explanations.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -214,6 +187,15 @@ pub fn personalize(
     provenance.push(format!(
         "sigma: co-location of the shown objects (together 1, same receptacle 0.7), kappa {KAPPA_AFFINITY}; {similar} pair(s) of an unshown object and a similar shown one (similarity of their descriptions)"
     ));
+
+    // f1 and f4 of the objects not shown, conditioned on the similar shown ones.
+    if let Some(sim) = similarity {
+        let changed = super::generalise::condition_unshown(&mut scene, base, &shown, &points, sim);
+        provenance.push(format!(
+            "commonsense and v* of {changed} object(s) not shown: shrunk toward where the most similar shown object went, kappa {}",
+            super::generalise::KAPPA_COMMONSENSE
+        ));
+    }
 
     // α: where the most-used things went.
     let umax = base.usage_max();
