@@ -1,23 +1,36 @@
 //! What the objects the person has not shown learn from the ones they have, per object:
 //! the priors of f1 and f4 conditioned on the demonstration, as the paper's commonsense
 //! score is conditioned on the arrangement state and as TidyBot conditions its priors on
-//! the person's examples (offline, by the similarity of the objects' descriptions rather
-//! than by a summary an LLM wrote).
+//! the person's examples (offline: by the similarity of the objects' descriptions and by
+//! analogy, rather than by a summary an LLM wrote).
 //!
-//! For an object o not shown, each shown object j is evidence in proportion to
-//! s(o, j) = [`sigma_from_cosine`] of their descriptions (0 for unrelated objects). Per
-//! receptacle r, S_r = the largest s(o, j) over the shown objects j put in r; the
-//! strength of the evidence is m = max_r S_r, the best receptacle r̂ its argmax, and
-//! ĵ the shown object behind it.
+//! For an object o not shown, two kinds of shown objects j are evidence:
 //!
-//! - **commonsense** (f4): `c'(o, r) = (m·S_r/m + κ_c·c(o, r)) / (m + κ_c)` with
-//!   κ_c = 0.5: the population's score shrunk toward "where the similar things went".
-//! - **v\*** (f1): `v*' = (m·v_ĵ + κ_v·v*) / (m + κ_v)` with κ_v = 0.5 (v_ĵ where ĵ was
-//!   put); an object with no population prior takes v_ĵ.
+//! - **similar** ones: s(o, j) = [`sigma_from_cosine`] of their descriptions. Per
+//!   receptacle r, S_r = the largest s(o, j) over the shown objects put in r, and
+//!   m = max_r S_r; below [`MIN_EVIDENCE`] there is no similarity evidence.
+//! - **analogous** ones: a(o, j) = Σ_r p_o(r)·p_j(r), the chance that the population
+//!   would put o and j in the same receptacle, with p the [`choice_profiles`] (a softmax
+//!   of f1 + f2 + f4 under balanced weights), counted above chance: (a − 1/M)/(1 − 1/M),
+//!   so that a room the population knows nothing about lends no analogies. T_r = the share of the analogy mass
+//!   A = Σ_j a(o, j) that the person put in r. This is what carries a person's style:
+//!   "what most people keep on the countertop, this person puts in a cupboard".
 //!
-//! Below [`MIN_EVIDENCE`] nothing changes. Each changed value carries its reason ("like
-//! the bananas, which you put there"), so explanations cite the demonstration.
+//! The experts multiply, each with a floor so that none vetoes alone:
+//! `P_r ∝ (c(o, r) + 0.05) · (0.1 + S_r)^[m ≥ MIN] · (0.2 + T_r)^(κ_a·min(A, 1))`, with
+//! κ_a = [`KAPPA_ANALOGY`]. The commonsense score becomes
+//! `c'(o, r) = (1 − λ)·c(o, r) + λ·P_r / max P`, with λ = e / (e + κ_c), e = m + κ_a·min(A, 1)
+//! and κ_c = [`KAPPA_COMMONSENSE`]: the more evidence, the more personal.
+//!
+//! **v\*** (f1) moves to where the shown object that speaks for the best receptacle r̂
+//! was put (the most similar one there, else the most analogous one), so f1 and f4 agree.
+//! Each changed value carries its reason ("like the bananas, which you put there"), so
+//! explanations cite the demonstration.
+//!
+//! Measured on the development set (`tests/learning_dev.rs`), not tuned to any held-out
+//! set; the constants are round numbers, chosen once.
 
+use crate::constructs::habitual_term;
 use crate::scene::Scene;
 use crate::scene::names_only::sigma_from_cosine;
 use nalgebra::Vector3;
@@ -26,71 +39,190 @@ use super::similarity::Similarity;
 
 /// Shrinkage of the commonsense score and of v* toward the similar shown objects.
 pub const KAPPA_COMMONSENSE: f64 = 0.5;
-pub const KAPPA_SPATIAL_SIMILAR: f64 = 0.5;
 /// Weaker similarity than this is no evidence.
 pub const MIN_EVIDENCE: f64 = 0.1;
+/// The weight of the analogy evidence (where the person put the shown objects the
+/// population would put where it puts this one), at full analogy mass.
+pub const KAPPA_ANALOGY: f64 = 1.0;
+/// Floors of the experts (see [`condition_unshown`]).
+pub const FLOOR_COMMONSENSE: f64 = 0.05;
+pub const FLOOR_SIMILAR: f64 = 0.1;
+pub const FLOOR_ANALOGY: f64 = 0.2;
+/// Temperature of the population's choice profiles (utilities f1 + f2 + f4 in [0, 3]).
+pub const TEMPERATURE: f64 = 0.25;
+
+/// The middle of the receptacle's slots that fit the object (`None`: it fits nowhere
+/// there).
+pub fn receptacle_point(scene: &Scene, object: usize, receptacle: usize) -> Option<Vector3<f64>> {
+    let pts: Vec<&Vector3<f64>> = scene.fits[object]
+        .iter()
+        .filter(|&&s| scene.slots[s].receptacle == receptacle)
+        .map(|&s| &scene.slots[s].position)
+        .collect();
+    if pts.is_empty() {
+        return None;
+    }
+    Some(pts.iter().copied().sum::<Vector3<f64>>() / pts.len() as f64)
+}
+
+/// The population's choice profile of every object: a softmax over the receptacles of
+/// its separable utility with balanced weights, f1 (at the receptacle's best slot) + f2 +
+/// f4, at temperature [`TEMPERATURE`]; an object that fits nowhere in r has 0 there.
+pub fn choice_profiles(base: &Scene) -> Vec<Vec<f64>> {
+    let m_r = base.n_receptacles();
+    let umax = base.usage_max();
+    (0..base.n_objects())
+        .map(|o| {
+            let obj = &base.objects[o];
+            let u: Vec<Option<f64>> = (0..m_r)
+                .map(|r| {
+                    let f1 = base.fits[o]
+                        .iter()
+                        .filter(|&&s| base.slots[s].receptacle == r)
+                        .map(|&s| obj.spatial_term(&base.slots[s].position))
+                        .fold(None, |acc: Option<f64>, x| {
+                            Some(acc.map_or(x, |a| a.max(x)))
+                        })?;
+                    let f2 = if umax > 0.0 {
+                        habitual_term(obj.usage, umax, base.receptacles[r].accessibility)
+                    } else {
+                        1.0
+                    };
+                    Some(f1 + f2 + base.commonsense_score(o, r))
+                })
+                .collect();
+            let top = u
+                .iter()
+                .flatten()
+                .cloned()
+                .fold(f64::NEG_INFINITY, f64::max);
+            let e: Vec<f64> = u
+                .iter()
+                .map(|x| x.map_or(0.0, |x| ((x - top) / TEMPERATURE).exp()))
+                .collect();
+            let z: f64 = e.iter().sum();
+            e.iter()
+                .map(|x| if z > 0.0 { x / z } else { 0.0 })
+                .collect()
+        })
+        .collect()
+}
 
 /// Condition the f1 and f4 priors of the objects not shown (`shown[o] == None`) on the
-/// similar shown ones; `points[j]`: where shown object j was put. Returns how many
-/// objects changed.
+/// shown ones; `points[j]`: where shown object j was put. Returns how many objects
+/// changed.
 pub fn condition_unshown(
     scene: &mut Scene,
     base: &Scene,
     shown: &[Option<usize>],
     points: &[Option<Vector3<f64>>],
-    similarity: &Similarity,
+    similarity: Option<&Similarity>,
 ) -> usize {
     let n = base.n_objects();
     let m_r = base.n_receptacles();
+    let profiles = choice_profiles(base);
     let mut changed = 0;
     for o in (0..n).filter(|&o| shown[o].is_none()) {
-        // S_r and the shown object behind it.
+        // Per receptacle: the most similar shown object put there (S_r), and the analogy
+        // mass of the shown objects put there (A_r: how much each would share o's place
+        // in the population's eyes).
         let mut best: Vec<(f64, Option<usize>)> = vec![(0.0, None); m_r];
+        let mut analog: Vec<(f64, Option<usize>, f64)> = vec![(0.0, None, 0.0); m_r];
         for (j, r) in shown.iter().enumerate() {
             let Some(r) = *r else { continue };
-            let (full, heads) = similarity.get(o, j);
-            let s = sigma_from_cosine(full, heads);
-            if s > best[r].0 {
-                best[r] = (s, Some(j));
+            if let Some(sim) = similarity {
+                let (full, heads) = sim.get(o, j);
+                let s = sigma_from_cosine(full, heads);
+                if s > best[r].0 {
+                    best[r] = (s, Some(j));
+                }
+            }
+            // Above chance only: with flat profiles (no population knowledge) a is 1/M.
+            let chance = 1.0 / m_r as f64;
+            let a: f64 = profiles[o]
+                .iter()
+                .zip(&profiles[j])
+                .map(|(p, q)| p * q)
+                .sum();
+            let excess = if m_r > 1 {
+                ((a - chance) / (1.0 - chance)).max(0.0)
+            } else {
+                0.0
+            };
+            analog[r].0 += excess;
+            if excess > analog[r].2 {
+                analog[r].1 = Some(j);
+                analog[r].2 = excess;
             }
         }
-        let Some((r_hat, &(m, Some(j_hat)))) = best
-            .iter()
-            .enumerate()
-            .max_by(|a, b| a.1.0.total_cmp(&b.1.0))
-        else {
+        let m = best.iter().map(|b| b.0).fold(0.0, f64::max);
+        let s_evidence = if m >= MIN_EVIDENCE { 1.0 } else { 0.0 };
+        let a_total: f64 = analog.iter().map(|a| a.0).sum();
+        if s_evidence == 0.0 && a_total < MIN_EVIDENCE {
+            continue;
+        }
+        // A product of experts: the population's score, the similar shown objects and the
+        // analogous ones, each with a floor so that no one expert alone can veto.
+        let a_strength = a_total.min(1.0);
+        let post: Vec<f64> = (0..m_r)
+            .map(|r| {
+                let c = base.commonsense_score(o, r);
+                let t = if a_total > 0.0 {
+                    analog[r].0 / a_total
+                } else {
+                    0.0
+                };
+                (c + FLOOR_COMMONSENSE)
+                    * (FLOOR_SIMILAR + best[r].0).powf(s_evidence)
+                    * (FLOOR_ANALOGY + t).powf(KAPPA_ANALOGY * a_strength)
+            })
+            .collect();
+        let top = post.iter().cloned().fold(0.0, f64::max);
+        if top <= 0.0 {
+            continue;
+        }
+        // Blend into the commonsense score by the strength of the evidence.
+        let e = s_evidence * m + KAPPA_ANALOGY * a_strength;
+        let lambda = e / (e + KAPPA_COMMONSENSE);
+        let row: Vec<f64> = (0..m_r)
+            .map(|r| {
+                let c = base.commonsense_score(o, r);
+                ((1.0 - lambda) * c + lambda * post[r] / top).clamp(0.0, 1.0)
+            })
+            .collect();
+        let Some(r_hat) = (0..m_r).max_by(|&a, &b| row[a].total_cmp(&row[b])) else {
             continue;
         };
-        if m < MIN_EVIDENCE {
-            continue;
-        }
         changed += 1;
-        let reason = format!("like the {}, which you put there", base.objects[j_hat].name);
-        for (r, &(s_r, _)) in best.iter().enumerate() {
-            let c = base.commonsense_score(o, r);
-            let conditioned = (s_r + KAPPA_COMMONSENSE * c) / (m + KAPPA_COMMONSENSE);
-            scene.set_commonsense(o, r, conditioned.clamp(0.0, 1.0));
-            if r == r_hat {
-                scene.commonsense_notes.insert((o, r), reason.clone());
-            } else {
-                scene.commonsense_notes.remove(&(o, r));
-            }
+        for (r, &c) in row.iter().enumerate() {
+            scene.set_commonsense(o, r, c);
+            scene.commonsense_notes.remove(&(o, r));
         }
-        if let Some(v) = points[j_hat] {
-            let obj = &mut scene.objects[o];
-            obj.spatial_prior = Some(match base.objects[o].spatial_prior {
-                Some(pop) => (v * m + pop * KAPPA_SPATIAL_SIMILAR) / (m + KAPPA_SPATIAL_SIMILAR),
-                None => v,
-            });
-            obj.spatial_anchor = Some(format!(
-                "near the {}, where you put {}",
-                base.objects[j_hat].name,
-                if crate::explain::is_plural(&base.objects[j_hat]) {
-                    "them"
-                } else {
-                    "it"
-                }
-            ));
+        // The shown object that speaks for r̂: the most similar one, else the best analogy.
+        let (s_hat, j_sim) = best[r_hat];
+        let speaker = match j_sim.filter(|_| s_hat >= MIN_EVIDENCE) {
+            Some(j) => Some((
+                j,
+                format!("like the {}, which you put there", base.objects[j].name),
+            )),
+            None => analog[r_hat].1.map(|j| {
+                (
+                    j,
+                    format!(
+                        "where you put the {}; most people keep the two together",
+                        base.objects[j].name
+                    ),
+                )
+            }),
+        };
+        if let Some((j, reason)) = speaker {
+            scene.commonsense_notes.insert((o, r_hat), reason);
+            if let Some(v) = points[j] {
+                let obj = &mut scene.objects[o];
+                obj.spatial_prior = Some(v);
+                obj.spatial_anchor =
+                    Some(format!("spot where you put the {}", base.objects[j].name));
+            }
         }
     }
     changed

@@ -24,6 +24,7 @@
 //! anchor), so explanations cite the demonstration when it decided.
 
 use super::demo::Demonstration;
+use super::generalise::receptacle_point;
 use super::similarity::Similarity;
 use crate::scene::names_only::sigma_from_cosine;
 use crate::scene::{Affinity, Scene};
@@ -54,20 +55,6 @@ impl Learned {
     }
 }
 
-/// The middle of the receptacle's slots that fit the object (`None`: it fits nowhere
-/// there).
-fn shown_point(scene: &Scene, object: usize, receptacle: usize) -> Option<Vector3<f64>> {
-    let pts: Vec<&Vector3<f64>> = scene.fits[object]
-        .iter()
-        .filter(|&&s| scene.slots[s].receptacle == receptacle)
-        .map(|&s| &scene.slots[s].position)
-        .collect();
-    if pts.is_empty() {
-        return None;
-    }
-    Some(pts.iter().copied().sum::<Vector3<f64>>() / pts.len() as f64)
-}
-
 /// The scene with the person's priors learned from `demos` (in order; later ones win per
 /// object, every one counts as evidence), and what was learned.
 pub fn personalize(
@@ -95,7 +82,7 @@ pub fn personalize(
     for p in &merged.placements {
         let point = p
             .position
-            .or_else(|| shown_point(base, p.object, p.receptacle));
+            .or_else(|| receptacle_point(base, p.object, p.receptacle));
         let Some(point) = point else {
             unfit.push(base.objects[p.object].name.clone());
             continue;
@@ -108,7 +95,7 @@ pub fn personalize(
             None => point,
         });
         o.spatial_anchor = Some(format!(
-            "where you put {}",
+            "spot where you put {}",
             if crate::explain::is_plural(&base.objects[p.object]) {
                 "them"
             } else {
@@ -189,8 +176,9 @@ pub fn personalize(
     ));
 
     // f1 and f4 of the objects not shown, conditioned on the similar shown ones.
-    if let Some(sim) = similarity {
-        let changed = super::generalise::condition_unshown(&mut scene, base, &shown, &points, sim);
+    {
+        let changed =
+            super::generalise::condition_unshown(&mut scene, base, &shown, &points, similarity);
         provenance.push(format!(
             "commonsense and v* of {changed} object(s) not shown: shrunk toward where the most similar shown object went, kappa {}",
             super::generalise::KAPPA_COMMONSENSE

@@ -9,7 +9,9 @@
 //! The weights maximise Σᵢ log P(rᵢ | w) + Σₖ log wₖ (a Dirichlet(2) prior: a construct
 //! the demonstration says nothing about stays near the rest) over a 0.05 grid of the
 //! simplex, with the temperature β = N/τ profiled over τ ∈ {0.02, 0.05, 0.1, 0.2}.
-//! Confidence: the posterior mass of the grid within 0.2 (L1) of the best weights.
+//! The weights reported are the posterior mean over the grid (a few ambiguous choices
+//! leave them near balanced instead of at an extreme corner the evidence barely prefers).
+//! Confidence: the posterior mass of the grid within 0.2 (L1) of those weights.
 //!
 //! The population priors are used here, not the ones learned from the same
 //! demonstration (which would explain it by construction).
@@ -132,8 +134,15 @@ pub fn infer(scene: &Scene, demo: &Demonstration) -> Option<Inferred> {
             }
         }
     }
-    let (best, top) = grid.iter().cloned().max_by(|a, b| a.1.total_cmp(&b.1))?;
+    let top = grid.iter().map(|g| g.1).fold(f64::NEG_INFINITY, f64::max);
     let total: f64 = grid.iter().map(|(_, l)| (l - top).exp()).sum();
+    let mut best = [0.0; 4];
+    for (w, l) in &grid {
+        let p = (l - top).exp() / total;
+        for k in 0..4 {
+            best[k] += p * w[k];
+        }
+    }
     let near: f64 = grid
         .iter()
         .filter(|(w, _)| (0..4).map(|k| (w[k] - best[k]).abs()).sum::<f64>() <= 0.2 + 1e-9)

@@ -1,0 +1,394 @@
+//! The development set of issue 11 (learning from demonstrations), measured through the
+//! same path as `plan --demo`: a `Session` with balanced weights, the demonstration
+//! attached, `Session::learn`, the seeded planner. Three parts, each reported as the
+//! object accuracy on what was not shown, beside the same plan without the
+//! demonstration:
+//!
+//! 1. personal arrangements of the two reference scenes (`tests/learning/personas.json`,
+//!    written for this set): several seeded half/half splits per person;
+//! 2. few-example sorting rooms given as names-only scenes (`tests/learning/sorting.json`);
+//! 3. rooms from Housekeep's annotations (`../shared/datasets/housekeep/`): per room, the
+//!    categories with a clear most-voted receptacle, half shown; with and without
+//!    Housekeep's votes in the commonsense prior (with them it is partly circular: the
+//!    compiled table pools these same votes over rooms). Skipped, saying so, when the
+//!    dataset is absent.
+//!
+//! The figures depend on the sentence-embedding backend in use (the local MiniLM when
+//! installed, else the lexical fallback), which is printed. The floors asserted are well
+//! below the measured figures: they catch a mechanism that stops working, not noise.
+//! Run with `--nocapture` to see the tables.
+
+use rand::SeedableRng;
+use rand::seq::SliceRandom;
+use rand_chacha::ChaCha8Rng;
+use serde_json::{Value, json};
+use std::collections::BTreeMap;
+use whereto::constructs::Weights;
+use whereto::embed::{EmbedSettings, build_embedder};
+use whereto::learn::Demonstration;
+use whereto::scene::Scene;
+use whereto::session::{Session, WeightsOrigin};
+
+const SPLITS: u64 = 6;
+
+fn backend() -> String {
+    match EmbedSettings::default().resolve() {
+        Ok(r) => match build_embedder(&r) {
+            Ok((e, _)) => e.model_id().to_string(),
+            Err(e) => format!("none ({e})"),
+        },
+        Err(e) => format!("none ({e})"),
+    }
+}
+
+fn local_model() -> bool {
+    backend().to_lowercase().contains("minilm")
+}
+
+/// The receptacle of every object in the plan of `scene`, with `shown` (object name →
+/// receptacle name) as the demonstration, or none.
+fn predict(scene: &Scene, shown: Option<&BTreeMap<String, String>>) -> Vec<usize> {
+    predict_detail(scene, shown).0
+}
+
+/// [`predict`], with the session's weights and notices.
+fn predict_detail(scene: &Scene, shown: Option<&BTreeMap<String, String>>) -> (Vec<usize>, String) {
+    let mut s = Session::new(scene.clone(), Weights::uniform());
+    s.weights_origin = WeightsOrigin::Default;
+    if let Some(shown) = shown {
+        let placements: Vec<Value> = shown
+            .iter()
+            .map(|(o, r)| json!({"object": o, "receptacle": r}))
+            .collect();
+        let text = json!({"scene": scene.id, "placements": placements}).to_string();
+        let demo =
+            Demonstration::parse(&text, scene, "dev-set").expect("the dev set's demo parses");
+        s.demonstrations.push(demo);
+        s.learn(None);
+    }
+    let out = s.plan(None).expect("a feasible plan");
+    assert_eq!(
+        out.explanations.len(),
+        scene.n_objects(),
+        "every object explained"
+    );
+    let again = s.plan(None).expect("a feasible plan");
+    assert_eq!(
+        out.plan.arrangement, again.plan.arrangement,
+        "seeded-deterministic"
+    );
+    let placed = if std::env::var_os("WHERETO_DEV_ROWS").is_some() {
+        // Diagnostic: the learned commonsense prior's own choice, not the plan's.
+        let sc = s.scene();
+        (0..sc.n_objects())
+            .map(|o| {
+                (0..sc.n_receptacles())
+                    .max_by(|&a, &b| {
+                        sc.commonsense_score(o, a)
+                            .total_cmp(&sc.commonsense_score(o, b))
+                    })
+                    .unwrap_or(0)
+            })
+            .collect()
+    } else {
+        out.plan
+            .arrangement
+            .iter()
+            .map(|&slot| s.scene().slots[slot].receptacle)
+            .collect()
+    };
+    (placed, format!("{} {:?}", s.weights(), s.notices))
+}
+
+fn detail() -> bool {
+    std::env::var_os("WHERETO_DEV_DETAIL").is_some()
+}
+
+/// Print what was predicted for `truth` when details are asked for.
+fn show_detail(scene: &Scene, predicted: &[usize], truth: &BTreeMap<String, String>, what: &str) {
+    if !detail() {
+        return;
+    }
+    println!("      {what}");
+    for (o, r) in truth {
+        let i = scene
+            .objects
+            .iter()
+            .position(|x| x.id == *o || x.name.eq_ignore_ascii_case(o))
+            .expect("an object");
+        let got = &scene.receptacles[predicted[i]];
+        let ok = got.id == *r || got.name.eq_ignore_ascii_case(r);
+        println!(
+            "        {} {o:<24} -> {:<24} (truth {r})",
+            if ok { " " } else { "x" },
+            got.id
+        );
+    }
+}
+
+/// Correct and total over `truth` (object name → receptacle name).
+fn score(scene: &Scene, predicted: &[usize], truth: &BTreeMap<String, String>) -> (usize, usize) {
+    let mut right = 0;
+    for (o, r) in truth {
+        let i = scene
+            .objects
+            .iter()
+            .position(|x| x.id == *o || x.name.eq_ignore_ascii_case(o))
+            .unwrap_or_else(|| panic!("no object {o} in {}", scene.id));
+        let want = scene
+            .receptacles
+            .iter()
+            .position(|x| x.id == *r || x.name.eq_ignore_ascii_case(r))
+            .unwrap_or_else(|| panic!("no receptacle {r} in {}", scene.id));
+        right += usize::from(predicted[i] == want);
+    }
+    (right, truth.len())
+}
+
+#[derive(Default, Clone, Copy)]
+struct Tally {
+    right: usize,
+    total: usize,
+}
+
+impl Tally {
+    fn add(&mut self, (r, t): (usize, usize)) {
+        self.right += r;
+        self.total += t;
+    }
+    fn rate(&self) -> f64 {
+        self.right as f64 / self.total.max(1) as f64
+    }
+}
+
+fn map_of(v: &Value) -> BTreeMap<String, String> {
+    v.as_object()
+        .expect("an object of name → receptacle")
+        .iter()
+        .map(|(k, v)| {
+            (
+                k.clone(),
+                v.as_str().expect("a receptacle name").to_string(),
+            )
+        })
+        .collect()
+}
+
+fn personas() -> (Tally, Tally) {
+    let text = std::fs::read_to_string("tests/learning/personas.json").expect("personas.json");
+    let data: Value = serde_json::from_str(&text).expect("personas.json is JSON");
+    let (mut with, mut without) = (Tally::default(), Tally::default());
+    println!("\n  personal arrangements ({SPLITS} half/half splits each): with / without");
+    for room in ["kitchen", "living_room"] {
+        let scene = whereto::scenes::load_scene(room).expect("a reference scene");
+        let baseline = predict(&scene, None);
+        for (person, arrangement) in data[room].as_object().expect("persons") {
+            let full = map_of(arrangement);
+            let names: Vec<String> = full.keys().cloned().collect();
+            let (mut w, mut wo) = (Tally::default(), Tally::default());
+            for split in 0..SPLITS {
+                let mut order = names.clone();
+                order.shuffle(&mut ChaCha8Rng::seed_from_u64(split));
+                let (shown, hidden) = order.split_at(order.len() / 2);
+                let pick = |keys: &[String]| -> BTreeMap<String, String> {
+                    keys.iter().map(|k| (k.clone(), full[k].clone())).collect()
+                };
+                let (shown, hidden) = (pick(shown), pick(hidden));
+                let (p, how) = predict_detail(&scene, Some(&shown));
+                if detail() {
+                    println!(
+                        "    {person} split {split}: shown {:?}",
+                        shown.keys().collect::<Vec<_>>()
+                    );
+                }
+                show_detail(&scene, &p, &hidden, &how);
+                w.add(score(&scene, &p, &hidden));
+                wo.add(score(&scene, &baseline, &hidden));
+            }
+            println!(
+                "    {room:<12} {:<58} {:.2} / {:.2}",
+                person.chars().take(58).collect::<String>(),
+                w.rate(),
+                wo.rate()
+            );
+            with.add((w.right, w.total));
+            without.add((wo.right, wo.total));
+        }
+    }
+    println!(
+        "    all: {:.3} / {:.3} ({} predictions)",
+        with.rate(),
+        without.rate(),
+        with.total
+    );
+    (with, without)
+}
+
+fn names_scene(v: &Value, housekeep: bool) -> Scene {
+    whereto::scenes::scene_with(v, "dev-set", housekeep).expect("a names-only scene")
+}
+
+fn sorting() -> (Tally, Tally) {
+    let text = std::fs::read_to_string("tests/learning/sorting.json").expect("sorting.json");
+    let data: Value = serde_json::from_str(&text).expect("sorting.json is JSON");
+    let (mut with, mut without) = (Tally::default(), Tally::default());
+    println!("\n  few-example sorting rooms (names-only): with / without");
+    for room in data["rooms"].as_array().expect("rooms") {
+        let scene = names_scene(&room["scene"], true);
+        let (examples, unseen) = (map_of(&room["examples"]), map_of(&room["unseen"]));
+        let (p, how) = predict_detail(&scene, Some(&examples));
+        show_detail(&scene, &p, &unseen, &format!("{}: {how}", scene.id));
+        let w = score(&scene, &p, &unseen);
+        let wo = score(&scene, &predict(&scene, None), &unseen);
+        println!("    {:<16} {}/{} / {}/{}", scene.id, w.0, w.1, wo.0, wo.1);
+        with.add(w);
+        without.add(wo);
+    }
+    println!(
+        "    all: {:.3} / {:.3} ({} predictions)",
+        with.rate(),
+        without.rate(),
+        with.total
+    );
+    (with, without)
+}
+
+/// A Housekeep room: (room, receptacles, [(category, most-voted receptacle)]).
+type HkRoom = (String, Vec<String>, Vec<(String, String)>);
+/// (receptacle, people who ranked it correct, mean rank).
+type Vote = (String, u32, f64);
+
+/// Housekeep rooms with a clear most-voted receptacle for at least 8 categories.
+fn housekeep_rooms() -> Option<Vec<HkRoom>> {
+    let dir = std::path::Path::new("../shared/datasets/housekeep");
+    let csv = std::fs::read_to_string(dir.join("housekeep_counts_long.csv")).ok()?;
+    // (room, object) → [(receptacle, n_correct, mean rank)]
+    let mut votes: BTreeMap<(String, String), Vec<Vote>> = BTreeMap::new();
+    let mut receptacles: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    for line in csv.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() < 7 {
+            continue;
+        }
+        let (object, room, rec) = (f[0], f[1], f[2]);
+        let n: u32 = f[3].parse().unwrap_or(0);
+        let rank: f64 = f[6].parse().unwrap_or(f64::INFINITY);
+        votes
+            .entry((room.to_string(), object.to_string()))
+            .or_default()
+            .push((rec.to_string(), n, rank));
+        let rs = receptacles.entry(room.to_string()).or_default();
+        if !rs.iter().any(|r| r == rec) {
+            rs.push(rec.to_string());
+        }
+    }
+    let mut rooms = Vec::new();
+    for (room, recs) in receptacles {
+        let mut clear: Vec<(String, String)> = votes
+            .iter()
+            .filter(|((r, _), _)| *r == room)
+            .filter_map(|((_, object), vs)| {
+                let mut vs = vs.clone();
+                vs.sort_by(|a, b| b.1.cmp(&a.1).then(a.2.total_cmp(&b.2)));
+                let (top, second) = (vs.first()?, vs.get(1).map_or(0, |v| v.1));
+                (top.1 >= 6 && top.1 > second + 1)
+                    .then(|| (object.replace('_', " "), top.0.clone()))
+            })
+            .collect();
+        if clear.len() < 8 {
+            continue;
+        }
+        // At most 16 categories per room, spread over the alphabet.
+        let step = clear.len().div_ceil(16);
+        clear = clear.into_iter().step_by(step).collect();
+        rooms.push((room, recs, clear));
+    }
+    Some(rooms)
+}
+
+fn housekeep() -> Option<[Tally; 4]> {
+    let Some(rooms) = housekeep_rooms() else {
+        println!("\n  SKIPPED the Housekeep part: ../shared/datasets/housekeep/ is absent");
+        return None;
+    };
+    // [with HK: demo, no demo], [without HK: demo, no demo]
+    let mut t = [Tally::default(); 4];
+    println!(
+        "\n  Housekeep rooms (half the clear categories shown): with votes demo/none, without votes demo/none"
+    );
+    for (room, recs, objects) in rooms {
+        let v = json!({
+            "id": room.replace(' ', "_"),
+            "receptacles": recs,
+            "objects": objects.iter().map(|(o, _)| o.clone()).collect::<Vec<_>>(),
+        });
+        let mut order = objects.clone();
+        order.shuffle(&mut ChaCha8Rng::seed_from_u64(0));
+        let (shown, hidden) = order.split_at(order.len() / 2);
+        let shown: BTreeMap<String, String> = shown.iter().cloned().collect();
+        let hidden: BTreeMap<String, String> = hidden.iter().cloned().collect();
+        let mut row = Vec::new();
+        for (k, hk) in [true, false].into_iter().enumerate() {
+            let scene = names_scene(&v, hk);
+            let a = score(&scene, &predict(&scene, Some(&shown)), &hidden);
+            let b = score(&scene, &predict(&scene, None), &hidden);
+            t[2 * k].add(a);
+            t[2 * k + 1].add(b);
+            row.push(format!("{}/{}", a.0, a.1));
+            row.push(format!("{}/{}", b.0, b.1));
+        }
+        println!("    {room:<14} {}", row.join("  "));
+    }
+    println!(
+        "    all: with votes {:.3} / {:.3}, without votes {:.3} / {:.3} ({} predictions)",
+        t[0].rate(),
+        t[1].rate(),
+        t[2].rate(),
+        t[3].rate(),
+        t[0].total
+    );
+    Some(t)
+}
+
+#[test]
+fn development_set() {
+    let model = local_model();
+    println!("\n  sentence embeddings: {}", backend());
+    let (p_with, p_without) = personas();
+    let (s_with, s_without) = sorting();
+    let hk = housekeep();
+
+    // A demonstration must help, whatever the backend.
+    assert!(
+        p_with.rate() > p_without.rate() + 0.08,
+        "personas: demo {:.3} vs none {:.3}",
+        p_with.rate(),
+        p_without.rate()
+    );
+    assert!(
+        s_with.rate() > s_without.rate(),
+        "sorting: demo {:.3} vs none {:.3}",
+        s_with.rate(),
+        s_without.rate()
+    );
+    if let Some(t) = hk {
+        assert!(
+            t[2].rate() > t[3].rate(),
+            "housekeep without votes: demo {:.3} vs none {:.3}",
+            t[2].rate(),
+            t[3].rate()
+        );
+    }
+    // Floors well below the figures measured with each backend.
+    let (p_floor, s_floor) = if model { (0.50, 0.65) } else { (0.42, 0.33) };
+    assert!(
+        p_with.rate() >= p_floor,
+        "personas {:.3} < {p_floor}",
+        p_with.rate()
+    );
+    assert!(
+        s_with.rate() >= s_floor,
+        "sorting {:.3} < {s_floor}",
+        s_with.rate()
+    );
+}
