@@ -3,7 +3,7 @@
 
 use crate::planner::{PlanStats, Step};
 use crate::scene::{AccessibilitySource, Scene};
-use crate::session::{PlanOutcome, Session};
+use crate::session::{PlanOutcome, Session, WeightsOrigin};
 use serde_json::{Value, json};
 
 fn v3(v: &nalgebra::Vector3<f64>) -> Value {
@@ -124,10 +124,11 @@ pub fn plan_json(session: &Session, outcome: &PlanOutcome) -> Value {
         })
         .collect();
     let c = session.constraints();
-    json!({
+    let mut v = json!({
         "scene": scene.id,
         "user": session.user,
         "weights": session.weights().to_json(),
+        "weights_source": session.weights_origin.key(),
         "placements": placements,
         "scores": plan.scores.to_json(),
         "reward": plan.reward,
@@ -140,7 +141,11 @@ pub fn plan_json(session: &Session, outcome: &PlanOutcome) -> Value {
         },
         "notices": session.notices,
         "demonstration": demonstration_json(session),
-    })
+    });
+    if let WeightsOrigin::Demonstration { confidence } = session.weights_origin {
+        v["weights_confidence"] = json!(confidence);
+    }
+    v
 }
 
 /// `demonstration` of `plan --json`: how many distinct objects the person's

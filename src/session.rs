@@ -80,6 +80,9 @@ pub struct Session {
     pub weights_origin: WeightsOrigin,
     /// What [`Session::learn`] learned from the demonstrations.
     pub learned: Option<crate::learn::Learned>,
+    /// Where a stored person's weights come from (`questionnaire (kitchen)`, `manual
+    /// (event 12)`), as the store derives it.
+    pub stored_weights_source: Option<String>,
     /// The room's population priors, kept while learned ones are in force.
     population: Option<Scene>,
 }
@@ -121,6 +124,7 @@ impl Session {
             demonstrations: Vec::new(),
             weights_origin: WeightsOrigin::Given,
             learned: None,
+            stored_weights_source: None,
             population: None,
         }
     }
@@ -174,6 +178,7 @@ impl Session {
             demonstrations,
             weights_origin: WeightsOrigin::User,
             learned: None,
+            stored_weights_source: Some(state.weights_source.to_string()),
             population: None,
         })
     }
@@ -276,6 +281,24 @@ impl Session {
                 .push(format!("the demonstration could not be used: {e}")),
         }
         self.learned = Some(learned);
+    }
+
+    /// Where the weights came from, in words (the `Weights:` line of the plan).
+    pub fn weights_line(&self) -> String {
+        match &self.weights_origin {
+            WeightsOrigin::User => match (&self.user, &self.stored_weights_source) {
+                (Some(u), Some(from)) => format!("Weights: {u}'s, from {from}"),
+                (Some(u), None) => format!("Weights: {u}'s stored weights"),
+                _ => "Weights: the person's stored weights".into(),
+            },
+            WeightsOrigin::Given => "Weights: given (--weights or --profile)".into(),
+            WeightsOrigin::Default => {
+                "Weights: balanced (0.25 each), because none were given".into()
+            }
+            WeightsOrigin::Demonstration { confidence } => {
+                format!("Weights: inferred from your demonstration (confidence {confidence:.2})")
+            }
+        }
     }
 
     /// The planning problem for the current state.

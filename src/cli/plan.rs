@@ -99,6 +99,11 @@ pub fn print_plan(session: &Session, outcome: &PlanOutcome, source: &str) {
         session.weights(),
         session.priors_source
     );
+    let weights_line = match session.weights_origin {
+        whereto::session::WeightsOrigin::Given => format!("Weights: given ({source})"),
+        _ => session.weights_line(),
+    };
+    println!("{}", whereto::text::sanitize(&weights_line));
     let width = scene
         .objects
         .iter()

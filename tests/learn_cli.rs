@@ -1,0 +1,163 @@
+//! What whereto learned from a person's demonstrations, through the real binary and a
+//! temporary SQLite file (issue 11, "Weights from a demonstration"): `weights_source` in
+//! `plan --json` and the `Weights:` line of the plan. Everything runs in temporary directories.
+
+mod common;
+
+use common::{new_user, run as whereto};
+use serde_json::{Value, json};
+use std::path::{Path, PathBuf};
+
+fn ok(db: &Path, args: &[&str]) -> String {
+    let (success, out, err) = whereto(db, args, "");
+    assert!(success, "{args:?} failed: {err}");
+    out
+}
+
+fn json_of(db: &Path, args: &[&str]) -> Value {
+    serde_json::from_str(&ok(db, args)).expect("JSON output")
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().expect("a UTF-8 temp path")
+}
+
+/// Five kitchen objects put somewhere, each with a choice of receptacle.
+fn demo_file(dir: &Path) -> PathBuf {
+    let p = dir.join("mine.json");
+    let v = json!({"scene": "kitchen", "placements": [
+        {"object": "apples", "receptacle": "fridge interior"},
+        {"object": "bananas", "receptacle": "bowl_on_kitchen_island"},
+        {"object": "cutlery", "receptacle": "drawers"},
+        {"object": "electric kettle", "receptacle": "countertop"},
+        {"object": "tea towel", "receptacle": "oven handle bar"}]});
+    std::fs::write(&p, v.to_string()).expect("write the demonstration");
+    p
+}
+
+fn add_demo(db: &Path, user: &str, file: &Path) {
+    ok(
+        db,
+        &["demo", "add", "--user", user, "--scene", "kitchen", s(file)],
+    );
+}
+
+fn weights(v: &Value) -> [f64; 4] {
+    ["spatial", "habitual", "semantic", "commonsense"]
+        .map(|k| v[k].as_f64().unwrap_or_else(|| panic!("weight {k} in {v}")))
+}
+
+fn close(a: [f64; 4], b: [f64; 4]) -> bool {
+    a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-9)
+}
+
+#[test]
+fn plan_json_says_where_the_weights_came_from() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    new_user(&db, "ann");
+    let demo = demo_file(dir.path());
+    let plan = |extra: &[&str]| -> Value {
+        let mut args = vec!["plan", "--scene", "kitchen", "--iterations", "50", "--json"];
+        args.extend_from_slice(extra);
+        json_of(&db, &args)
+    };
+    // No weights, a demonstration: the weights are inferred from it, with a confidence.
+    let p = plan(&["--demo", s(&demo)]);
+    assert_eq!(p["weights_source"], "demonstration", "{p}");
+    let c = p["weights_confidence"].as_f64().expect("a confidence");
+    assert!((0.0..=1.0).contains(&c), "{c}");
+    let w = weights(&p["weights"]);
+    assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-9, "{w:?}");
+    assert!(!close(w, [0.25; 4]), "not the balanced default: {w:?}");
+    assert_eq!(p["demonstration"]["objects"], 5);
+    // Every other key is still there.
+    for key in [
+        "scene",
+        "user",
+        "weights",
+        "placements",
+        "scores",
+        "reward",
+        "trajectory",
+        "planner",
+        "priors",
+        "constraints",
+        "notices",
+    ] {
+        assert!(p.get(key).is_some(), "{key} missing");
+    }
+    // Given weights win over the demonstration, and have no confidence.
+    let p = plan(&["--profile", "balanced", "--demo", s(&demo)]);
+    assert_eq!(p["weights_source"], "given");
+    assert!(p.get("weights_confidence").is_none(), "{p}");
+    assert!(close(weights(&p["weights"]), [0.25; 4]));
+    assert_eq!(plan(&["--weights", "1,1,1,1"])["weights_source"], "given");
+    assert_eq!(plan(&[])["weights_source"], "default");
+    // A person's weights win too, stored demonstration or not.
+    assert_eq!(plan(&["--user", "ann"])["weights_source"], "user");
+    add_demo(&db, "ann", &demo);
+    let p = plan(&["--user", "ann"]);
+    assert_eq!(p["weights_source"], "user");
+    assert!(p.get("weights_confidence").is_none());
+}
+
+#[test]
+fn the_human_plan_has_a_weights_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    new_user(&db, "ann");
+    let demo = demo_file(dir.path());
+    let line = |extra: &[&str]| -> String {
+        let mut args = vec!["plan", "--scene", "kitchen", "--iterations", "50"];
+        args.extend_from_slice(extra);
+        let out = ok(&db, &args);
+        out.lines()
+            .find(|l| l.starts_with("Weights: "))
+            .unwrap_or_else(|| panic!("no Weights: line in {out}"))
+            .to_string()
+    };
+    let l = line(&["--demo", s(&demo)]);
+    assert!(
+        l.starts_with("Weights: inferred from your demonstration (confidence 0.")
+            || l.starts_with("Weights: inferred from your demonstration (confidence 1.00)"),
+        "{l}"
+    );
+    assert_eq!(
+        line(&["--profile", "balanced"]),
+        "Weights: given (profile balanced)"
+    );
+    assert_eq!(
+        line(&["--weights", "1,1,1,1"]),
+        "Weights: given (--weights)"
+    );
+    assert_eq!(
+        line(&[]),
+        "Weights: balanced (0.25 each), because none were given"
+    );
+    assert_eq!(
+        line(&["--user", "ann"]),
+        "Weights: ann's, from questionnaire (all rooms)"
+    );
+    // The line comes right after the heading, which is unchanged.
+    let out = ok(
+        &db,
+        &[
+            "plan",
+            "--scene",
+            "kitchen",
+            "--iterations",
+            "50",
+            "--profile",
+            "balanced",
+        ],
+    );
+    let mut lines = out.lines();
+    assert_eq!(
+        lines.next(),
+        Some(
+            "kitchen — weights S 0.250  H 0.250  Se 0.250  C 0.250 (profile balanced); commonsense priors: curated"
+        )
+    );
+    assert_eq!(lines.next(), Some("Weights: given (profile balanced)"));
+}
