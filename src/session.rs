@@ -283,6 +283,19 @@ impl Session {
         self.learned = Some(learned);
     }
 
+    /// The weights under which the session's demonstrations are closest to optimal (on
+    /// the room's population priors, as [`Session::learn`] infers them), whoever's weights
+    /// are in force: `None` without a demonstration, or when no shown object had a
+    /// choice of receptacle.
+    pub fn inferred_weights(&self) -> Option<crate::learn::Inferred> {
+        if self.demonstrations.is_empty() {
+            return None;
+        }
+        let population = self.population.as_ref().unwrap_or(self.situation.base());
+        let merged = crate::learn::Demonstration::merge(&self.demonstrations);
+        crate::learn::infer(population, &merged)
+    }
+
     /// Where the weights came from, in words (the `Weights:` line of the plan).
     pub fn weights_line(&self) -> String {
         match &self.weights_origin {

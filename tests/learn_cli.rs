@@ -1,6 +1,7 @@
 //! What whereto learned from a person's demonstrations, through the real binary and a
 //! temporary SQLite file (issue 11, "Weights from a demonstration"): `weights_source` in
-//! `plan --json` and the `Weights:` line of the plan. Everything runs in temporary directories.
+//! `plan --json` and the `Weights:` line of the plan, and `whereto learn`. Everything runs
+//! in temporary directories.
 
 mod common;
 
@@ -12,6 +13,12 @@ fn ok(db: &Path, args: &[&str]) -> String {
     let (success, out, err) = whereto(db, args, "");
     assert!(success, "{args:?} failed: {err}");
     out
+}
+
+fn fails(db: &Path, args: &[&str]) -> String {
+    let (success, out, err) = whereto(db, args, "");
+    assert!(!success, "{args:?} succeeded: {out}");
+    err
 }
 
 fn json_of(db: &Path, args: &[&str]) -> Value {
@@ -160,4 +167,124 @@ fn the_human_plan_has_a_weights_line() {
         )
     );
     assert_eq!(lines.next(), Some("Weights: given (profile balanced)"));
+}
+
+#[test]
+fn learn_shows_the_learned_weights_beside_the_questionnaires() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    new_user(&db, "ann");
+    let demo = demo_file(dir.path());
+    add_demo(&db, "ann", &demo);
+    let v = json_of(
+        &db,
+        &["learn", "--user", "ann", "--scene", "kitchen", "--json"],
+    );
+    assert_eq!(v["user"], "ann");
+    assert_eq!(v["scene"], "kitchen");
+    assert_eq!(v["objects_demonstrated"], 5);
+    assert_eq!(v["objects"], 10);
+    assert_eq!(v["demonstrations"], "stored #13 (mine.json)");
+    assert_eq!(v["choices"], 5);
+    let learned = weights(&v["learned_weights"]);
+    assert!((learned.iter().sum::<f64>() - 1.0).abs() < 1e-9);
+    let c = v["confidence"].as_f64().expect("confidence");
+    assert!((0.0..=1.0).contains(&c));
+    // The questionnaire's and the stored weights are the person's (P24's answers).
+    let shown = json_of(&db, &["profile", "show", "ann", "--json"]);
+    assert!(close(
+        weights(&v["questionnaire_weights"]),
+        weights(&shown["weights"])
+    ));
+    assert!(close(
+        weights(&v["stored_weights"]),
+        weights(&shown["weights"])
+    ));
+    assert_eq!(v["stored_weights_source"], "questionnaire (all rooms)");
+    let provenance: Vec<&str> = v["provenance"]
+        .as_array()
+        .expect("provenance lines")
+        .iter()
+        .filter_map(Value::as_str)
+        .collect();
+    assert!(
+        provenance
+            .iter()
+            .any(|p| p.starts_with("v*: where 5 shown"))
+            && provenance.iter().any(|p| p.starts_with("sigma: "))
+            && provenance.iter().any(|p| p.starts_with("alpha: ")),
+        "{provenance:?}"
+    );
+    // The same weights `plan --demo` infers from the same placements with nobody's
+    // weights given.
+    let p = json_of(
+        &db,
+        &[
+            "plan",
+            "--scene",
+            "kitchen",
+            "--iterations",
+            "50",
+            "--json",
+            "--demo",
+            s(&demo),
+        ],
+    );
+    assert!(close(weights(&p["weights"]), learned));
+    assert_eq!(p["weights_confidence"], v["confidence"]);
+
+    let text = ok(&db, &["learn", "--user", "ann", "--scene", "kitchen"]);
+    assert!(
+        text.starts_with(
+            "What whereto learned from ann's demonstrations of kitchen: stored #13 (mine.json)\nobjects demonstrated: 5 of 10\n"
+        ),
+        "{text}"
+    );
+    assert!(text.contains("learned  questionnaire   stored"), "{text}");
+    for c in [
+        "spatial practicality",
+        "habitual convenience",
+        "semantic coherence",
+        "commonsense appropriateness",
+    ] {
+        assert!(text.contains(&format!("  {c}")), "{c}: {text}");
+    }
+    assert!(text.contains(&format!("confidence {c:.2} (from 5 demonstrated choice(s)")));
+    assert!(text.contains("what the demonstrations taught the priors:\n  v*: "));
+    assert!(
+        text.contains("say \"use what you learned\" in `whereto chat --user ann --scene kitchen`")
+    );
+}
+
+#[test]
+fn learn_errors_name_what_is_missing() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    new_user(&db, "ann");
+    let e = fails(&db, &["learn", "--user", "ann", "--scene", "kitchen"]);
+    assert!(
+        e.contains(
+            "no demonstrations for ann in kitchen; add one with `whereto demo add --user ann --scene kitchen FILE`"
+        ),
+        "{e}"
+    );
+    let e = fails(&db, &["learn", "--user", "bob", "--scene", "kitchen"]);
+    assert!(e.contains("unknown user 'bob'"), "{e}");
+    let e = fails(&db, &["learn", "--user", "ann", "--scene", "attic"]);
+    assert!(e.contains("no scene named 'attic'"), "{e}");
+    // A demonstration of another room is not one of this room.
+    add_demo(&db, "ann", &demo_file(dir.path()));
+    let e = fails(&db, &["learn", "--user", "ann", "--scene", "living_room"]);
+    assert!(
+        e.contains("no demonstrations for ann in living_room"),
+        "{e}"
+    );
+    // Deleted, it no longer counts.
+    ok(&db, &["demo", "delete", "--user", "ann", "13"]);
+    let e = fails(&db, &["learn", "--user", "ann", "--scene", "kitchen"]);
+    assert!(e.contains("no demonstrations for ann in kitchen"), "{e}");
+    // Reading creates nothing.
+    let none = dir.path().join("none.db");
+    assert!(fails(&none, &["learn", "--user", "ann", "--scene", "kitchen"]).contains("ann"));
+    assert!(!none.exists(), "a read-only command created the database");
 }

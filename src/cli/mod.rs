@@ -7,6 +7,7 @@ pub mod demo;
 pub mod embed_args;
 pub mod eval;
 pub mod explain;
+pub mod learn;
 pub mod llm_args;
 pub mod model;
 pub mod plan;
@@ -58,6 +59,8 @@ pub enum Command {
     Demo(demo::DemoArgs),
     /// Plan where everything goes, and show the trajectory.
     Plan(plan::PlanArgs),
+    /// What was learned from a person's demonstrations of a room: weights, confidence, priors.
+    Learn(learn::LearnArgs),
     /// List or show scenes (every prior the planner uses).
     Scene(scene::SceneArgs),
     /// Object accuracy and Jaccard similarity of a plan against a ground truth.
@@ -127,6 +130,7 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
         Command::Profile(a) => profile::run(a, &db),
         Command::Demo(a) => demo::run(a, &db),
         Command::Plan(a) => plan::run(a, &db),
+        Command::Learn(a) => learn::run(a, &db),
         Command::Scene(a) => scene::run(a, &db),
         Command::Eval(a) => eval::run(a, &db),
         Command::Bench(a) => bench::run(a),
