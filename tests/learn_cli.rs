@@ -1,7 +1,7 @@
 //! What whereto learned from a person's demonstrations, through the real binary and a
 //! temporary SQLite file (issue 11, "Weights from a demonstration"): `weights_source` in
-//! `plan --json` and the `Weights:` line of the plan, and `whereto learn`. Everything runs
-//! in temporary directories.
+//! `plan --json` and the `Weights:` line of the plan, `whereto learn`, and the stored
+//! demonstrations in `profile show`. Everything runs in temporary directories.
 
 mod common;
 
@@ -287,4 +287,60 @@ fn learn_errors_name_what_is_missing() {
     let none = dir.path().join("none.db");
     assert!(fails(&none, &["learn", "--user", "ann", "--scene", "kitchen"]).contains("ann"));
     assert!(!none.exists(), "a read-only command created the database");
+}
+
+#[test]
+fn profile_show_lists_the_stored_demonstrations() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    new_user(&db, "ann");
+    let before = ok(&db, &["profile", "show", "ann"]);
+    assert!(!before.contains("demonstration"), "{before}");
+    let shown = json_of(&db, &["profile", "show", "ann", "--json"]);
+    assert_eq!(shown["demonstrations"], json!([]));
+
+    add_demo(&db, "ann", &demo_file(dir.path()));
+    let text = ok(&db, &["profile", "show", "ann"]);
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("demonstration #13 of kitchen, "))
+        .unwrap_or_else(|| panic!("{text}"));
+    assert!(
+        line.ends_with(
+            ": 5 objects (apples, bananas, cutlery, electric_kettle, tea_towel) — \"mine.json\""
+        ),
+        "{line}"
+    );
+    // What was there before is unchanged, the demonstrations come after it.
+    assert!(text.starts_with(&before), "{text}");
+    let shown = json_of(&db, &["profile", "show", "ann", "--json"]);
+    let d = &shown["demonstrations"][0];
+    assert_eq!(d["id"], 13);
+    assert_eq!(d["scene"], "kitchen");
+    assert_eq!(
+        d["objects"],
+        json!([
+            "apples",
+            "bananas",
+            "cutlery",
+            "electric_kettle",
+            "tea_towel"
+        ])
+    );
+    assert_eq!(d["words"], "mine.json");
+    assert!(d["at"].as_str().is_some_and(|a| a.ends_with('Z')));
+    // Per scene: only that room's.
+    let living = json_of(
+        &db,
+        &["profile", "show", "ann", "--scene", "living_room", "--json"],
+    );
+    assert_eq!(living["demonstrations"], json!([]));
+    let kitchen = json_of(
+        &db,
+        &["profile", "show", "ann", "--scene", "kitchen", "--json"],
+    );
+    assert_eq!(kitchen["demonstrations"][0]["id"], 13);
+    // Deleted, it is gone from the list.
+    ok(&db, &["demo", "delete", "--user", "ann", "13"]);
+    assert!(!ok(&db, &["profile", "show", "ann"]).contains("demonstration #13"));
 }

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use whereto::constructs::Weights;
 use whereto::questionnaire::{ITEMS, LIKERT, N_ITEMS};
 use whereto::store::{
-    Change, Event, EventId, ImportOptions, NewEvent, ProfileState, Source, Store,
+    Change, Event, EventId, ImportOptions, NewEvent, ProfileState, Source, Store, StoredDemo,
 };
 use whereto::text::{sanitize_line, sanitize_snippet};
 
@@ -188,12 +188,12 @@ fn show(
     out: &mut dyn Write,
 ) -> anyhow::Result<()> {
     let st = store.state(name, scene)?;
+    // Every room's demonstrations for all rooms; the scene's own for one.
+    let demos = store.demos(name, scene)?;
     if as_json {
-        writeln!(
-            out,
-            "{}",
-            whereto::output::json_pretty(&state_json(name, &st))
-        )?;
+        let mut v = state_json(name, &st);
+        v["demonstrations"] = Value::Array(demos.iter().map(demo_json).collect());
+        writeln!(out, "{}", whereto::output::json_pretty(&v))?;
         return Ok(());
     }
     let where_ = scene.map_or_else(
@@ -217,7 +217,46 @@ fn show(
         )?,
     }
     show_answers(&st, out)?;
-    show_facts(&st, out)
+    show_facts(&st, out)?;
+    show_demos(&demos, out)
+}
+
+/// One stored demonstration in `profile show --json`.
+fn demo_json(d: &StoredDemo) -> Value {
+    json!({
+        "id": d.id,
+        "scene": d.scene,
+        "objects": d.placements.iter().map(|p| p.object.as_str()).collect::<Vec<_>>(),
+        "at": d.at,
+        "source": d.source.as_str(),
+        "words": d.words,
+    })
+}
+
+/// `demonstration #13 of kitchen, 2026-…: 2 objects (apples, cutlery) — "mine.json"`.
+fn show_demos(demos: &[StoredDemo], out: &mut dyn Write) -> anyhow::Result<()> {
+    for d in demos {
+        let n = d.placements.len();
+        let mut objects: Vec<&str> = d.placements.iter().map(|p| p.object.as_str()).collect();
+        if objects.len() > 8 {
+            objects.truncate(8);
+            objects.push("…");
+        }
+        let words = d
+            .words
+            .as_deref()
+            .map_or_else(String::new, |w| format!(" — \"{}\"", sanitize_line(w)));
+        writeln!(
+            out,
+            "demonstration #{} of {}, {}: {n} object{} ({}){words}",
+            d.id,
+            sanitize_line(&d.scene),
+            d.at,
+            if n == 1 { "" } else { "s" },
+            sanitize_line(&objects.join(", "))
+        )?;
+    }
+    Ok(())
 }
 
 fn show_answers(st: &ProfileState, out: &mut dyn Write) -> anyhow::Result<()> {
