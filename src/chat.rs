@@ -11,10 +11,10 @@
 
 use crate::constructs::Weights;
 use crate::dialogue::{
-    Conversation, Effect, Embeddings, Event, IntentModel, Undone, describe_change,
+    Conversation, Effect, Embeddings, Event, IntentModel, LearnedWeights, Undone, describe_change,
 };
 use crate::embed::{CachedEmbedder, Embedder};
-use crate::profile::{NewEvent, Preferences, Source};
+use crate::profile::{Change, NewEvent, Preferences, Source};
 use crate::questionnaire::weights_from_answers;
 use crate::session::{PlanOutcome, Session};
 use crate::store::Store;
@@ -237,6 +237,10 @@ impl ChatDriver {
                     Event::IntentFromLlm(reply)
                 }
                 Effect::Undo { words } => Event::Undone(self.undo(&words)),
+                Effect::UseLearned { words } => Event::Learned {
+                    words,
+                    learned: self.learned_weights(),
+                },
                 Effect::Replan => self.replan(&mut out),
             };
             queue.extend(self.conversation.handle(&mut self.session.situation, event));
@@ -264,6 +268,19 @@ impl ChatDriver {
             .store
             .state(&k.user, Some(&scope))
             .map_err(|e| e.to_string())?;
+        // An undone demonstration (or deletion of one) changes what was learned: read the
+        // person's demonstrations again and learn from them anew.
+        if self.session.user.is_some()
+            && matches!(
+                event.change,
+                Change::DemoAdd { .. } | Change::DemoDelete { .. }
+            )
+        {
+            let notices = self
+                .session
+                .refresh_demonstrations(&state.demonstrations, Some(&k.store));
+            self.log.extend(notices);
+        }
         self.session
             .situation
             .set_questionnaire(weights_from_answers(state.answers().0).ok());
@@ -279,6 +296,27 @@ impl ChatDriver {
             ),
             preferences,
         }))
+    }
+
+    /// The weights learned from the session's demonstrations, or why there are none.
+    fn learned_weights(&self) -> Result<LearnedWeights, String> {
+        if self.session.demonstrations.is_empty() {
+            return Err(format!(
+                "you have not shown me how you arrange the {} yet",
+                self.session.priors_scene().name
+            ));
+        }
+        let objects = crate::learn::Demonstration::merge(&self.session.demonstrations)
+            .placements
+            .len();
+        let inferred = self.session.inferred_weights().ok_or_else(|| {
+            "none of the things you showed me could have gone anywhere else, so your demonstration says nothing about what matters to you".to_string()
+        })?;
+        Ok(LearnedWeights {
+            weights: inferred.weights,
+            confidence: inferred.confidence,
+            objects,
+        })
     }
 
     /// Plan the situation as it is; the event for the conversation.

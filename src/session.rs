@@ -241,6 +241,7 @@ impl Session {
     /// is closest to optimal. Idempotent: the population priors are kept aside.
     pub fn learn(&mut self, store: Option<&Store>) {
         if self.demonstrations.is_empty() {
+            self.forget_learned();
             return;
         }
         let population = self
@@ -283,6 +284,27 @@ impl Session {
         self.learned = Some(learned);
     }
 
+    /// Go back to the room's population priors (the demonstrations are gone): what was
+    /// learned is dropped, and weights inferred from a demonstration become the
+    /// balanced default again (their notice dropped too).
+    fn forget_learned(&mut self) {
+        if let Some(population) = self.population.take() {
+            match self.situation.rebase(population) {
+                Ok(notices) => self.notices.extend(notices),
+                Err(e) => self
+                    .notices
+                    .push(format!("the room's own priors could not be restored: {e}")),
+            }
+        }
+        self.learned = None;
+        if matches!(self.weights_origin, WeightsOrigin::Demonstration { .. }) {
+            self.situation.set_weights(Weights::uniform());
+            self.weights_origin = WeightsOrigin::Default;
+            self.notices
+                .retain(|n| !n.starts_with("weights from your demonstration"));
+        }
+    }
+
     /// The weights under which the session's demonstrations are closest to optimal (on
     /// the room's population priors, as [`Session::learn`] infers them), whoever's weights
     /// are in force: `None` without a demonstration, or when no shown object had a
@@ -294,6 +316,24 @@ impl Session {
         let population = self.population.as_ref().unwrap_or(self.situation.base());
         let merged = crate::learn::Demonstration::merge(&self.demonstrations);
         crate::learn::infer(population, &merged)
+    }
+
+    /// The person's stored demonstrations of the room again (after an undo or a delete
+    /// changed them), read against the room and learned from anew; returns the notices
+    /// of the ones that no longer fit.
+    pub fn refresh_demonstrations(
+        &mut self,
+        stored: &[crate::profile::StoredDemo],
+        store: Option<&Store>,
+    ) -> Vec<String> {
+        let population = self
+            .population
+            .clone()
+            .unwrap_or_else(|| (**self.situation.base()).clone());
+        let (demos, notices) = stored_demonstrations(&population, stored);
+        self.demonstrations = demos;
+        self.learn(store);
+        notices
     }
 
     /// Where the weights came from, in words (the `Weights:` line of the plan).

@@ -8,7 +8,9 @@ mod common;
 use serde_json::json;
 use std::sync::Arc;
 use whereto::constructs::Weights;
-use whereto::dialogue::{Conversation, Effect, Event, State, Undone, describe_change};
+use whereto::dialogue::{
+    Conversation, Effect, Event, LearnedWeights, State, Undone, describe_change,
+};
 use whereto::planner::{Budget, PlanOptions, PlannerKind, plan};
 use whereto::profile::{
     Change, Event as StoredEvent, NewEvent, Preferences, Source, derive, undo_target,
@@ -23,6 +25,8 @@ struct Chat {
     s: Situation,
     events: Vec<StoredEvent>,
     base_weights: Weights,
+    /// What the driver answers to `UseLearned` (nothing learned, unless a test says).
+    learned: Result<LearnedWeights, String>,
 }
 
 impl Chat {
@@ -36,6 +40,7 @@ impl Chat {
             s: s.with_questionnaire(questionnaire),
             events: Vec::new(),
             base_weights: w,
+            learned: Err("you have not shown me the room yet".into()),
         }
     }
 
@@ -106,6 +111,10 @@ impl Chat {
                         None
                     }
                     Effect::Undo { words } => Some(Event::Undone(Ok(self.undo(words)))),
+                    Effect::UseLearned { words } => Some(Event::Learned {
+                        words: words.clone(),
+                        learned: self.learned.clone(),
+                    }),
                     _ => None,
                 };
                 if let Some(ev) = event {
@@ -456,6 +465,69 @@ fn questions_and_commands_answer_without_changing_anything() {
         "says it once, not twice: {t}"
     );
     assert!(recorded(&fx).is_empty() && replans(&fx) == 0);
+}
+
+#[test]
+fn use_what_you_learned_adopts_the_learned_weights_as_an_undoable_change() {
+    let mut c = Chat::started(false);
+    // Nothing learned: said honestly, with how to show the room; nothing changes.
+    let fx = c.say("use what you learned");
+    assert!(
+        matches!(fx.first(), Some(Effect::UseLearned { words }) if words == "use what you learned")
+    );
+    let t = printed(&fx);
+    assert!(
+        t.starts_with("There is nothing learned to use yet: you have not shown me the room yet.")
+            && t.contains("Show me")
+            && t.contains("whereto demo add --user NAME --scene k FILE")
+            && t.ends_with("Nothing changed."),
+        "{t}"
+    );
+    assert!(recorded(&fx).is_empty() && replans(&fx) == 0);
+    assert_eq!(c.weights(), Weights::new(W0).unwrap());
+
+    // Learned: a change of weights like any other — recorded with the words, replanned.
+    let learned = Weights::new([0.1, 0.2, 0.3, 0.4]).unwrap();
+    c.learned = Ok(LearnedWeights {
+        weights: learned,
+        confidence: 0.42,
+        objects: 3,
+    });
+    let fx = c.say("adopt the learned weights");
+    let t = printed(&fx);
+    assert!(
+        t.contains(
+            "Using the weights I learned from how you arranged 3 objects of the test kitchen (confidence 0.42)."
+        ),
+        "{t}"
+    );
+    assert!(t.contains("Weights: spatial 0.37 → 0.10"), "{t}");
+    let rec = recorded(&fx);
+    assert_eq!(rec.len(), 1);
+    assert_eq!(rec[0].change, Change::WeightsSet { weights: learned });
+    assert_eq!(rec[0].words.as_deref(), Some("adopt the learned weights"));
+    assert_eq!(replans(&fx), 1);
+    assert_eq!(c.weights(), learned);
+    // Again: already in use, nothing recorded.
+    let fx = c.say("learn from what I showed you");
+    assert!(
+        printed(&fx).starts_with("You already use the weights I learned"),
+        "{}",
+        printed(&fx)
+    );
+    assert!(recorded(&fx).is_empty() && replans(&fx) == 0);
+    // Undo takes it back.
+    let fx = c.say("undo");
+    assert!(printed(&fx).starts_with("Undid: the "), "{}", printed(&fx));
+    assert_eq!(c.weights(), Weights::new(W0).unwrap());
+    // With an LLM configured, it is answered by the rules without asking it.
+    let mut l = Chat::started(true);
+    let fx = l.handle(Event::Line("use what you learned".into()));
+    assert!(
+        !fx.iter().any(|e| matches!(e, Effect::AskLlm { .. })),
+        "{fx:?}"
+    );
+    assert!(matches!(fx.first(), Some(Effect::UseLearned { .. })));
 }
 
 #[test]

@@ -298,6 +298,9 @@ fn understands_the_table() {
         ("Undo that, please", Intent::Undo),
         ("quit", Intent::Quit),
         ("bye", Intent::Quit),
+        ("use what you learned", Intent::UseLearned),
+        ("adopt the learned weights", Intent::UseLearned),
+        ("learn from what I showed you", Intent::UseLearned),
     ];
     assert!(table.len() >= 40);
     let mut failures = Vec::new();

@@ -1,6 +1,7 @@
 //! What whereto learned from a person's demonstrations, through the real binary and a
 //! temporary SQLite file (issue 11, "Weights from a demonstration"): `weights_source` in
-//! `plan --json` and the `Weights:` line of the plan, `whereto learn`, and the stored
+//! `plan --json` and the `Weights:` line of the plan, `whereto learn`, "use what you
+//! learned" in chat (and undo of it, and undo of a demonstration), and the stored
 //! demonstrations in `profile show`. Everything runs in temporary directories.
 
 mod common;
@@ -8,6 +9,9 @@ mod common;
 use common::{new_user, run as whereto};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
+use whereto::chat::{ChatDriver, ChatOutput};
+use whereto::session::{Session, Whose};
+use whereto::store::Store;
 
 fn ok(db: &Path, args: &[&str]) -> String {
     let (success, out, err) = whereto(db, args, "");
@@ -287,6 +291,153 @@ fn learn_errors_name_what_is_missing() {
     let none = dir.path().join("none.db");
     assert!(fails(&none, &["learn", "--user", "ann", "--scene", "kitchen"]).contains("ann"));
     assert!(!none.exists(), "a read-only command created the database");
+}
+
+fn chat(db: &Path, lines: &str) -> String {
+    let (success, out, err) = whereto(
+        db,
+        &[
+            "chat",
+            "--user",
+            "ann",
+            "--scene",
+            "kitchen",
+            "--iterations",
+            "50",
+        ],
+        lines,
+    );
+    assert!(success, "{err}");
+    out
+}
+
+#[test]
+fn chat_adopts_the_learned_weights_as_a_change_that_undo_takes_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    new_user(&db, "ann");
+    let before = weights(&json_of(&db, &["profile", "show", "ann", "--json"])["weights"]);
+    // Nothing shown yet: an honest answer, and nothing changes.
+    let out = chat(&db, "use what you learned\n");
+    assert!(
+        out.contains("There is nothing learned to use yet: you have not shown me how you arrange the kitchen yet.")
+            && out.contains("whereto demo add --user NAME --scene kitchen FILE")
+            && out.contains("Nothing changed."),
+        "{out}"
+    );
+    assert!(close(
+        weights(&json_of(&db, &["profile", "show", "ann", "--json"])["weights"]),
+        before
+    ));
+
+    add_demo(&db, "ann", &demo_file(dir.path()));
+    let learned = weights(
+        &json_of(
+            &db,
+            &["learn", "--user", "ann", "--scene", "kitchen", "--json"],
+        )["learned_weights"],
+    );
+    let out = chat(&db, "adopt the learned weights\n");
+    assert!(
+        out.contains("Using the weights I learned from how you arranged 5 objects of the kitchen (confidence "),
+        "{out}"
+    );
+    assert!(out.contains("Weights: spatial 0.34 → "), "{out}");
+    // Stored for the person, so the next process plans with them.
+    let shown = json_of(&db, &["profile", "show", "ann", "--json"]);
+    assert!(close(weights(&shown["weights"]), learned), "{shown}");
+    assert!(
+        shown["weights_source"]
+            .as_str()
+            .is_some_and(|w| w.starts_with("conversation")),
+        "{shown}"
+    );
+    let history = ok(&db, &["profile", "history", "ann"]);
+    assert!(
+        history.contains("— \"adopt the learned weights\""),
+        "{history}"
+    );
+    // Said again: nothing to change.
+    let out = chat(&db, "use what you learned\n");
+    assert!(
+        out.contains("You already use the weights I learned"),
+        "{out}"
+    );
+    // Undo takes the weights back (and leaves the demonstration).
+    let out = chat(&db, "undo\n");
+    assert!(out.contains("Undid: the weight change"), "{out}");
+    assert!(close(
+        weights(&json_of(&db, &["profile", "show", "ann", "--json"])["weights"]),
+        before
+    ));
+    assert_eq!(
+        json_of(&db, &["demo", "list", "--user", "ann", "--json"])
+            .as_array()
+            .map(Vec::len),
+        Some(1)
+    );
+}
+
+#[test]
+fn chat_undo_of_a_demonstration_forgets_what_it_taught() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    new_user(&db, "ann");
+    add_demo(&db, "ann", &demo_file(dir.path()));
+    // In one process: undo the demonstration, then ask for what was learned.
+    let out = chat(&db, "undo\nuse what you learned\n");
+    assert!(out.contains("Undid: the demonstration"), "{out}");
+    assert!(
+        out.contains("There is nothing learned to use yet"),
+        "the chat still used the undone demonstration: {out}"
+    );
+
+    // Through the driver: the demonstrations, what was learned and the room's priors
+    // are those of a person who showed nothing.
+    add_demo(&db, "ann", &demo_file(dir.path()));
+    let store = Store::open(&db).unwrap();
+    let session = Session::open("kitchen", Whose::User("ann".into()), Some(&store)).unwrap();
+    assert_eq!(session.demonstrations.len(), 1);
+    assert!(session.learned.is_some());
+    assert!(session.inferred_weights().is_some());
+    let population = whereto::scenes::load_scene("kitchen").unwrap();
+    let priors = |s: &Session| -> Vec<Option<[f64; 3]>> {
+        s.priors_scene()
+            .objects
+            .iter()
+            .map(|o| o.spatial_prior.map(|p| [p.x, p.y, p.z]))
+            .collect()
+    };
+    let learned_priors = priors(&session);
+    let mut driver = ChatDriver::new(session, Some(store), None).unwrap();
+    driver.start();
+    let out = driver.handle_line("undo");
+    let text: String = out
+        .iter()
+        .filter_map(|o| match o {
+            ChatOutput::Text(t) => Some(t.as_str()),
+            _ => None,
+        })
+        .collect();
+    assert!(text.contains("Undid: the demonstration"), "{text}");
+    let s = driver.session();
+    assert!(s.demonstrations.is_empty());
+    assert!(s.learned.is_none());
+    assert!(s.inferred_weights().is_none());
+    let expected: Vec<Option<[f64; 3]>> = population
+        .objects
+        .iter()
+        .map(|o| o.spatial_prior.map(|p| [p.x, p.y, p.z]))
+        .collect();
+    assert_ne!(
+        learned_priors, expected,
+        "the demonstration taught something"
+    );
+    assert_eq!(priors(s), expected, "the room's own priors again");
+    // And undoing the undo is not possible, but adding it again is: a new chat learns.
+    add_demo(&db, "ann", &demo_file(dir.path()));
+    let out = chat(&db, "use what you learned\n");
+    assert!(out.contains("Using the weights I learned"), "{out}");
 }
 
 #[test]

@@ -124,7 +124,8 @@ fn matches(expect: &str, got: &Intent, scene: &Scene, last: Option<usize>) -> bo
         | (["help"], Intent::Help)
         | (["replan"], Intent::Replan)
         | (["quit"], Intent::Quit)
-        | (["reset"], Intent::ResetWeights) => true,
+        | (["reset"], Intent::ResetWeights)
+        | (["learned"], Intent::UseLearned) => true,
         (_, Intent::Reweight(changes)) if ["more", "less", "zero"].contains(&w[0]) => {
             reweight_matches(expect, changes)
         }

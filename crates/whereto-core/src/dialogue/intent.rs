@@ -83,6 +83,9 @@ pub enum Intent {
         top: bool,
     },
     WhatChanged,
+    /// "Use what you learned": adopt the weights inferred from the person's
+    /// demonstrations of the room (answered by the rules, never asked of the LLM).
+    UseLearned,
     Help,
     Replan,
     Undo,

@@ -16,8 +16,8 @@ pub use intent::{
     Direction, Intent, WeightChange, intent_prompt, intent_schema, parse_intent_json,
 };
 pub use machine::{
-    Conversation, Effect, Event, State, Undone, describe_change, help_text, reweight, set_weight,
-    weights_diff, weights_line,
+    Conversation, Effect, Event, LearnedWeights, State, Undone, describe_change, help_text,
+    reweight, set_weight, weights_diff, weights_line,
 };
 pub use parse::{
     Choice, Context, NotUnderstood, Question, Reading, parse, texts_to_embed, understand,

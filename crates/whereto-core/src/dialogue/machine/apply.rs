@@ -3,7 +3,7 @@
 
 use super::changes::{rank, relate, reweight, set_weight, what_matters, zeroed};
 use super::conversation::{Conversation, State, print};
-use super::events::Effect;
+use super::events::{Effect, LearnedWeights};
 use super::format::{
     at_place, describe_change, fmt_num, help_text, object_name, same_weights, weights_diff,
     weights_line,
@@ -75,6 +75,7 @@ impl Conversation {
             Intent::Help => vec![print(help_text())],
             Intent::Replan => vec![Effect::Replan],
             Intent::Undo => vec![Effect::Undo { words }],
+            Intent::UseLearned => vec![Effect::UseLearned { words }],
             Intent::Quit => vec![print("Bye."), Effect::Quit],
         }
     }
@@ -167,6 +168,42 @@ impl Conversation {
             String::new(),
             question,
         )
+    }
+
+    /// Adopt the weights learned from the person's demonstrations (a change of weights
+    /// like any other: recorded, replanned, undoable), or say honestly that nothing was
+    /// learned yet and how to show the room.
+    pub(super) fn on_learned(
+        &mut self,
+        s: &mut Situation,
+        learned: Result<LearnedWeights, String>,
+        words: &str,
+    ) -> Vec<Effect> {
+        let room = s.base().name.clone();
+        let learned = match learned {
+            Ok(l) => l,
+            Err(why) => {
+                return vec![print(format!(
+                    "There is nothing learned to use yet: {why}. Show me how you arrange it (\"Show me\" in whereto tui, or whereto demo add --user NAME --scene {} FILE), then say \"use what you learned\". Nothing changed.",
+                    s.base().id
+                ))];
+            }
+        };
+        let how = format!(
+            "from how you arranged {} object{} of the {room} (confidence {:.2})",
+            learned.objects,
+            if learned.objects == 1 { "" } else { "s" },
+            learned.confidence
+        );
+        if same_weights(&s.weights(), &learned.weights) {
+            return vec![print(format!(
+                "You already use the weights I learned {how}: {}.",
+                weights_line(&learned.weights)
+            ))];
+        }
+        let mut out = vec![print(format!("Using the weights I learned {how}."))];
+        out.extend(self.change_weights(s, Ok(learned.weights), words, false));
+        out
     }
 
     fn change_usage(

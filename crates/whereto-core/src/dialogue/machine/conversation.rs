@@ -63,6 +63,7 @@ fn quick(intent: &Intent) -> bool {
             | Intent::ShowWeights
             | Intent::WhatMatters
             | Intent::WhatChanged
+            | Intent::UseLearned
     )
 }
 
@@ -162,6 +163,7 @@ impl Conversation {
             } => self.on_planned(s, arrangement, reward),
             Event::PlanFailed(why) => vec![print(format!("Planning failed: {why}"))],
             Event::Undone(result) => self.on_undone(s, result),
+            Event::Learned { words, learned } => self.on_learned(s, learned, &words),
         };
         out.into_iter()
             .map(|e| match e {

@@ -20,6 +20,22 @@ pub enum Event {
     PlanFailed(String),
     /// The driver carried out [`Effect::Undo`].
     Undone(Result<Option<Undone>, String>),
+    /// The driver's answer to [`Effect::UseLearned`]: the weights learned from the
+    /// person's demonstrations, or why there are none (in words, for the person).
+    Learned {
+        words: String,
+        learned: Result<LearnedWeights, String>,
+    },
+}
+
+/// Weights inferred from the person's demonstrations of the room.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LearnedWeights {
+    pub weights: crate::constructs::Weights,
+    /// How sure the inference is, in [0, 1].
+    pub confidence: f64,
+    /// How many objects the demonstrations showed.
+    pub objects: usize,
 }
 
 /// What an undo walked back, and the preferences in force after it (as the store
@@ -44,6 +60,11 @@ pub enum Effect {
     Record(NewEvent),
     /// Walk back the person's latest stored change, then send [`Event::Undone`].
     Undo {
+        words: String,
+    },
+    /// Find the weights learned from the person's demonstrations of the room, then send
+    /// [`Event::Learned`] (the machine adopts them as a change of weights).
+    UseLearned {
         words: String,
     },
     /// Plan the situation as it is now, then send [`Event::Planned`] or

@@ -23,5 +23,5 @@ mod format;
 
 pub use changes::{reweight, set_weight};
 pub use conversation::{Conversation, State};
-pub use events::{Effect, Event, Undone};
+pub use events::{Effect, Event, LearnedWeights, Undone};
 pub use format::{describe_change, help_text, weights_diff, weights_line};

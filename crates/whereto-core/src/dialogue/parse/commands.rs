@@ -1,5 +1,6 @@
 //! Commands: help, quit, undo ("go back to how it was", "put it back"), replan, show
-//! weights, what matters most, what changed, reset to the questionnaire.
+//! weights, what matters most, what changed, reset to the questionnaire, and "use what
+//! you learned" (adopt the weights inferred from the person's demonstrations).
 
 use super::words::{has, join, strip_politeness};
 use crate::dialogue::intent::Intent;
@@ -221,6 +222,40 @@ const WHAT_CHANGED: &[&str] = &[
     "what got moved",
 ];
 
+/// Verbs of taking up what was learned ("use", "adopt", "go with").
+const ADOPT: &[&str] = &[
+    "use", "adopt", "apply", "take", "try", "switch", "go", "plan",
+];
+/// What was learned ("what you learned", "the inferred weights").
+const LEARNED: &[&str] = &["learned", "learnt", "inferred"];
+/// What the person showed ("what I showed you", "my demonstration").
+const SHOWN: &[&str] = &[
+    "showed",
+    "shown",
+    "show",
+    "demonstration",
+    "demonstrations",
+    "demo",
+    "demonstrated",
+    "arranged",
+    "arrangement",
+];
+
+/// "use what you learned", "adopt the learned weights", "learn from what I showed you",
+/// "use the weights from my demonstration": a short utterance that takes up what was
+/// learned from the person's demonstration, with no negation.
+fn is_use_learned(w: &[&str]) -> bool {
+    if w.is_empty() || w.len() > 12 || w.contains(&"not") || w.contains(&"never") {
+        return false;
+    }
+    let any = |list: &[&str]| w.iter().any(|t| list.contains(t));
+    let adopt = any(ADOPT);
+    let learned = any(LEARNED) || has(w, &["worked", "out"]);
+    let learn_from_shown = has(w, &["learn", "from"]) && any(SHOWN);
+    let weights_shown = adopt && w.contains(&"weights") && any(SHOWN);
+    (adopt && learned) || learn_from_shown || weights_shown
+}
+
 fn is_reset(w: &[&str]) -> bool {
     let about_answers = ["questionnaire", "survey", "quiz", "answers", "questions"]
         .iter()
@@ -301,6 +336,9 @@ fn whole(w: &[&str]) -> Option<Intent> {
     let is = |list: &[&str]| list.contains(&t);
     if is_reset(&w) {
         return Some(Intent::ResetWeights);
+    }
+    if is_use_learned(&w) {
+        return Some(Intent::UseLearned);
     }
     let table: [(&[&str], Intent); 7] = [
         (HELP, Intent::Help),
