@@ -16,6 +16,7 @@ pub mod profile;
 pub mod questionnaire;
 pub mod reported;
 pub mod scene;
+pub mod scene_new;
 pub mod tui;
 
 use clap::{CommandFactory, Parser, Subcommand};

@@ -1,4 +1,4 @@
-//! `whereto scene list | show`.
+//! `whereto scene list | show | new | synthetic`.
 
 use super::common::open_store;
 use anyhow::Result;
@@ -30,6 +30,9 @@ pub enum SceneCommand {
         #[arg(long, default_value_t = 0.0)]
         big: f64,
     },
+    /// Write a room given as names (a names-only scene file) from a few typed lines or
+    /// from --name, --receptacles and --objects.
+    New(super::scene_new::NewArgs),
     /// The scene as the planner uses it, every prior included.
     Show {
         /// A reference scene id or the path of a scene file.
@@ -82,6 +85,7 @@ pub fn run(args: &SceneArgs, db: &Path) -> Result<()> {
             println!("{}", serde_json::to_string_pretty(&file)?);
             Ok(())
         }
+        SceneCommand::New(a) => super::scene_new::run(a),
         SceneCommand::Show { scene, user, json } => {
             let mut scene = whereto::scenes::load_scene(scene)?;
             if let Some(u) = user {

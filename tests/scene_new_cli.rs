@@ -1,0 +1,307 @@
+//! Rooms given as a list of names, through the real binary (issue 11, "Any home from a
+//! plain list"): `whereto scene new` from typed lines and from flags, validated as any
+//! scene file and written safely. Everything runs in temporary directories.
+
+mod common;
+
+use common::run as whereto;
+use serde_json::{Value, json};
+use std::path::Path;
+
+fn s(p: &Path) -> &str {
+    p.to_str().expect("a UTF-8 temp path")
+}
+
+/// (success, stdout, stderr) of `whereto --db DB ARGS` with `stdin`.
+fn run(dir: &Path, args: &[&str], stdin: &str) -> (bool, String, String) {
+    whereto(&dir.join("w.db"), args, stdin)
+}
+
+const TYPED: &str = "Laundry corner\nbasket, drawer\ntop shelf (1.8 m)\n\nyellow shirt, dark purple shirt\nsocks (7 a week)\n\n";
+
+fn laundry() -> Value {
+    json!({
+        "id": "laundry_corner",
+        "name": "Laundry corner",
+        "receptacles": ["basket", "drawer", {"name": "top shelf", "height_m": 1.8}],
+        "objects": ["yellow shirt", "dark purple shirt", {"name": "socks", "usage_per_week": 7}],
+    })
+}
+
+#[test]
+fn scene_new_from_typed_lines_writes_a_names_only_scene_to_stdout() {
+    let dir = tempfile::tempdir().unwrap();
+    let (ok, out, err) = run(dir.path(), &["scene", "new"], TYPED);
+    assert!(ok, "{err}");
+    let v: Value = serde_json::from_str(&out).expect("JSON on stdout");
+    assert_eq!(v, laundry());
+    // Piped input gets no prompts; stdout is the file alone.
+    assert!(!err.contains("Room name"), "{err}");
+    // A typed line may end the input early: the lists end there.
+    let (ok, out, err) = run(
+        dir.path(),
+        &["scene", "new", "--objects", "mug"],
+        "Shelf\nshelf",
+    );
+    assert!(ok, "{err}");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["receptacles"], json!(["shelf"]));
+    assert_eq!(v["objects"], json!(["mug"]));
+    assert_eq!(v["id"], "shelf");
+}
+
+#[test]
+fn scene_new_from_flags_writes_a_file_that_plans() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("laundry.json");
+    let (ok, out, err) = run(
+        dir.path(),
+        &[
+            "scene",
+            "new",
+            "--name",
+            "Laundry corner",
+            "--receptacles",
+            "basket, drawer, top shelf (1.8 m)",
+            "--objects",
+            "yellow shirt, dark purple shirt, socks (7 a week)",
+            "--out",
+            s(&file),
+        ],
+        "",
+    );
+    assert!(ok, "{err}");
+    assert!(out.is_empty(), "{out}");
+    assert!(
+        err.contains(&format!(
+            "wrote the scene laundry_corner (3 receptacles, 3 objects) to {}",
+            file.display()
+        )),
+        "{err}"
+    );
+    let written: Value = serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    assert_eq!(written, laundry());
+    // It loads and plans like any scene file.
+    let (ok, out, err) = run(
+        dir.path(),
+        &[
+            "plan",
+            "--scene",
+            s(&file),
+            "--profile",
+            "balanced",
+            "--iterations",
+            "50",
+            "--json",
+        ],
+        "",
+    );
+    assert!(ok, "{err}");
+    let plan: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(plan["scene"], "laundry_corner");
+    assert_eq!(plan["placements"].as_array().map(Vec::len), Some(3));
+    // --id chooses the id.
+    let (ok, out, _) = run(
+        dir.path(),
+        &[
+            "scene",
+            "new",
+            "--name",
+            "Laundry corner",
+            "--id",
+            "laundry",
+            "--receptacles",
+            "basket",
+            "--objects",
+            "sock",
+        ],
+        "",
+    );
+    assert!(ok);
+    assert_eq!(
+        serde_json::from_str::<Value>(&out).unwrap()["id"],
+        "laundry"
+    );
+}
+
+#[test]
+fn scene_new_writes_safely() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("room.json");
+    let args = |out: &str, force: bool| -> Vec<String> {
+        let mut a: Vec<String> = [
+            "scene",
+            "new",
+            "--name",
+            "Room",
+            "--receptacles",
+            "box",
+            "--objects",
+            "ball",
+            "--out",
+            out,
+        ]
+        .map(str::to_string)
+        .to_vec();
+        if force {
+            a.push("--force".into());
+        }
+        a
+    };
+    let go = |a: Vec<String>| {
+        let refs: Vec<&str> = a.iter().map(String::as_str).collect();
+        run(dir.path(), &refs, "")
+    };
+    std::fs::write(&file, "keep me").unwrap();
+    let (ok, _, err) = go(args(s(&file), false));
+    assert!(!ok);
+    assert!(
+        err.contains(&format!(
+            "{} exists; nothing was written (--force replaces it)",
+            file.display()
+        )),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "keep me");
+    let (ok, _, err) = go(args(s(&file), true));
+    assert!(ok, "{err}");
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    assert_eq!(v["objects"], json!(["ball"]));
+    // Not a regular file: refused, with --force too.
+    let sub = dir.path().join("sub");
+    std::fs::create_dir(&sub).unwrap();
+    let (ok, _, err) = go(args(s(&sub), true));
+    assert!(!ok);
+    assert!(
+        err.contains("it is a directory, not a regular file"),
+        "{err}"
+    );
+    #[cfg(unix)]
+    {
+        let victim = dir.path().join("victim.txt");
+        std::fs::write(&victim, "keep").unwrap();
+        let link = dir.path().join("link.json");
+        std::os::unix::fs::symlink(&victim, &link).unwrap();
+        let (ok, _, err) = go(args(s(&link), true));
+        assert!(!ok);
+        assert!(err.contains("is a symbolic link"), "{err}");
+        assert_eq!(std::fs::read_to_string(&victim).unwrap(), "keep");
+    }
+    // No temporary file is left behind.
+    let mut names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(".whereto-"))
+        .collect();
+    names.sort();
+    assert!(names.is_empty(), "{names:?}");
+}
+
+#[test]
+fn scene_new_is_as_strict_as_a_scene_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("bad.json");
+    let fails = |args: &[&str], stdin: &str| -> String {
+        let mut all = vec!["scene", "new"];
+        all.extend_from_slice(args);
+        all.extend_from_slice(&["--out", s(&file)]);
+        let (ok, out, err) = run(dir.path(), &all, stdin);
+        assert!(!ok, "{args:?} succeeded: {out}");
+        assert!(!file.exists(), "{args:?} wrote something");
+        err
+    };
+    let e = fails(
+        &[
+            "--name",
+            "x",
+            "--receptacles",
+            "box (5 m)",
+            "--objects",
+            "a",
+        ],
+        "",
+    );
+    assert!(
+        e.contains("nothing was written: the new scene: receptacles[0].height_m: expected a value in [0, 3], got 5"),
+        "{e}"
+    );
+    let e = fails(&[], "Attic\nbox\n\n\n");
+    assert!(
+        e.contains("the new scene: objects: expected at least one object"),
+        "{e}"
+    );
+    let e = fails(&["--objects", "a"], "Attic\n\n");
+    assert!(
+        e.contains("the new scene: receptacles: expected at least one receptacle"),
+        "{e}"
+    );
+    let e = fails(&[], "");
+    assert!(
+        e.contains("no room name given: type one, or use --name"),
+        "{e}"
+    );
+    let e = fails(&["--name", " ", "--receptacles", "a", "--objects", "b"], "");
+    assert!(e.contains("--name: expected the room's name"), "{e}");
+    let e = fails(&[], "Attic\nbox\n\nsocks (7)\n\n");
+    assert!(
+        e.contains("line 4: 'socks (7)': expected how often it is used, e.g. 'socks (7 a week)'"),
+        "{e}"
+    );
+    let e = fails(
+        &[
+            "--name",
+            "x",
+            "--receptacles",
+            "shelf (high 2)",
+            "--objects",
+            "a",
+        ],
+        "",
+    );
+    assert!(
+        e.contains("--receptacles: 'shelf (high 2)': expected a height in metres"),
+        "{e}"
+    );
+    let e = fails(
+        &[
+            "--name",
+            "x",
+            "--receptacles",
+            "a",
+            "--objects",
+            "b (800 a week)",
+        ],
+        "",
+    );
+    assert!(e.contains("objects[0].usage_per_week"), "{e}");
+    // What is allowed but perhaps not meant is said.
+    let (ok, out, err) = run(
+        dir.path(),
+        &[
+            "scene",
+            "new",
+            "--name",
+            "kitchen",
+            "--receptacles",
+            "box, Box",
+            "--objects",
+            "mug (blue)",
+        ],
+        "",
+    );
+    assert!(ok, "{err}");
+    assert!(
+        err.contains("note: the receptacle 'Box' is listed twice: their ids are box and box_2"),
+        "{err}"
+    );
+    assert!(
+        err.contains("note: the id 'kitchen' is also a reference scene's"),
+        "{err}"
+    );
+    // A parenthesis without a number is part of the name.
+    assert_eq!(
+        serde_json::from_str::<Value>(&out).unwrap()["objects"],
+        json!(["mug (blue)"])
+    );
+}
