@@ -160,30 +160,43 @@ fn demonstration_json(session: &Session) -> Value {
 }
 
 /// `scene show --json`: the scene exactly as the planner uses it, every prior included.
+/// A scene derived from names (`provenance.values`, see `scene::names_only`) shows where
+/// each derived value came from beside it: `provenance` on every object and receptacle,
+/// `source` on every commonsense pair.
 pub fn scene_json(scene: &Scene) -> Value {
     let n = scene.n_objects();
+    let values = scene.provenance.get("values");
+    let of = |kind: &str, id: &str| values.and_then(|v| v.get(kind)).and_then(|v| v.get(id));
     let objects: Vec<Value> = scene
         .objects
         .iter()
         .map(|o| {
-            json!({
+            let mut v = json!({
                 "id": o.id, "name": o.name, "size": o.size, "usage": o.usage,
                 "spatial_prior": o.spatial_prior.as_ref().map(v3), "spatial_anchor": o.spatial_anchor, "tags": o.tags,
-            })
+            });
+            if let Some(p) = of("objects", &o.id) {
+                v["provenance"] = p.clone();
+            }
+            v
         })
         .collect();
     let receptacles: Vec<Value> = scene
         .receptacles
         .iter()
         .map(|r| {
-            json!({
+            let mut v = json!({
                 "id": r.id, "name": r.name, "accessibility": r.accessibility,
                 "accessibility_source": match r.accessibility_source { AccessibilitySource::Given => "given", AccessibilitySource::Derived => "derived:reach-zone" },
                 "access": r.access, "tags": r.tags,
                 "surfaces": r.surfaces.iter().map(|s| json!({
                     "name": s.name, "center": v3(&s.center), "extent": s.extent, "clearance": s.clearance, "slots": s.grid,
                 })).collect::<Vec<_>>(),
-            })
+            });
+            if let Some(p) = of("receptacles", &r.id) {
+                v["provenance"] = p.clone();
+            }
+            v
         })
         .collect();
     let mut affinities = Vec::new();
@@ -201,10 +214,15 @@ pub fn scene_json(scene: &Scene) -> Value {
     let mut commonsense = Vec::with_capacity(n * scene.n_receptacles());
     for i in 0..n {
         for j in 0..scene.n_receptacles() {
-            commonsense.push(json!({
-                "object": scene.objects[i].id, "receptacle": scene.receptacles[j].id,
+            let (o, r) = (&scene.objects[i].id, &scene.receptacles[j].id);
+            let mut v = json!({
+                "object": o, "receptacle": r,
                 "score": scene.commonsense_score(i, j), "note": scene.commonsense_notes.get(&(i, j)),
-            }));
+            });
+            if let Some(p) = of("commonsense", o).and_then(|per| per.get(r)) {
+                v["source"] = p.clone();
+            }
+            commonsense.push(v);
         }
     }
     let slots: Vec<Value> = scene
@@ -218,7 +236,8 @@ pub fn scene_json(scene: &Scene) -> Value {
         "slots": slots,
         "initial": scene.initial.as_ref().map(|init| init.iter().enumerate().map(|(i, &r)| (scene.objects[i].id.clone(), json!(scene.receptacles[r].id))).collect::<serde_json::Map<_, _>>()),
         "usage_max": scene.usage_max(),
-        "provenance": scene.provenance,
+        // The per-value provenance is shown beside each value, not twice.
+        "provenance": scene.provenance.iter().filter(|(k, _)| k.as_str() != "values").collect::<std::collections::BTreeMap<_, _>>(),
     })
 }
 

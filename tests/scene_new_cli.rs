@@ -1,6 +1,8 @@
 //! Rooms given as a list of names, through the real binary (issue 11, "Any home from a
 //! plain list"): `whereto scene new` from typed lines and from flags, validated as any
-//! scene file and written safely. Everything runs in temporary directories.
+//! scene file and written safely; and `scene show --json` of a names-only scene, with
+//! the id, name and provenance of every derived value. Everything runs in temporary
+//! directories.
 
 mod common;
 
@@ -303,5 +305,214 @@ fn scene_new_is_as_strict_as_a_scene_file() {
     assert_eq!(
         serde_json::from_str::<Value>(&out).unwrap()["objects"],
         json!(["mug (blue)"])
+    );
+}
+
+#[test]
+fn scene_show_of_a_names_only_scene_gives_every_value_its_provenance() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("laundry.json");
+    let mut v = laundry();
+    // One id given, and a name twice.
+    v["objects"] = json!([
+        "yellow shirt",
+        {"name": "dark purple shirt", "id": "purple"},
+        {"name": "socks", "usage_per_week": 7},
+        "socks"
+    ]);
+    std::fs::write(&file, v.to_string()).unwrap();
+    let (ok, out, err) = run(dir.path(), &["scene", "show", s(&file), "--json"], "");
+    assert!(ok, "{err}");
+    let shown: Value = serde_json::from_str(&out).unwrap();
+    let objects = shown["objects"].as_array().unwrap();
+    let ids: Vec<&str> = objects.iter().filter_map(|o| o["id"].as_str()).collect();
+    assert_eq!(ids, ["yellow_shirt", "purple", "socks", "socks_2"]);
+    let names: Vec<&str> = objects.iter().filter_map(|o| o["name"].as_str()).collect();
+    assert_eq!(
+        names,
+        ["yellow shirt", "dark purple shirt", "socks", "socks"]
+    );
+    for o in objects {
+        let p = &o["provenance"];
+        for key in ["id", "name", "usage", "size", "spatial_prior", "tags"] {
+            assert!(p[key].is_string(), "{key} of {o}");
+        }
+    }
+    let by = |id: &str| {
+        objects
+            .iter()
+            .find(|o| o["id"] == id)
+            .map(|o| o["provenance"].clone())
+            .unwrap()
+    };
+    assert_eq!(by("yellow_shirt")["id"], "derived from the name");
+    assert_eq!(by("purple")["id"], "given");
+    assert_eq!(by("socks_2")["id"], "derived from the name, made unique");
+    assert_eq!(by("socks")["usage"], "given (usage_per_week)");
+    assert_eq!(by("yellow_shirt")["usage"], "default: 1 a week");
+    assert_eq!(
+        by("yellow_shirt")["spatial_prior"],
+        "none: f1 is neutral until a demonstration gives one"
+    );
+    let receptacles = shown["receptacles"].as_array().unwrap();
+    let ids: Vec<&str> = receptacles
+        .iter()
+        .filter_map(|r| r["id"].as_str())
+        .collect();
+    assert_eq!(ids, ["basket", "drawer", "top_shelf"]);
+    for r in receptacles {
+        assert!(r["name"].is_string(), "{r}");
+        for key in ["id", "name", "accessibility", "access", "surface", "height"] {
+            assert!(r["provenance"][key].is_string(), "{key} of {r}");
+        }
+    }
+    assert_eq!(
+        receptacles[2]["provenance"]["accessibility"],
+        "derived: from height_m 1.8 with the default reach model"
+    );
+    assert_eq!(
+        receptacles[0]["provenance"]["accessibility"],
+        "neutral (0.5): no height_m given"
+    );
+    // Every commonsense pair says where its score came from.
+    let cs = shown["commonsense"].as_array().unwrap();
+    assert_eq!(cs.len(), 4 * 3);
+    assert!(
+        cs.iter()
+            .all(|c| c["source"].as_str().is_some_and(|s| !s.is_empty())),
+        "{cs:?}"
+    );
+    // Affinities keep their reasons; the scene-wide provenance stays, without the
+    // per-value table (shown beside each value instead).
+    assert!(
+        shown["affinities"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|a| a["reason"].is_string())
+    );
+    let provenance = shown["provenance"].as_object().unwrap();
+    for key in [
+        "format",
+        "geometry",
+        "ids",
+        "accessibility",
+        "usage",
+        "spatial_prior",
+        "affinities",
+        "commonsense",
+        "vectors",
+    ] {
+        assert!(provenance.contains_key(key), "{key}");
+    }
+    assert!(!provenance.contains_key("values"));
+    // A metric scene has none of it.
+    let (ok, out, _) = run(dir.path(), &["scene", "show", "kitchen", "--json"], "");
+    assert!(ok);
+    let k: Value = serde_json::from_str(&out).unwrap();
+    assert!(k["objects"][0].get("provenance").is_none());
+    assert!(k["commonsense"][0].get("source").is_none());
+
+    // A person's usage replaces the derived one, and says so.
+    let db = dir.path().join("w.db");
+    common::new_user(&db, "ann");
+    let (ok, _, err) = whereto(
+        &db,
+        &[
+            "chat",
+            "--user",
+            "ann",
+            "--scene",
+            s(&file),
+            "--iterations",
+            "20",
+        ],
+        "I use the yellow shirt every day\n",
+    );
+    assert!(ok, "{err}");
+    let (ok, out, err) = whereto(
+        &db,
+        &["scene", "show", s(&file), "--user", "ann", "--json"],
+        "",
+    );
+    assert!(ok, "{err}");
+    let shown: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(shown["objects"][0]["usage"], 7.0);
+    assert_eq!(
+        shown["objects"][0]["provenance"]["usage"],
+        "the person's (ann)"
+    );
+    assert_eq!(
+        shown["objects"][1]["provenance"]["usage"],
+        "default: 1 a week"
+    );
+}
+
+#[test]
+fn priors_write_of_a_names_only_scene_says_which_pairs_the_llm_scored() {
+    use wiremock::matchers::method;
+    use wiremock::{Mock, MockServer, ResponseTemplate};
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("laundry.json");
+    std::fs::write(&file, laundry().to_string()).unwrap();
+    // A pretend model scoring every pair of the room.
+    let scene = whereto::scenes::load_scene(s(&file)).unwrap();
+    let scores: Vec<Value> = scene
+        .objects
+        .iter()
+        .flat_map(|o| {
+            scene
+                .receptacles
+                .iter()
+                .map(move |r| json!({"object": o.id, "receptacle": r.id, "score": 0.7}))
+        })
+        .collect();
+    let content = json!({ "scores": scores }).to_string();
+    let rt = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .unwrap();
+    let server = rt.block_on(MockServer::start());
+    rt.block_on(
+        Mock::given(method("POST"))
+            .respond_with(ResponseTemplate::new(200).set_body_json(json!({
+                "id": "x", "object": "chat.completion", "model": "names-model",
+                "choices": [{"index": 0, "message": {"role": "assistant", "content": content}, "finish_reason": "stop"}],
+            })))
+            .mount(&server),
+    );
+    let out = dir.path().join("laundry_llm.json");
+    let url = format!("{}/v1", server.uri());
+    let (ok, _, err) = run(
+        dir.path(),
+        &[
+            "priors",
+            "--scene",
+            s(&file),
+            "--llm",
+            "ollama",
+            "--llm-base-url",
+            &url,
+            "--llm-model",
+            "names-model",
+            "--write",
+            s(&out),
+        ],
+        "",
+    );
+    assert!(ok, "{err}");
+    let (ok, shown, err) = run(dir.path(), &["scene", "show", s(&out), "--json"], "");
+    assert!(ok, "{err}");
+    let shown: Value = serde_json::from_str(&shown).unwrap();
+    let cs = shown["commonsense"].as_array().unwrap();
+    assert_eq!(cs.len(), 9);
+    for c in cs {
+        assert_eq!(c["score"], 0.7, "{c}");
+        assert_eq!(c["source"], "llm:names-model", "{c}");
+    }
+    // The rest of the per-value provenance is kept.
+    assert_eq!(
+        shown["objects"][2]["provenance"]["usage"],
+        "given (usage_per_week)"
     );
 }

@@ -245,6 +245,20 @@ pub fn write_scene(
             })
         })
         .collect();
+    // A scene derived from names says per pair where its commonsense came from.
+    if let Some(per) = file
+        .provenance
+        .get_mut("values")
+        .and_then(|v| v.get_mut("commonsense"))
+    {
+        for &(i, j) in &outcome.from_llm {
+            if let (Some(o), Some(r)) = (scene.objects.get(i), scene.receptacles.get(j))
+                && let Some(row) = per.get_mut(o.id.as_str())
+            {
+                row[r.id.as_str()] = json!(outcome.provenance());
+            }
+        }
+    }
     file.provenance
         .insert("commonsense".into(), json!(outcome.provenance()));
     file.provenance.insert(

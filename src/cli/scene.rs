@@ -91,6 +91,18 @@ pub fn run(args: &SceneArgs, db: &Path) -> Result<()> {
             if let Some(u) = user {
                 let store = open_store(db)?;
                 let state = store.state(u, Some(&scene.id))?;
+                // A usage of the person's replaces the derived one: say so beside it.
+                if let Some(objects) = scene
+                    .provenance
+                    .get_mut("values")
+                    .and_then(|v| v.get_mut("objects"))
+                {
+                    for id in state.facts.usage.keys() {
+                        if let Some(p) = objects.get_mut(id.as_str()) {
+                            p["usage"] = serde_json::json!(format!("the person's ({u})"));
+                        }
+                    }
+                }
                 let preferences = Preferences {
                     weights: whereto::constructs::Weights::uniform(),
                     facts: state.facts,

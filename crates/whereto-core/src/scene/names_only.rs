@@ -34,6 +34,8 @@ pub const DEFAULT_USAGE: f64 = 1.0;
 #[derive(Debug, Clone, PartialEq)]
 pub struct NamedObject {
     pub id: String,
+    /// Where the id came from ([`id_note`]).
+    pub id_from: &'static str,
     pub name: String,
     pub usage_per_week: Option<f64>,
     pub tags: Vec<String>,
@@ -43,6 +45,8 @@ pub struct NamedObject {
 #[derive(Debug, Clone, PartialEq)]
 pub struct NamedReceptacle {
     pub id: String,
+    /// Where the id came from ([`id_note`]).
+    pub id_from: &'static str,
     pub name: String,
     pub height_m: Option<f64>,
     pub access: Option<Access>,
@@ -90,6 +94,17 @@ pub fn id_from_name(name: &str) -> String {
         id = "item".into();
     }
     id
+}
+
+/// Where an id came from: given in the file or derived from the name, and whether it
+/// had to be made unique (`shirt_2`).
+pub fn id_note(given: bool, made_unique: bool) -> &'static str {
+    match (given, made_unique) {
+        (true, false) => "given",
+        (true, true) => "given, made unique",
+        (false, false) => "derived from the name",
+        (false, true) => "derived from the name, made unique",
+    }
 }
 
 /// Make every id unique (`shirt`, `shirt_2`, …).
@@ -242,12 +257,10 @@ pub fn parse(v: &Value, source: &str) -> Result<NamesOnly, SceneError> {
         let field = format!("objects[{k}]");
         r.keys(&field, o, &["name", "id", "usage_per_week", "tags"])?;
         let name = r.name(&field, o)?;
+        let given = o.get("id").and_then(Value::as_str).map(str::to_string);
         objs.push(NamedObject {
-            id: o
-                .get("id")
-                .and_then(Value::as_str)
-                .map(str::to_string)
-                .unwrap_or_else(|| id_from_name(&name)),
+            id_from: id_note(given.is_some(), false),
+            id: given.unwrap_or_else(|| id_from_name(&name)),
             usage_per_week: r.number(&field, o, "usage_per_week", 0.0, 700.0)?,
             tags: r.tags(&field, o)?,
             name,
@@ -267,12 +280,10 @@ pub fn parse(v: &Value, source: &str) -> Result<NamesOnly, SceneError> {
                 )
             })?),
         };
+        let given = o.get("id").and_then(Value::as_str).map(str::to_string);
         recs.push(NamedReceptacle {
-            id: o
-                .get("id")
-                .and_then(Value::as_str)
-                .map(str::to_string)
-                .unwrap_or_else(|| id_from_name(&name)),
+            id_from: id_note(given.is_some(), false),
+            id: given.unwrap_or_else(|| id_from_name(&name)),
             height_m: r.number(&field, o, "height_m", 0.0, 3.0)?,
             access,
             tags: r.tags(&field, o)?,
@@ -282,11 +293,17 @@ pub fn parse(v: &Value, source: &str) -> Result<NamesOnly, SceneError> {
     let mut ids: Vec<String> = objs.iter().map(|o| o.id.clone()).collect();
     unique(&mut ids, &mut taken);
     for (o, id) in objs.iter_mut().zip(ids) {
+        if o.id != id {
+            o.id_from = id_note(o.id_from == id_note(true, false), true);
+        }
         o.id = id;
     }
     let mut ids: Vec<String> = recs.iter().map(|o| o.id.clone()).collect();
     unique(&mut ids, &mut taken);
     for (o, id) in recs.iter_mut().zip(ids) {
+        if o.id != id {
+            o.id_from = id_note(o.id_from == id_note(true, false), true);
+        }
         o.id = id;
     }
     Ok(NamesOnly {
@@ -426,6 +443,72 @@ pub fn derive_with(n: &NamesOnly, e: &Embeddings, housekeep: bool) -> Derived {
     }
 }
 
+/// Where every value of the derived scene came from, per object, receptacle and
+/// commonsense pair (`provenance.values`: `{"objects": {id: {field: source}},
+/// "receptacles": {…}, "commonsense": {object: {receptacle: source}}}`).
+pub fn value_provenance(n: &NamesOnly, d: &Derived) -> Value {
+    let objects: serde_json::Map<String, Value> = n
+        .objects
+        .iter()
+        .map(|o| {
+            let usage = match o.usage_per_week {
+                Some(_) => "given (usage_per_week)".to_string(),
+                None => format!("default: {DEFAULT_USAGE} a week"),
+            };
+            let v = json!({
+                "id": o.id_from,
+                "name": "given",
+                "usage": usage,
+                "size": "abstract: a 0.1 m cube (fits every cell)",
+                "spatial_prior": "none: f1 is neutral until a demonstration gives one",
+                "tags": if o.tags.is_empty() { "none given" } else { "given" },
+            });
+            (o.id.clone(), v)
+        })
+        .collect();
+    let receptacles: serde_json::Map<String, Value> = n
+        .receptacles
+        .iter()
+        .map(|r| {
+            let (accessibility, height) = match r.height_m {
+                Some(h) => (
+                    format!("derived: from height_m {h} with the default reach model"),
+                    format!("given (height_m {h})"),
+                ),
+                None => (
+                    format!("neutral ({NEUTRAL_ACCESSIBILITY}): no height_m given"),
+                    "default: 0.9 m".to_string(),
+                ),
+            };
+            let v = json!({
+                "id": r.id_from,
+                "name": "given",
+                "accessibility": accessibility,
+                "access": if r.access.is_some() { "given" } else { "default: open" },
+                "surface": format!("abstract: one surface {SPACING} m from the next, with a cell for every object"),
+                "height": height,
+                "tags": if r.tags.is_empty() { "none given" } else { "given" },
+            });
+            (r.id.clone(), v)
+        })
+        .collect();
+    let commonsense: serde_json::Map<String, Value> = n
+        .objects
+        .iter()
+        .zip(&d.commonsense)
+        .map(|(o, row)| {
+            let per: serde_json::Map<String, Value> = n
+                .receptacles
+                .iter()
+                .zip(row)
+                .map(|(r, (_, why))| (r.id.clone(), json!(why)))
+                .collect();
+            (o.id.clone(), Value::Object(per))
+        })
+        .collect();
+    json!({"objects": objects, "receptacles": receptacles, "commonsense": commonsense})
+}
+
 /// The full scene file of a names-only scene with its derived priors.
 pub fn to_scene_file(n: &NamesOnly, d: &Derived, source: &str) -> Result<SceneFile, SceneError> {
     let count = n.objects.len();
@@ -509,6 +592,7 @@ pub fn to_scene_file(n: &NamesOnly, d: &Derived, source: &str) -> Result<SceneFi
             "spatial_prior": "none: f1 is neutral until a demonstration gives one",
             "affinities": "sentence-embedding similarity of the names: sigma = clamp((max(cos(names), 0.9 cos(head nouns)) - 0.35) / 0.40, 0, 1)",
             "commonsense": Value::Object(sources),
+            "values": value_provenance(n, d),
         },
     });
     serde_json::from_value(file).map_err(|e| SceneError::Parse {
