@@ -80,6 +80,9 @@ pub struct Session {
     pub weights_origin: WeightsOrigin,
     /// What [`Session::learn`] learned from the demonstrations.
     pub learned: Option<crate::learn::Learned>,
+    /// Where a stored person's weights come from (`questionnaire (kitchen)`, `manual
+    /// (event 12)`), as the store derives it.
+    pub stored_weights_source: Option<String>,
     /// The room's population priors, kept while learned ones are in force.
     population: Option<Scene>,
 }
@@ -121,6 +124,7 @@ impl Session {
             demonstrations: Vec::new(),
             weights_origin: WeightsOrigin::Given,
             learned: None,
+            stored_weights_source: None,
             population: None,
         }
     }
@@ -174,6 +178,7 @@ impl Session {
             demonstrations,
             weights_origin: WeightsOrigin::User,
             learned: None,
+            stored_weights_source: Some(state.weights_source.to_string()),
             population: None,
         })
     }
@@ -236,6 +241,7 @@ impl Session {
     /// is closest to optimal. Idempotent: the population priors are kept aside.
     pub fn learn(&mut self, store: Option<&Store>) {
         if self.demonstrations.is_empty() {
+            self.forget_learned();
             return;
         }
         let population = self
@@ -276,6 +282,76 @@ impl Session {
                 .push(format!("the demonstration could not be used: {e}")),
         }
         self.learned = Some(learned);
+    }
+
+    /// Go back to the room's population priors (the demonstrations are gone): what was
+    /// learned is dropped, and weights inferred from a demonstration become the
+    /// balanced default again (their notice dropped too).
+    fn forget_learned(&mut self) {
+        if let Some(population) = self.population.take() {
+            match self.situation.rebase(population) {
+                Ok(notices) => self.notices.extend(notices),
+                Err(e) => self
+                    .notices
+                    .push(format!("the room's own priors could not be restored: {e}")),
+            }
+        }
+        self.learned = None;
+        if matches!(self.weights_origin, WeightsOrigin::Demonstration { .. }) {
+            self.situation.set_weights(Weights::uniform());
+            self.weights_origin = WeightsOrigin::Default;
+            self.notices
+                .retain(|n| !n.starts_with("weights from your demonstration"));
+        }
+    }
+
+    /// The weights under which the session's demonstrations are closest to optimal (on
+    /// the room's population priors, as [`Session::learn`] infers them), whoever's weights
+    /// are in force: `None` without a demonstration, or when no shown object had a
+    /// choice of receptacle.
+    pub fn inferred_weights(&self) -> Option<crate::learn::Inferred> {
+        if self.demonstrations.is_empty() {
+            return None;
+        }
+        let population = self.population.as_ref().unwrap_or(self.situation.base());
+        let merged = crate::learn::Demonstration::merge(&self.demonstrations);
+        crate::learn::infer(population, &merged)
+    }
+
+    /// The person's stored demonstrations of the room again (after an undo or a delete
+    /// changed them), read against the room and learned from anew; returns the notices
+    /// of the ones that no longer fit.
+    pub fn refresh_demonstrations(
+        &mut self,
+        stored: &[crate::profile::StoredDemo],
+        store: Option<&Store>,
+    ) -> Vec<String> {
+        let population = self
+            .population
+            .clone()
+            .unwrap_or_else(|| (**self.situation.base()).clone());
+        let (demos, notices) = stored_demonstrations(&population, stored);
+        self.demonstrations = demos;
+        self.learn(store);
+        notices
+    }
+
+    /// Where the weights came from, in words (the `Weights:` line of the plan).
+    pub fn weights_line(&self) -> String {
+        match &self.weights_origin {
+            WeightsOrigin::User => match (&self.user, &self.stored_weights_source) {
+                (Some(u), Some(from)) => format!("Weights: {u}'s, from {from}"),
+                (Some(u), None) => format!("Weights: {u}'s stored weights"),
+                _ => "Weights: the person's stored weights".into(),
+            },
+            WeightsOrigin::Given => "Weights: given (--weights or --profile)".into(),
+            WeightsOrigin::Default => {
+                "Weights: balanced (0.25 each), because none were given".into()
+            }
+            WeightsOrigin::Demonstration { confidence } => {
+                format!("Weights: inferred from your demonstration (confidence {confidence:.2})")
+            }
+        }
     }
 
     /// The planning problem for the current state.
