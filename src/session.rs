@@ -100,6 +100,15 @@ pub enum WeightsOrigin {
     Demonstration { confidence: f64 },
 }
 
+/// Where a scene's own commonsense priors come from: curated in a scene file, or derived
+/// (names-only scenes: embeddings and Housekeep's votes, see `scene::names_only`).
+pub fn default_priors_source(scene: &Scene) -> &'static str {
+    match scene.provenance.get("format").and_then(|f| f.as_str()) {
+        Some("names-only") => "derived",
+        _ => "curated",
+    }
+}
+
 impl WeightsOrigin {
     /// The `weights_source` of `plan --json`.
     pub fn key(&self) -> &'static str {
@@ -116,10 +125,10 @@ impl Session {
     /// A session for `scene` with `weights` and no facts.
     pub fn new(scene: Scene, weights: Weights) -> Session {
         Session {
+            priors_source: default_priors_source(&scene).into(),
             situation: Situation::without_facts(Arc::new(scene), weights),
             user: None,
             config: PlannerConfig::default(),
-            priors_source: "curated".into(),
             notices: Vec::new(),
             demonstrations: Vec::new(),
             weights_origin: WeightsOrigin::Given,
@@ -167,13 +176,14 @@ impl Session {
             facts: state.facts,
         };
         let (demonstrations, demo_notices) = stored_demonstrations(&scene, &state.demonstrations);
+        let priors_source = default_priors_source(&scene).into();
         let (situation, mut notices) = Situation::new(Arc::new(scene), preferences)?;
         notices.extend(demo_notices);
         Ok(Session {
             situation: situation.with_questionnaire(questionnaire),
             user: Some(user.to_string()),
             config: PlannerConfig::default(),
-            priors_source: "curated".into(),
+            priors_source,
             notices,
             demonstrations,
             weights_origin: WeightsOrigin::User,

@@ -93,8 +93,13 @@ pub fn plan_with_progress(session: &Session) -> Result<PlanOutcome> {
 pub fn print_plan(session: &Session, outcome: &PlanOutcome, source: &str) {
     let scene = session.scene();
     let plan = &outcome.plan;
+    // The flags' label ("default (balanced)") is not where inferred weights came from.
+    let heading_source = match session.weights_origin {
+        whereto::session::WeightsOrigin::Demonstration { .. } => "from your demonstration",
+        _ => source,
+    };
     println!(
-        "{} — weights {} ({source}); commonsense priors: {}",
+        "{} — weights {} ({heading_source}); commonsense priors: {}",
         scene.name,
         session.weights(),
         session.priors_source

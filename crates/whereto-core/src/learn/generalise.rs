@@ -227,3 +227,142 @@ pub fn condition_unshown(
     }
     changed
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::learn::{Demonstration, personalize};
+
+    fn kitchen() -> Scene {
+        crate::scene::reference("kitchen")
+            .expect("a reference scene")
+            .expect("it loads")
+    }
+
+    fn idx(scene: &Scene, id: &str) -> (usize, usize) {
+        let o = scene.object_index(id);
+        let r = scene.receptacles.iter().position(|r| r.id == id);
+        (o.unwrap_or(usize::MAX), r.unwrap_or(usize::MAX))
+    }
+
+    /// A similarity in which only `a` and `b` are alike.
+    fn only_alike(n: usize, a: usize, b: usize, cos: f32) -> Similarity {
+        let mut m = vec![vec![0.0f32; n]; n];
+        for (i, row) in m.iter_mut().enumerate() {
+            row[i] = 1.0;
+        }
+        m[a][b] = cos;
+        m[b][a] = cos;
+        Similarity::new(m.clone(), m).expect("square")
+    }
+
+    fn best(scene: &Scene, o: usize) -> usize {
+        (0..scene.n_receptacles())
+            .max_by(|&a, &b| {
+                scene
+                    .commonsense_score(o, a)
+                    .total_cmp(&scene.commonsense_score(o, b))
+            })
+            .expect("receptacles")
+    }
+
+    #[test]
+    fn an_unshown_object_follows_a_very_similar_shown_one() {
+        let base = kitchen();
+        let (apples, _) = idx(&base, "apples");
+        let (bananas, _) = idx(&base, "bananas");
+        let (_, drawers) = idx(&base, "drawers");
+        let demo = Demonstration::parse(
+            r#"{"placements": [{"object": "bananas", "receptacle": "drawers"}]}"#,
+            &base,
+            "t",
+        )
+        .expect("parses");
+        let sim = only_alike(base.n_objects(), apples, bananas, 0.95);
+        let (scene, _) = personalize(&base, &[demo], Some(&sim));
+        assert_ne!(
+            best(&base, apples),
+            drawers,
+            "the population has apples elsewhere"
+        );
+        assert_eq!(best(&scene, apples), drawers);
+        assert_eq!(
+            scene
+                .commonsense_notes
+                .get(&(apples, drawers))
+                .map(String::as_str),
+            Some("like the bananas, which you put there")
+        );
+        let v = scene.objects[apples].spatial_prior.expect("a v*");
+        let shown = scene.objects[bananas].spatial_prior.expect("a v*");
+        assert!((v - receptacle_point(&base, bananas, drawers).expect("fits")).norm() < 1e-9);
+        assert!((shown - v).norm() < 1.0, "near where the bananas went");
+        assert!(
+            (0..base.n_receptacles())
+                .all(|r| (0.0..=1.0).contains(&scene.commonsense_score(apples, r)))
+        );
+    }
+
+    #[test]
+    fn shown_objects_keep_their_own_commonsense() {
+        let base = kitchen();
+        let (bananas, _) = idx(&base, "bananas");
+        let demo = Demonstration::parse(
+            r#"{"placements": [{"object": "bananas", "receptacle": "drawers"}]}"#,
+            &base,
+            "t",
+        )
+        .expect("parses");
+        let sim = only_alike(base.n_objects(), 0, 1, 0.0);
+        let (scene, _) = personalize(&base, &[demo], Some(&sim));
+        for r in 0..base.n_receptacles() {
+            assert_eq!(
+                scene.commonsense_score(bananas, r),
+                base.commonsense_score(bananas, r)
+            );
+        }
+    }
+
+    #[test]
+    fn choice_profiles_are_distributions_over_where_an_object_fits() {
+        let base = kitchen();
+        for (o, p) in choice_profiles(&base).iter().enumerate() {
+            let sum: f64 = p.iter().sum();
+            assert!((sum - 1.0).abs() < 1e-9, "object {o}: {sum}");
+            for (r, &x) in p.iter().enumerate() {
+                let fits = base.fits[o].iter().any(|&s| base.slots[s].receptacle == r);
+                assert!(fits || x == 0.0, "object {o} does not fit {r}");
+            }
+        }
+    }
+
+    #[test]
+    fn with_flat_population_profiles_analogy_says_nothing() {
+        // A names-only room without vectors or votes: no v*, neutral reach, commonsense
+        // 0.5, every object fits everywhere. No similarity and no analogy above chance,
+        // so the unshown objects keep their scores, however the person sorted the rest.
+        use crate::dialogue::{Embeddings, VectorKind};
+        use crate::scene::names_only;
+        let v = serde_json::json!({"id": "shed", "receptacles": ["bench", "rack", "bin"],
+            "objects": ["saw", "rope", "bucket", "gloves", "hose"]});
+        let parsed = names_only::parse(&v, "t").expect("a names-only room");
+        let derived = names_only::derive_with(&parsed, &Embeddings::new(VectorKind::None), false);
+        let file = names_only::to_scene_file(&parsed, &derived, "t").expect("a scene file");
+        let base = crate::scene::from_scene_file(file, "t").expect("a scene");
+        let (n, m) = (base.n_objects(), base.n_receptacles());
+        let shown: Vec<Option<usize>> = (0..n).map(|o| (o < 2).then_some(o + 1)).collect();
+        let sim = only_alike(n, 0, 1, 0.0);
+        let mut scene = base.clone();
+        condition_unshown(&mut scene, &base, &shown, &vec![None; n], Some(&sim));
+        for o in 2..n {
+            for r in 0..m {
+                assert_eq!(scene.commonsense_score(o, r), base.commonsense_score(o, r));
+                assert!(
+                    (scene.commonsense_score(o, r) - 0.5).abs() < 1e-12,
+                    "{o} {r}"
+                );
+            }
+            assert_eq!(scene.objects[o].spatial_prior, None);
+        }
+    }
+}

@@ -154,3 +154,40 @@ pub fn infer(scene: &Scene, demo: &Demonstration) -> Option<Inferred> {
         choices,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn kitchen() -> Scene {
+        crate::scene::reference("kitchen")
+            .expect("a reference scene")
+            .expect("it loads")
+    }
+
+    #[test]
+    fn one_choice_leaves_the_weights_near_balanced() {
+        // One ambiguous choice barely moves the posterior: its mean stays near balanced,
+        // where a maximum would sit at a corner of the simplex.
+        let scene = kitchen();
+        let demo = Demonstration::parse(
+            r#"{"placements": [{"object": "bananas", "receptacle": "drawers"}]}"#,
+            &scene,
+            "t",
+        )
+        .expect("parses");
+        let got = infer(&scene, &demo).expect("a choice");
+        let w = got.weights.as_array();
+        assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-9);
+        assert!(w.iter().all(|x| (x - 0.25).abs() < 0.15), "{w:?}");
+        assert!((0.0..=1.0).contains(&got.confidence));
+        assert_eq!(got.choices, 1);
+    }
+
+    #[test]
+    fn no_placement_infers_nothing() {
+        let scene = kitchen();
+        let demo = Demonstration::parse(r#"{"placements": []}"#, &scene, "t").expect("parses");
+        assert!(infer(&scene, &demo).is_none());
+    }
+}

@@ -24,10 +24,25 @@ pub fn reference(id: &str) -> Option<Result<Scene, SceneError>> {
 /// The error for a name that is neither a reference scene nor a file.
 pub fn not_found(name: &str) -> SceneError {
     SceneError::NotFound {
-        name: name.to_string(),
+        // A scene argument is untrusted and may be huge: quote at most 80 characters.
+        name: crate::text::sanitize_snippet(name, 80),
         known: REFERENCE_SCENES
             .iter()
             .map(|(id, _)| id.to_string())
             .collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_long_unknown_scene_name_is_quoted_short_and_clean() {
+        let name = format!("\u{1b}[31m{}", "x".repeat(5000));
+        let msg = not_found(&name).to_string();
+        assert!(msg.len() < 300, "{} bytes", msg.len());
+        assert!(!msg.contains('\u{1b}'));
+        assert!(msg.contains('…') && msg.contains("kitchen"));
     }
 }
