@@ -321,9 +321,13 @@ impl ChatDriver {
 
     /// Plan the situation as it is; the event for the conversation.
     fn replan(&mut self, out: &mut Vec<ChatOutput>) -> Event {
+        // A replan after a change starts from the plan on screen (warm start).
+        let previous = self.outcome.as_ref().map(|o| o.plan.arrangement.clone());
         let planned = match self.progress.as_mut() {
-            Some(sink) => self.session.plan(Some(&mut **sink)),
-            None => self.session.plan(None),
+            Some(sink) => self
+                .session
+                .plan_from(previous.as_deref(), Some(&mut **sink)),
+            None => self.session.plan_from(previous.as_deref(), None),
         };
         let outcome = match planned {
             Ok(o) => o,

@@ -374,16 +374,28 @@ impl Session {
         &self,
         progress: Option<&mut dyn FnMut(Progress)>,
     ) -> Result<PlanOutcome, PlanError> {
+        self.plan_from(None, progress)
+    }
+
+    /// Plan again after a change, starting from the `previous` arrangement (MCTS and the
+    /// exact solver begin from it when it is still feasible, so the new plan is never
+    /// worse than it under the new weights and facts); `None` plans from scratch.
+    pub fn plan_from(
+        &self,
+        previous: Option<&[usize]>,
+        progress: Option<&mut dyn FnMut(Progress)>,
+    ) -> Result<PlanOutcome, PlanError> {
         let problem = self.problem()?;
-        let plan = planner::plan(
-            &problem,
-            PlanOptions {
-                kind: self.config.kind,
-                seed: self.config.seed,
-                budget: self.config.budget,
-                progress,
-            },
-        );
+        let opts = PlanOptions {
+            kind: self.config.kind,
+            seed: self.config.seed,
+            budget: self.config.budget,
+            progress,
+        };
+        let plan = match previous.filter(|p| p.len() == self.scene().n_objects()) {
+            Some(previous) => planner::replan(&problem, opts, previous),
+            None => planner::plan(&problem, opts),
+        };
         let scene = self.scene();
         let trajectory = planner::trajectory(scene, &plan);
         let explanations = explain_all(
