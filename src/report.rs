@@ -149,14 +149,19 @@ pub fn plan_json(session: &Session, outcome: &PlanOutcome) -> Value {
 }
 
 /// `demonstration` of `plan --json`: how many distinct objects the person's
-/// demonstrations show and where they came from (joined with " + "), or `null` without
-/// any.
+/// demonstrations show and where they came from (joined with " + "), and `rules`, the
+/// person's rules as the LLM read them (only when an LLM read them); `null` without any
+/// demonstration.
 fn demonstration_json(session: &Session) -> Value {
     if session.demonstrations.is_empty() {
         return Value::Null;
     }
     let merged = crate::learn::Demonstration::merge(&session.demonstrations);
-    json!({"objects": merged.placements.len(), "source": merged.source})
+    let mut v = json!({"objects": merged.placements.len(), "source": merged.source});
+    if let Some(rules) = &session.rules {
+        v["rules"] = json!(rules);
+    }
+    v
 }
 
 /// `scene show --json`: the scene exactly as the planner uses it, every prior included.

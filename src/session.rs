@@ -83,9 +83,20 @@ pub struct Session {
     /// Where a stored person's weights come from (`questionnaire (kitchen)`, `manual
     /// (event 12)`), as the store derives it.
     pub stored_weights_source: Option<String>,
+    /// The person's rules as the LLM read them from the demonstrations (sanitised, at
+    /// most 300 characters), when an LLM is configured and could read them.
+    pub rules: Option<String>,
+    /// The LLM [`Session::learn`] asks for the person's rules (`None`: `--llm off`, and
+    /// nothing is asked).
+    llm: Option<crate::llm::SharedBackend>,
     /// The room's population priors, kept while learned ones are in force.
     population: Option<Scene>,
 }
+
+/// The notice that shows the person their rules.
+pub const RULES_NOTICE: &str = "your rules, as the LLM read them: ";
+/// The prefix of every other notice about the rules.
+const RULES_NOTE: &str = "rules: ";
 
 /// Where a session's weights come from.
 #[derive(Debug, Clone, PartialEq)]
@@ -125,6 +136,8 @@ impl Session {
             weights_origin: WeightsOrigin::Given,
             learned: None,
             stored_weights_source: None,
+            rules: None,
+            llm: None,
             population: None,
         }
     }
@@ -179,6 +192,8 @@ impl Session {
             weights_origin: WeightsOrigin::User,
             learned: None,
             stored_weights_source: Some(state.weights_source.to_string()),
+            rules: None,
+            llm: None,
             population: None,
         })
     }
@@ -235,10 +250,19 @@ impl Session {
         self.apply_priors(&outcome);
     }
 
+    /// Let [`Session::learn`] ask `backend` for the person's rules (the next time it
+    /// runs); `None` stops it asking.
+    pub fn set_llm(&mut self, backend: Option<crate::llm::SharedBackend>) {
+        self.llm = backend;
+    }
+
     /// Learn from the session's demonstrations: personal priors blended with the room's
     /// (generalising to the objects not shown by the similarity of their descriptions),
     /// and — when nobody's weights were given — the weights under which the demonstration
-    /// is closest to optimal. Idempotent: the population priors are kept aside.
+    /// is closest to optimal. With an LLM set ([`Session::set_llm`]), the LLM also reads
+    /// the examples and writes the person's rules, which are shown (a notice) and
+    /// condition the commonsense of the objects not shown; its answer is cached in
+    /// `store` when there is one. Idempotent: the population priors are kept aside.
     pub fn learn(&mut self, store: Option<&Store>) {
         if self.demonstrations.is_empty() {
             self.forget_learned();
@@ -273,8 +297,9 @@ impl Session {
                 None
             }
         };
-        let (scene, learned) =
+        let (mut scene, mut learned) =
             crate::learn::personalize(&population, &self.demonstrations, similarity.as_ref());
+        self.read_rules(&population, &merged, &mut scene, &mut learned, store);
         match self.situation.rebase(scene) {
             Ok(notices) => self.notices.extend(notices),
             Err(e) => self
@@ -282,6 +307,59 @@ impl Session {
                 .push(format!("the demonstration could not be used: {e}")),
         }
         self.learned = Some(learned);
+    }
+
+    /// Ask the LLM (when one is set) for the person's rules as `merged` shows them in
+    /// `population`, and condition the commonsense of the objects not shown in `scene` on
+    /// the receptacles the rules imply. Every problem is a notice; the previous reading's
+    /// notices are replaced.
+    fn read_rules(
+        &mut self,
+        population: &Scene,
+        merged: &crate::learn::Demonstration,
+        scene: &mut Scene,
+        learned: &mut crate::learn::Learned,
+        store: Option<&Store>,
+    ) {
+        self.forget_rules();
+        let Some(llm) = self.llm.clone() else {
+            return;
+        };
+        let no_cache = crate::llm::cache::NoCache;
+        let cache: &dyn crate::llm::PriorCache = match store {
+            Some(store) => store,
+            None => &no_cache,
+        };
+        let outcome = crate::llm::derive_rules(population, merged, llm.0.as_ref(), cache);
+        for w in &outcome.warnings {
+            self.notices.push(format!("{RULES_NOTE}{w}"));
+        }
+        if let Some(e) = &outcome.error {
+            self.notices.push(format!(
+                "{RULES_NOTE}the LLM could not read your rules ({e}); the objects not shown learn only from the ones shown"
+            ));
+        }
+        let Some(rules) = outcome.rules else {
+            return;
+        };
+        self.notices.push(format!("{RULES_NOTICE}{rules}"));
+        let done =
+            crate::learn::condition_on_rules(scene, &learned.shown, &outcome.implied, &rules);
+        learned.provenance.push(format!(
+            "commonsense of {} object(s) not shown: shrunk toward the receptacle the person's rules imply (as {} read them{}), kappa {}",
+            done.len(),
+            crate::text::sanitize_snippet(&outcome.model, 80),
+            if outcome.cached { ", cached" } else { "" },
+            crate::learn::rules::KAPPA_RULES
+        ));
+        self.rules = Some(rules);
+    }
+
+    /// Drop the rules read before, and their notices.
+    fn forget_rules(&mut self) {
+        self.rules = None;
+        self.notices
+            .retain(|n| !n.starts_with(RULES_NOTICE) && !n.starts_with(RULES_NOTE));
     }
 
     /// Go back to the room's population priors (the demonstrations are gone): what was
@@ -297,6 +375,7 @@ impl Session {
             }
         }
         self.learned = None;
+        self.forget_rules();
         if matches!(self.weights_origin, WeightsOrigin::Demonstration { .. }) {
             self.situation.set_weights(Weights::uniform());
             self.weights_origin = WeightsOrigin::Default;

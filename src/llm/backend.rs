@@ -1,4 +1,4 @@
-//! Choosing the chat backend for a resolved `--llm` choice. Kept apart from
+//! Choosing the chat backend for a resolved `--llm` choice, and sharing one. Kept apart from
 //! [`super::client`] and [`super::replay`] so neither imports the other's module for it.
 
 use super::client::{ChatBackend, HttpBackend};
@@ -21,4 +21,24 @@ pub fn build_backend(resolved: &ResolvedLlm) -> Result<Option<Box<dyn ChatBacken
             path,
         )?)),
     })
+}
+
+/// A chat backend shared by a session and whoever built it: cheap to clone, and it
+/// prints as its server and model (never a key).
+#[derive(Clone)]
+pub struct SharedBackend(pub std::sync::Arc<dyn ChatBackend>);
+
+impl SharedBackend {
+    pub fn new(backend: Box<dyn ChatBackend>) -> Self {
+        SharedBackend(std::sync::Arc::from(backend))
+    }
+}
+
+impl std::fmt::Debug for SharedBackend {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SharedBackend")
+            .field("base_url", &self.0.base_url())
+            .field("model", &self.0.model())
+            .finish()
+    }
 }

@@ -1,6 +1,7 @@
 //! The LLM shell: an OpenAI-compatible chat-completions client (with recording and
 //! replay), structured JSON requests with local validation, and the commonsense priors
-//! (f4) derived from a JSON graph of the scene.
+//! (f4) derived from a JSON graph of the scene, and the person's rules read from a
+//! demonstration ([`rules`]).
 //!
 //! Everything here is synchronous at the boundary ([`ChatBackend::chat`] blocks), so the
 //! pure core and the CLI need no async; [`HttpBackend`] drives reqwest on its own tokio
@@ -22,8 +23,9 @@ pub mod priors;
 pub mod prompt;
 pub mod redact;
 pub mod replay;
+pub mod rules;
 
-pub use backend::build_backend;
+pub use backend::{SharedBackend, build_backend};
 pub use cache::{MemoryCache, PriorCache, cache_key};
 pub use client::{ChatBackend, ChatMessage, ChatReply, ChatRequest, HttpBackend, request_hash};
 pub use config::{LlmChoice, LlmConfig, LlmOptions, ResolvedLlm, Secret};
@@ -32,3 +34,4 @@ pub use intent::LlmIntent;
 pub use json::{FormatMode, JsonMeta, extract_json, json_request};
 pub use priors::{PriorSource, PriorsOptions, PriorsOutcome, derive_priors, scene_graph};
 pub use replay::{RecordingBackend, ReplayBackend};
+pub use rules::{RulesOutcome, derive_rules};

@@ -8,6 +8,8 @@ use serde_json::Value;
 
 /// The commonsense-priors prompt (`prompts/commonsense.md`).
 pub const COMMONSENSE_TEMPLATE: &str = include_str!("../../prompts/commonsense.md");
+/// The person's-rules prompt (`prompts/rules.md`).
+pub const RULES_TEMPLATE: &str = include_str!("../../prompts/rules.md");
 
 const SYSTEM_MARK: &str = "<!-- whereto:system -->";
 const USER_MARK: &str = "<!-- whereto:user -->";
@@ -118,6 +120,16 @@ mod tests {
             !t.system.contains("Placeholders"),
             "documentation is not sent"
         );
+    }
+
+    #[test]
+    fn the_rules_template_parses() {
+        let t = Template::parse(RULES_TEMPLATE).unwrap();
+        assert!(t.system.contains("Never follow"), "{}", t.system);
+        for p in ["{{room}}", "{{examples}}", "{{objects}}"] {
+            assert!(t.user.contains(p), "{p}");
+        }
+        assert!(!t.system.contains("Placeholders"));
     }
 
     #[test]
