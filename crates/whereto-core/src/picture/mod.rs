@@ -14,10 +14,11 @@
 //! the floor plan; the elevation separates them by height.
 //!
 //! # Scenes without geometry
-//! [`has_real_geometry`] is the rule: a scene has **no real geometry** when it has at least
-//! two receptacles and every surface of every receptacle has its centre at the same
-//! (x, y) point (to 1 mm) — what a scene that only names its receptacles gets, with every
-//! surface at the default position. Such a picture is [`Geometry::Abstract`]: drawers
+//! [`has_real_geometry`] is the rule: a scene has **no real geometry** when it was given
+//! as a list of names (`scene::names_only`: its receptacles stand in an abstract row), or
+//! when it has at least two receptacles and every surface of every receptacle has its
+//! centre at the same (x, y) point (to 1 mm), as a scene file that leaves every surface
+//! at the default position does. Such a picture is [`Geometry::Abstract`]: drawers
 //! show a tidy grid of boxes ([`grid`]), one per receptacle, sized to its contents,
 //! instead of a floor plan that would stack everything on one spot.
 //!
@@ -182,9 +183,13 @@ pub struct Picture {
     pub objects: Vec<ObjectMark>,
 }
 
-/// The rule for "no real geometry" (see the module documentation): at least two
-/// receptacles, and every surface centre at one (x, y) point.
+/// The rule for "no real geometry" (see the module documentation): a room given as a
+/// list of names (its layout is abstract: a row of receptacles, not where they stand), or
+/// at least two receptacles with every surface centre at one (x, y) point.
 pub fn has_real_geometry(scene: &Scene) -> bool {
+    if scene.provenance.get("format").and_then(|f| f.as_str()) == Some("names-only") {
+        return false;
+    }
     let mut centres = scene
         .receptacles
         .iter()
@@ -372,6 +377,16 @@ mod tests {
         assert!(!has_real_geometry(&flat));
         let p = Picture::new(&flat, &vec![0; flat.n_objects()]);
         assert_eq!(p.geometry, Geometry::Abstract);
+        // A room given as names: its row of receptacles is not where they stand.
+        use crate::dialogue::{Embeddings, VectorKind};
+        use crate::scene::names_only;
+        let v = serde_json::json!({"id": "shed", "receptacles": ["bench", "rack"],
+            "objects": ["saw", "rope"]});
+        let parsed = names_only::parse(&v, "t").unwrap();
+        let derived = names_only::derive_with(&parsed, &Embeddings::new(VectorKind::None), false);
+        let file = names_only::to_scene_file(&parsed, &derived, "t").unwrap();
+        let names = crate::scene::from_scene_file(file, "t").unwrap();
+        assert!(!has_real_geometry(&names));
     }
 
     #[test]
