@@ -117,20 +117,23 @@ impl PriorsOutcome {
     }
 }
 
+/// The receptacles object `o` fits in (some slot), in scene order.
+pub fn fitting_receptacles(scene: &Scene, o: usize) -> Vec<usize> {
+    let set: BTreeSet<usize> = scene
+        .fits
+        .get(o)
+        .into_iter()
+        .flatten()
+        .filter_map(|&s| scene.slots.get(s).map(|slot| slot.receptacle))
+        .filter(|&r| r < scene.n_receptacles())
+        .collect();
+    set.into_iter().collect()
+}
+
 /// The candidate pairs: for each object, the receptacles it fits in (some slot).
 pub fn candidate_pairs(scene: &Scene) -> Vec<(usize, Vec<usize>)> {
     (0..scene.n_objects())
-        .map(|i| {
-            let set: BTreeSet<usize> = scene
-                .fits
-                .get(i)
-                .into_iter()
-                .flatten()
-                .filter_map(|&s| scene.slots.get(s).map(|slot| slot.receptacle))
-                .filter(|&j| j < scene.n_receptacles())
-                .collect();
-            (i, set.into_iter().collect())
-        })
+        .map(|i| (i, fitting_receptacles(scene, i)))
         .collect()
 }
 

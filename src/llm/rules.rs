@@ -17,7 +17,6 @@ use crate::learn::Demonstration;
 use crate::scene::Scene;
 use crate::text::sanitize_snippet;
 use serde_json::{Value, json};
-use std::collections::BTreeSet;
 
 /// The name of the reply schema sent with `response_format` json_schema.
 pub const SCHEMA_NAME: &str = "person_rules";
@@ -72,19 +71,6 @@ pub struct RulesOutcome {
     pub error: Option<String>,
 }
 
-/// The receptacle ids object `o` fits in (some slot), in scene order.
-fn fits(scene: &Scene, o: usize) -> Vec<usize> {
-    let set: BTreeSet<usize> = scene
-        .fits
-        .get(o)
-        .into_iter()
-        .flatten()
-        .filter_map(|&s| scene.slots.get(s).map(|slot| slot.receptacle))
-        .filter(|&r| r < scene.n_receptacles())
-        .collect();
-    set.into_iter().collect()
-}
-
 /// The (system, user) texts of the rules request: the room, the examples (`demo`, merged)
 /// and the objects not shown with where they fit.
 pub fn rules_prompt(scene: &Scene, demo: &Demonstration) -> (String, String) {
@@ -115,7 +101,7 @@ pub fn rules_prompt(scene: &Scene, demo: &Demonstration) -> (String, String) {
         .filter(|&o| shown[o].is_none())
         .map(|o| {
             let obj = &scene.objects[o];
-            let ids: Vec<&str> = fits(scene, o)
+            let ids: Vec<&str> = super::priors::fitting_receptacles(scene, o)
                 .into_iter()
                 .map(|r| scene.receptacles[r].id.as_str())
                 .collect();
@@ -232,7 +218,7 @@ fn check(
         };
         if shown[o].is_some() {
             was_shown.push(o_id.clone());
-        } else if !fits(scene, o).contains(&r) {
+        } else if !super::priors::fitting_receptacles(scene, o).contains(&r) {
             unfit.push(format!("{o_id}→{r_id}"));
         } else if kept.iter().any(|&(k, _)| k == o) {
             twice.push(o_id.clone());
