@@ -1,5 +1,6 @@
 //! The shell side of learning from demonstrations: the similarity of the room's objects
-//! (sentence embeddings of "name (tags)" and of the head nouns, with the default backend:
+//! (sentence embeddings of "name (tags)" and of the head nouns, and of the receptacles'
+//! names, with the default backend:
 //! the local model when installed, else the lexical fallback; cached in the store when
 //! there is one), which the core uses to generalise from the objects shown to the rest.
 
@@ -34,9 +35,11 @@ pub fn similarity(scene: &Scene, store: Option<&Store>) -> Result<(Similarity, S
         .map_err(|e| e.to_string())?;
     let (embedder, _) = build_embedder(&resolved).map_err(|e| e.to_string())?;
     let n = scene.n_objects();
+    let m = scene.n_receptacles();
     let texts: Vec<String> = (0..n)
         .map(|o| description(scene, o))
         .chain((0..n).map(|o| head_noun(&scene.objects[o].name)))
+        .chain(scene.receptacles.iter().map(|r| r.name.clone()))
         .collect();
     let refs: Vec<&str> = texts.iter().map(String::as_str).collect();
     let vectors = match store {
@@ -53,7 +56,21 @@ pub fn similarity(scene: &Scene, store: Option<&Store>) -> Result<(Similarity, S
                 .collect()
         })
         .collect();
+    let rec: Vec<Vec<f32>> = (0..n)
+        .map(|a| {
+            (0..m)
+                .map(|r| cosine(&vectors[a], &vectors[2 * n + r]))
+                .collect()
+        })
+        .collect();
     Similarity::new(full, heads)
+        .and_then(|s| {
+            if m > 0 {
+                s.with_receptacles(rec)
+            } else {
+                Some(s)
+            }
+        })
         .map(|s| (s, embedder.model_id().to_string()))
         .ok_or_else(|| "the similarity table is not square".to_string())
 }

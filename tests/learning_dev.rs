@@ -380,7 +380,7 @@ fn development_set() {
         );
     }
     // Floors well below the figures measured with each backend.
-    let (p_floor, s_floor) = if model { (0.50, 0.65) } else { (0.42, 0.33) };
+    let (p_floor, s_floor) = if model { (0.52, 0.75) } else { (0.42, 0.33) };
     assert!(
         p_with.rate() >= p_floor,
         "personas {:.3} < {p_floor}",

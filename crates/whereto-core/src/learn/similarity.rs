@@ -1,5 +1,6 @@
 //! How alike two objects' descriptions are: the cosines the shell's sentence embeddings
-//! give, for the whole description and for its head noun.
+//! give, for the whole description and for its head noun; and, when the shell gives them,
+//! the cosines of each object's description and each receptacle's name.
 
 /// Cosine similarity of the objects' descriptions, row-major N×N (from the shell's
 /// sentence embeddings).
@@ -8,6 +9,9 @@ pub struct Similarity {
     n: usize,
     cos: Vec<f32>,
     heads: Vec<f32>,
+    /// Object × receptacle cosines, row-major N×M (empty: not given).
+    receptacles: Vec<f32>,
+    m: usize,
 }
 
 impl Similarity {
@@ -21,7 +25,26 @@ impl Similarity {
             n,
             cos: full.into_iter().flatten().collect(),
             heads: heads.into_iter().flatten().collect(),
+            receptacles: Vec::new(),
+            m: 0,
         })
+    }
+
+    /// With `rec[i][r]`: the cosine of object i's description and receptacle r's name
+    /// (`None` when the table is not N×M for some M ≥ 1).
+    pub fn with_receptacles(mut self, rec: Vec<Vec<f32>>) -> Option<Similarity> {
+        let m = rec.first().map_or(0, Vec::len);
+        if rec.len() != self.n || m == 0 || rec.iter().any(|r| r.len() != m) {
+            return None;
+        }
+        self.receptacles = rec.into_iter().flatten().collect();
+        self.m = m;
+        Some(self)
+    }
+
+    /// The cosine of object i's description and receptacle r's name, when given.
+    pub fn receptacle(&self, i: usize, r: usize) -> Option<f32> {
+        (r < self.m && i < self.n).then(|| self.receptacles[i * self.m + r])
     }
 
     pub fn get(&self, i: usize, j: usize) -> (f32, f32) {
