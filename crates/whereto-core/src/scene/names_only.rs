@@ -335,6 +335,58 @@ pub fn texts_needed(n: &NamesOnly) -> Vec<String> {
     out
 }
 
+/// Does a receptacle's name say that things go *in* it (a basket, a drawer, a bin), so
+/// that explanations say "in the darks basket" rather than "on"?
+pub fn holds_things(name: &str) -> bool {
+    let head = crate::text::head_noun(name);
+    let one = head
+        .strip_suffix("es")
+        .filter(|h| h.ends_with('x') || h.ends_with("sh"));
+    let one = one.or_else(|| head.strip_suffix('s')).unwrap_or(&head);
+    matches!(
+        one,
+        "basket"
+            | "bin"
+            | "box"
+            | "bowl"
+            | "bag"
+            | "drawer"
+            | "cupboard"
+            | "cabinet"
+            | "wardrobe"
+            | "closet"
+            | "fridge"
+            | "freezer"
+            | "chest"
+            | "crate"
+            | "jar"
+            | "cup"
+            | "caddy"
+            | "hamper"
+            | "tub"
+            | "bucket"
+            | "pot"
+            | "tin"
+            | "case"
+            | "pantry"
+            | "locker"
+            | "trunk"
+            | "sack"
+            | "pouch"
+            | "container"
+            | "dresser"
+    )
+}
+
+/// A receptacle's tags: the given ones, plus `container` when its name holds things.
+fn receptacle_tags(r: &NamedReceptacle) -> Vec<String> {
+    let mut tags = r.tags.clone();
+    if holds_things(&r.name) && !tags.iter().any(|t| t == "container") {
+        tags.push("container".into());
+    }
+    tags
+}
+
 /// Affinity σ of two objects from the cosine of their names: below 0.35 nothing, above
 /// that rising linearly to 1 at 0.75; the head nouns count too ("dark purple shirt" and
 /// "yellow shirt" share "shirt", at 0.9 of its weight).
@@ -487,7 +539,13 @@ pub fn value_provenance(n: &NamesOnly, d: &Derived) -> Value {
                 "access": if r.access.is_some() { "given" } else { "default: open" },
                 "surface": format!("abstract: one surface {SPACING} m from the next, with a cell for every object"),
                 "height": height,
-                "tags": if r.tags.is_empty() { "none given" } else { "given" },
+                "tags": match (r.tags.is_empty(), holds_things(&r.name)) {
+                    (_, true) if !r.tags.iter().any(|t| t == "container") => {
+                        "'container' derived from the name (things go in it)"
+                    }
+                    (true, _) => "none given",
+                    (false, _) => "given",
+                },
             });
             (r.id.clone(), v)
         })
@@ -550,7 +608,7 @@ pub fn to_scene_file(n: &NamesOnly, d: &Derived, source: &str) -> Result<SceneFi
                     "extent": [extent, extent],
                     "slots": [side, side],
                 }],
-                "tags": r.tags,
+                "tags": receptacle_tags(r),
             })
         })
         .collect();
@@ -599,4 +657,31 @@ pub fn to_scene_file(n: &NamesOnly, d: &Derived, source: &str) -> Result<SceneFi
         source_name: source.to_string(),
         error: format!("deriving the names-only scene: {e}"),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::holds_things;
+
+    #[test]
+    fn things_go_in_baskets_and_drawers_and_on_shelves() {
+        for name in [
+            "darks basket",
+            "Top drawer",
+            "boxes",
+            "toy box",
+            "under-sink cupboard",
+        ] {
+            assert!(holds_things(name), "{name}");
+        }
+        for name in [
+            "top shelf",
+            "bedside table",
+            "towel rail",
+            "shoe rack",
+            "boxing ring",
+        ] {
+            assert!(!holds_things(name), "{name}");
+        }
+    }
 }
