@@ -181,7 +181,6 @@ pub(crate) fn polish_focus(
         let mut best: Best = (EPS, None);
         best_move(&cx, arrangement, &mut occupied, i, &mut best);
         // Swaps with the objects holding i's best slots (its shortlist).
-        let si = arrangement[i];
         let mut holders: Vec<usize> = Vec::with_capacity(super::problem::SHORTLIST);
         for &t in p.shortlist().of(i) {
             if let Some(j) = occupied.owner(p.layout().cells(t as usize)[0] as usize)
@@ -193,21 +192,7 @@ pub(crate) fn polish_focus(
             }
         }
         for j in holders {
-            let sj = arrangement[j];
-            if !(p.allowed(i, sj) && p.allowed(j, si)) {
-                continue;
-            }
-            if cx.prune {
-                let e = &p.eval;
-                let du = e.unary(i, sj) + e.unary(j, si) - e.unary(i, si) - e.unary(j, sj);
-                if du + cx.pair_bound[i] + cx.pair_bound[j] <= best.0 {
-                    continue;
-                }
-            }
-            let d = swap_delta(p, arrangement, i, j);
-            if d > best.0 {
-                best = (d, Some(Change::Swap(i, j)));
-            }
+            consider_swap(&cx, arrangement, i, j, &mut best);
         }
         if let Some(change) = best.1 {
             apply(p, arrangement, &mut occupied, change);
@@ -343,26 +328,31 @@ fn swap_delta(p: &Problem, arr: &mut [usize], i: usize, j: usize) -> f64 {
     (new_i + new_j) - (old_i + old_j)
 }
 
+/// If swapping objects i and j is allowed and beats `best`, make it the best (with the
+/// bound-based pruning of large problems).
+fn consider_swap(cx: &Ctx, arr: &mut [usize], i: usize, j: usize, best: &mut Best) {
+    let p = cx.p;
+    let (si, sj) = (arr[i], arr[j]);
+    if !(p.allowed(i, sj) && p.allowed(j, si)) {
+        return;
+    }
+    if cx.prune {
+        let e = &p.eval;
+        let du = e.unary(i, sj) + e.unary(j, si) - e.unary(i, si) - e.unary(j, sj);
+        if du + cx.pair_bound[i] + cx.pair_bound[j] <= best.0 {
+            return;
+        }
+    }
+    let d = swap_delta(p, arr, i, j);
+    if d > best.0 {
+        *best = (d, Some(Change::Swap(i, j)));
+    }
+}
+
 /// Two objects exchange slots (the cells they use together stay the same).
 fn best_swap(cx: &Ctx, arr: &mut [usize], _occ: &mut Occupancy, i: usize, best: &mut Best) {
-    let p = cx.p;
-    let si = arr[i];
     for j in i + 1..arr.len() {
-        let sj = arr[j];
-        if !(p.allowed(i, sj) && p.allowed(j, si)) {
-            continue;
-        }
-        if cx.prune {
-            let e = &p.eval;
-            let du = e.unary(i, sj) + e.unary(j, si) - e.unary(i, si) - e.unary(j, sj);
-            if du + cx.pair_bound[i] + cx.pair_bound[j] <= best.0 {
-                continue;
-            }
-        }
-        let d = swap_delta(p, arr, i, j);
-        if d > best.0 {
-            *best = (d, Some(Change::Swap(i, j)));
-        }
+        consider_swap(cx, arr, i, j, best);
     }
 }
 
