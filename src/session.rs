@@ -91,6 +91,9 @@ pub struct Session {
     llm: Option<crate::llm::SharedBackend>,
     /// The room's population priors, kept while learned ones are in force.
     population: Option<Scene>,
+    /// The objects' similarity, computed once (the room's names and tags do not change
+    /// within a session, so every later [`Session::learn`] reuses it).
+    similarity: Option<crate::learn::Similarity>,
 }
 
 /// The notice that shows the person their rules.
@@ -114,9 +117,10 @@ pub enum WeightsOrigin {
 /// Where a scene's own commonsense priors come from: curated in a scene file, or derived
 /// (names-only scenes: embeddings and Housekeep's votes, see `scene::names_only`).
 pub fn default_priors_source(scene: &Scene) -> &'static str {
-    match scene.provenance.get("format").and_then(|f| f.as_str()) {
-        Some("names-only") => "derived",
-        _ => "curated",
+    if scene.is_names_only() {
+        "derived"
+    } else {
+        "curated"
     }
 }
 
@@ -148,6 +152,7 @@ impl Session {
             rules: None,
             llm: None,
             population: None,
+            similarity: None,
         }
     }
 
@@ -205,6 +210,7 @@ impl Session {
             rules: None,
             llm: None,
             population: None,
+            similarity: None,
         })
     }
 
@@ -250,7 +256,7 @@ impl Session {
     /// Replace the commonsense priors with the language model's (asked once per scene
     /// and model; answers are cached in `store`), with a notice when it could not be used
     /// and what was used instead: the same step for `plan --llm`, `chat --llm` and
-    /// `tui --llm`.
+    /// `tui --llm`. The demonstrations are learned from again on the new priors.
     pub fn derive_llm_priors(&mut self, backend: &dyn crate::llm::ChatBackend, store: &Store) {
         let opts = crate::llm::PriorsOptions {
             refresh: false,
@@ -258,6 +264,9 @@ impl Session {
         };
         let outcome = crate::llm::derive_priors(self.priors_scene(), Some(backend), store, &opts);
         self.apply_priors(&outcome);
+        if !self.demonstrations.is_empty() {
+            self.learn(Some(store));
+        }
     }
 
     /// Let [`Session::learn`] ask `backend` for the person's rules (the next time it
@@ -298,17 +307,16 @@ impl Session {
                 inferred.choices, inferred.weights, inferred.confidence
             ));
         }
-        let similarity = match crate::learning::similarity(&population, store) {
-            Ok((s, _model)) => Some(s),
-            Err(why) => {
-                self.notices.push(format!(
+        if self.similarity.is_none() {
+            match crate::learning::similarity(&population, store) {
+                Ok((s, _model)) => self.similarity = Some(s),
+                Err(why) => self.notices.push(format!(
                     "objects not shown learn nothing from the ones shown: no sentence embeddings ({why})"
-                ));
-                None
+                )),
             }
-        };
+        }
         let (mut scene, mut learned) =
-            crate::learn::personalize(&population, &self.demonstrations, similarity.as_ref());
+            crate::learn::personalize(&population, &self.demonstrations, self.similarity.as_ref());
         self.read_rules(&population, &merged, &mut scene, &mut learned, store);
         match self.situation.rebase(scene) {
             Ok(notices) => self.notices.extend(notices),

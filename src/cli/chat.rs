@@ -35,10 +35,6 @@ pub fn run(args: &ChatArgs, db: &Path) -> Result<()> {
         Some(_) => Some(open_store(db)?),
         None => None,
     };
-    if llm.is_some() && !session.demonstrations.is_empty() {
-        // The LLM's priors replaced the room's: learn from the demonstrations again.
-        session.learn(store.as_ref());
-    }
     let embedder = super::common::embedder(&mut session, &args.embed, &args.llm)?;
     let mut driver = ChatDriver::new(session, store, llm)?.with_embedder(embedder);
     let interactive = std::io::stdin().is_terminal();

@@ -105,10 +105,6 @@ pub fn run(args: &TuiArgs, db: &Path) -> Result<()> {
             let backend = whereto::llm::build_backend(&resolved).map_err(|e| e.to_string())?;
             backend.map(|b| {
                 session.derive_llm_priors(b.as_ref(), &store);
-                if !session.demonstrations.is_empty() {
-                    // The LLM's priors replaced the room's: learn from the demonstrations again.
-                    session.learn(Some(&store));
-                }
                 Box::new(whereto::llm::LlmIntent::new(b)) as Box<dyn whereto::dialogue::IntentModel>
             })
         } else {

@@ -130,7 +130,9 @@ struct Prototypes {
 impl Prototypes {
     /// `None` without receptacle cosines.
     fn new(sim: &Similarity, shown: &[Option<usize>], m_r: usize) -> Option<Prototypes> {
-        sim.receptacle(0, 0)?;
+        if !sim.has_receptacles() {
+            return None;
+        }
         let mut members = vec![Vec::new(); m_r];
         for (j, r) in shown.iter().enumerate() {
             if let Some(r) = *r

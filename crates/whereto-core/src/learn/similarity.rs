@@ -42,6 +42,11 @@ impl Similarity {
         Some(self)
     }
 
+    /// Were the receptacles' name cosines given ([`Similarity::with_receptacles`])?
+    pub fn has_receptacles(&self) -> bool {
+        self.m > 0
+    }
+
     /// The cosine of object i's description and receptacle r's name, when given.
     pub fn receptacle(&self, i: usize, r: usize) -> Option<f32> {
         (r < self.m && i < self.n).then(|| self.receptacles[i * self.m + r])

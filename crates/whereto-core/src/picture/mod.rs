@@ -187,7 +187,7 @@ pub struct Picture {
 /// list of names (its layout is abstract: a row of receptacles, not where they stand), or
 /// at least two receptacles with every surface centre at one (x, y) point.
 pub fn has_real_geometry(scene: &Scene) -> bool {
-    if scene.provenance.get("format").and_then(|f| f.as_str()) == Some("names-only") {
+    if scene.is_names_only() {
         return false;
     }
     let mut centres = scene

@@ -93,6 +93,11 @@ impl Scene {
         }
         Ok(())
     }
+    /// Was the room given as a list of names (`scene::names_only`)? Its priors are derived
+    /// and its layout is abstract.
+    pub fn is_names_only(&self) -> bool {
+        self.provenance.get("format").and_then(|f| f.as_str()) == Some("names-only")
+    }
     pub fn commonsense_score(&self, object: usize, receptacle: usize) -> f64 {
         self.commonsense[object * self.receptacles.len() + receptacle]
     }
