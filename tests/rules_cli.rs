@@ -452,3 +452,47 @@ fn a_persons_stored_demonstration_is_read_too() {
     );
     assert_eq!(requests(&rt, &server), (1, 1));
 }
+
+#[test]
+fn chat_reads_the_rules_of_a_persons_stored_demonstration() {
+    let home = Home::new();
+    let (rt, server) = server();
+    mount(&rt, &server, rules_reply(&good_reply()));
+    let db = home.path().join("whereto.db");
+    common::new_user(&db, "ann");
+    let added = home
+        .whereto()
+        .args(["demo", "add", "--user", "ann", "--scene"])
+        .arg(&home.scene)
+        .arg(&home.demo)
+        .output()
+        .unwrap();
+    assert!(
+        added.status.success(),
+        "{}",
+        String::from_utf8_lossy(&added.stderr)
+    );
+    let out = home
+        .whereto()
+        .arg("chat")
+        .arg("--scene")
+        .arg(&home.scene)
+        .args(["--user", "ann", "--embed", "lexical"])
+        .args(refs(&llm_args(&server, "rules-chat")))
+        .write_stdin("quit\n")
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        text.matches(&format!("Note: your rules, as the LLM read them: {RULES}"))
+            .count(),
+        1,
+        "the rules are shown once: {text}"
+    );
+    assert_eq!(requests(&rt, &server).0, 1, "one rules request");
+}

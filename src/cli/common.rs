@@ -160,7 +160,8 @@ pub fn session_for(scene_arg: &str, w: &WeightArgs, db: &Path) -> Result<Session
 }
 
 /// Resolve `--llm`: with a model configured, derive the scene's commonsense priors
-/// (through the store's cache) into the session, and return the backend for intents.
+/// (through the store's cache) into the session, let the session ask it for the person's
+/// rules when it learns from demonstrations, and return the backend for intents.
 pub fn apply_llm(
     session: &mut Session,
     llm: &super::llm_args::LlmArgs,
@@ -174,8 +175,10 @@ pub fn apply_llm(
         return Ok(None);
     };
     let store = open_store(db)?;
-    session.derive_llm_priors(backend.as_ref(), &store);
-    Ok(Some(backend))
+    let shared = whereto::llm::SharedBackend::new(backend);
+    session.set_llm(Some(shared.clone()));
+    session.derive_llm_priors(&shared, &store);
+    Ok(Some(Box::new(shared)))
 }
 
 /// The sentence-embedding backend for understanding what people say (`--embed`; the

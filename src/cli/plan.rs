@@ -39,17 +39,11 @@ pub fn run(args: &PlanArgs, db: &Path) -> Result<()> {
         let demo = super::demo::read_demo_file(path, session.priors_scene())?;
         session.demonstrations.push(demo);
     }
-    let llm = super::common::apply_llm(&mut session, &args.llm, db)?;
-    let llm_on = llm.is_some();
-    session.set_llm(llm.map(whereto::llm::SharedBackend::new));
-    if !args.demos.is_empty() || (llm_on && !session.demonstrations.is_empty()) {
-        // With an LLM, learning also asks it for the person's rules, cached in the store.
-        let store = if llm_on {
-            Some(super::common::open_store(db)?)
-        } else {
-            None
-        };
-        session.learn(store.as_ref());
+    // With an LLM, the session has learned from the demonstrations already, on the
+    // LLM's priors and with the person's rules (`apply_llm`); without one, learn here.
+    let llm_on = super::common::apply_llm(&mut session, &args.llm, db)?.is_some();
+    if !llm_on && !args.demos.is_empty() {
+        session.learn(None);
     }
     for n in &session.notices {
         eprintln!("note: {}", whereto::text::sanitize(n));

@@ -104,8 +104,13 @@ pub fn run(args: &TuiArgs, db: &Path) -> Result<()> {
             // With a model: commonsense priors (through the store's cache) and LLM intents.
             let backend = whereto::llm::build_backend(&resolved).map_err(|e| e.to_string())?;
             backend.map(|b| {
-                session.derive_llm_priors(b.as_ref(), &store);
-                Box::new(whereto::llm::LlmIntent::new(b)) as Box<dyn whereto::dialogue::IntentModel>
+                // One backend: the priors, the person's rules when the session learns from
+                // demonstrations (here and after "Show me"), and the chat's intents.
+                let shared = whereto::llm::SharedBackend::new(b);
+                session.set_llm(Some(shared.clone()));
+                session.derive_llm_priors(&shared, &store);
+                Box::new(whereto::llm::LlmIntent::new(Box::new(shared)))
+                    as Box<dyn whereto::dialogue::IntentModel>
             })
         } else {
             None

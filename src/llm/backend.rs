@@ -34,6 +34,22 @@ impl SharedBackend {
     }
 }
 
+/// One backend for several users (the session's rules, the chat's intents).
+impl ChatBackend for SharedBackend {
+    fn chat(
+        &self,
+        req: &super::client::ChatRequest,
+    ) -> Result<super::client::ChatReply, super::error::LlmError> {
+        self.0.chat(req)
+    }
+    fn base_url(&self) -> &str {
+        self.0.base_url()
+    }
+    fn model(&self) -> &str {
+        self.0.model()
+    }
+}
+
 impl std::fmt::Debug for SharedBackend {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("SharedBackend")
