@@ -42,17 +42,20 @@ fn planner_json_with_bound(stats: &PlanStats, reward: f64) -> Value {
     v
 }
 
-/// How the object is put down in slot `s`: its footprint's orientation, the footprint
-/// along the surface's x and y, and the cells of the surface grid it takes.
+/// How the object is put down in slot `s`: its footprint's orientation, whether it is
+/// folded (soft goods that fit there only folded), the footprint along the surface's x
+/// and y, and the cells of the surface grid it takes.
 fn pose_json(scene: &Scene, object: usize, s: usize) -> Value {
     let slot = &scene.slots[s];
-    let rotated = scene.rotated(object, s).unwrap_or(false);
-    let [w, d, _] = scene.objects[object].size;
+    let shape = scene.shape(object, s);
+    let rotated = shape.is_some_and(|s| s.rotated);
+    let [w, d, _] = shape.map_or(scene.objects[object].size, |s| s.size);
     let footprint = if rotated { [d, w] } else { [w, d] };
     let cells: Vec<[usize; 2]> = slot.cells.iter().map(|&c| scene.cells[c].index).collect();
     json!({
         "rotated": rotated,
         "yaw_deg": if rotated { 90 } else { 0 },
+        "folded": shape.is_some_and(|s| s.folded),
         "footprint": footprint,
         "cells": cells,
     })
@@ -177,7 +180,7 @@ pub fn scene_json(scene: &Scene) -> Value {
         .iter()
         .map(|o| {
             let mut v = json!({
-                "id": o.id, "name": o.name, "size": o.size, "usage": o.usage,
+                "id": o.id, "name": o.name, "size": o.size, "folded": o.folded, "usage": o.usage,
                 "spatial_prior": o.spatial_prior.as_ref().map(v3), "spatial_anchor": o.spatial_anchor, "tags": o.tags,
             });
             if let Some(p) = of("objects", &o.id) {

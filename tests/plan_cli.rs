@@ -382,3 +382,67 @@ fn eval_reports_accuracy_and_jaccard() {
         &["truth.json", "garage"],
     );
 }
+
+/// A tea towel hangs on the oven bar (0.4 m tall) and folds flat into a drawer (the
+/// scene's `folded` size): shown in the drawers (v* there, spatial weights), the plan
+/// puts it there folded, and says
+/// so with the folded footprint; everything else stands as it is.
+#[test]
+fn soft_goods_fold_into_drawers() {
+    let dir = tempfile::tempdir().unwrap();
+    let demo = dir.path().join("towel.json");
+    std::fs::write(
+        &demo,
+        r#"{"scene": "kitchen", "placements": [{"object": "tea towel", "receptacle": "drawers"}]}"#,
+    )
+    .unwrap();
+    let demo = demo.to_string_lossy().into_owned();
+    let plan = json_of(&[
+        "plan",
+        "--scene",
+        "kitchen",
+        "--demo",
+        &demo,
+        "--weights",
+        "0.7,0.1,0.1,0.1",
+        "--json",
+    ]);
+    let scene = json_of(&["scene", "show", "kitchen", "--json"]);
+    let towel = scene["objects"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|o| o["id"] == "tea_towel")
+        .expect("a tea towel");
+    assert_eq!(towel["size"], serde_json::json!([0.25, 0.03, 0.4]));
+    assert_eq!(towel["folded"], serde_json::json!([0.25, 0.18, 0.03]));
+    for p in plan["placements"].as_array().unwrap() {
+        if p["object"] == "tea_towel" {
+            assert_eq!(p["receptacle"], "drawers", "{p}");
+            assert_eq!(p["folded"], true, "{p}");
+            let fp: Vec<f64> = serde_json::from_value(p["footprint"].clone()).unwrap();
+            let mut sorted = fp.clone();
+            sorted.sort_by(f64::total_cmp);
+            assert_eq!(sorted, vec![0.18, 0.25], "the folded footprint: {p}");
+        } else {
+            assert_eq!(p["folded"], false, "{p}");
+        }
+    }
+    // Why not on the fridge's shelves, folded? It fits there; the reason is another.
+    let out = cargo_bin_cmd!("whereto")
+        .args([
+            "explain",
+            "--scene",
+            "kitchen",
+            "--object",
+            "tea_towel",
+            "--versus",
+            "fridge_interior",
+            "--json",
+        ])
+        .env("WHERETO_DB", "/nonexistent/never-opened.db")
+        .output()
+        .unwrap();
+    let v: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    assert_eq!(v["feasible"], true, "{v}");
+}

@@ -14,9 +14,10 @@ use whereto::scene::{Scene, from_json_str, from_scene_file, synthetic::synthetic
 
 const E: f64 = 1e-9;
 
-/// The physical check: for every object, its footprint (turned as the plan says) centred
-/// at its planned position lies inside its surface's rectangle, at the surface height,
-/// under the clearance; no two footprints on one surface overlap; no cell is used twice.
+/// The physical check: for every object, its footprint (turned and folded as the plan
+/// says; a folded shape must be the object's own `folded` size) centred at its planned
+/// position lies inside its surface's rectangle, at the surface height, under the
+/// clearance; no two footprints on one surface overlap; no cell is used twice.
 fn assert_physically_feasible(scene: &Scene, arrangement: &[usize], label: &str) {
     assert_eq!(arrangement.len(), scene.n_objects(), "{label}");
     let mut rects: Vec<(usize, usize, [f64; 4])> = Vec::new();
@@ -25,10 +26,13 @@ fn assert_physically_feasible(scene: &Scene, arrangement: &[usize], label: &str)
         let o = &scene.objects[i];
         let slot = &scene.slots[s];
         let surface = &scene.receptacles[slot.receptacle].surfaces[slot.surface];
-        let rotated = scene
-            .rotated(i, s)
+        let shape = scene
+            .shape(i, s)
             .unwrap_or_else(|| panic!("{label}: {} does not fit slot {s} either way", o.id));
-        let [w, d, h] = o.size;
+        let rotated = shape.rotated;
+        let expected = if shape.folded { o.folded } else { Some(o.size) };
+        assert_eq!(Some(shape.size), expected, "{label}: {}'s shape", o.id);
+        let [w, d, h] = shape.size;
         let (fx, fy) = if rotated { (d, w) } else { (w, d) };
         let (x, y) = (slot.position.x, slot.position.y);
         let (cx, cy) = (surface.center.x, surface.center.y);

@@ -179,7 +179,6 @@ fn physically_impossible_placements_do_not_fit() {
         ("cracker_box", "drawers"),
         ("cracker_box", "oven_handle_bar"),
         ("spice_jar", "oven_handle_bar"),
-        ("tea_towel", "fridge_interior"),
         ("tea_towel", "bowl_on_kitchen_island"),
         ("cutlery", "bowl_on_kitchen_island"),
     ] {
@@ -187,6 +186,9 @@ fn physically_impossible_placements_do_not_fit() {
     }
     for (o, r) in [
         ("tea_towel", "oven_handle_bar"),
+        // Folded (`folded` in the scene): flat into a drawer, or onto a fridge shelf.
+        ("tea_towel", "drawers"),
+        ("tea_towel", "fridge_interior"),
         ("cutlery", "drawers"),
         ("spice_jar", "drawers"),
         ("apples", "bowl_on_kitchen_island"),

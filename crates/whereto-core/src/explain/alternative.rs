@@ -178,23 +178,42 @@ fn why_not_fit(scene: &Scene, object: usize, receptacle: usize) -> String {
     } else {
         "it is"
     };
-    let [w, d, h] = scene.objects[object].size;
+    let o = &scene.objects[object];
+    let [w, d, _] = o.size;
     let rec = &scene.receptacles[receptacle];
-    let footprint_fits = |cell: [f64; 2]| {
+    // The shapes it can take: as it is, and folded (soft goods).
+    let shapes: Vec<[f64; 3]> = std::iter::once(o.size).chain(o.folded).collect();
+    let footprint_fits = |size: [f64; 3], cell: [f64; 2]| {
         const E: f64 = 1e-9;
+        let [w, d, _] = size;
         (w <= cell[0] + E && d <= cell[1] + E) || (d <= cell[0] + E && w <= cell[1] + E)
     };
-    let slots: Vec<_> = scene
+    // The lowest height among the shapes whose footprint fits some spot there.
+    let lowest = shapes
+        .iter()
+        .filter(|&&size| {
+            scene
+                .slots
+                .iter()
+                .any(|s| s.receptacle == receptacle && footprint_fits(size, s.cell))
+        })
+        .map(|size| size[2])
+        .fold(None, |acc: Option<f64>, h| {
+            Some(acc.map_or(h, |a| a.min(h)))
+        });
+    let Some(h) = lowest else {
+        return format!("{it_is} too big ({w:.2} × {d:.2} m) for any spot there");
+    };
+    let room = scene
         .slots
         .iter()
-        .filter(|s| s.receptacle == receptacle && footprint_fits(s.cell))
-        .collect();
-    if slots.is_empty() {
-        return format!("{it_is} too big ({w:.2} × {d:.2} m) for any spot there");
-    }
-    let room = slots
-        .iter()
+        .filter(|s| s.receptacle == receptacle)
         .filter_map(|s| rec.surfaces[s.surface].clearance)
         .fold(0.0, f64::max);
-    format!("{it_is} too tall ({h:.2} m; there is {room:.2} m of room)")
+    let folded = if o.folded.is_some() {
+        ", even folded"
+    } else {
+        ""
+    };
+    format!("{it_is} too tall ({h:.2} m{folded}; there is {room:.2} m of room)")
 }

@@ -263,7 +263,7 @@ impl Picture {
                     receptacle: slot.receptacle,
                     slot: s,
                     position: [slot.position.x, slot.position.y, slot.position.z],
-                    size: object.size,
+                    size: scene.shape(i, s).map_or(object.size, |x| x.size),
                     from: None,
                 })
             })

@@ -94,6 +94,46 @@ pub fn fits(size: [f64; 3], cell: [f64; 2], clearance: Option<f64>) -> bool {
     (w <= cell[0] + EPS && d <= cell[1] + EPS) || (d <= cell[0] + EPS && w <= cell[1] + EPS)
 }
 
+/// The shape an object takes in a slot: its size as it stands there (folded or not) and
+/// whether its footprint is turned by 90°.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shape {
+    pub size: [f64; 3],
+    pub folded: bool,
+    pub rotated: bool,
+}
+
+/// The shape of an object of `size` (and `folded` size, when it folds) in a block of
+/// size `block` under `clearance`: as it is when that fits, else folded; `None` when
+/// neither fits.
+pub fn shape_in(
+    size: [f64; 3],
+    folded: Option<[f64; 3]>,
+    block: [f64; 2],
+    clearance: Option<f64>,
+) -> Option<Shape> {
+    let tall = |h: f64| clearance.is_some_and(|c| h > c + EPS);
+    let as_is = (!tall(size[2]))
+        .then(|| orientation(size, block))
+        .flatten()
+        .map(|rotated| Shape {
+            size,
+            folded: false,
+            rotated,
+        });
+    as_is.or_else(|| {
+        let f = folded?;
+        (!tall(f[2]))
+            .then(|| orientation(f, block))
+            .flatten()
+            .map(|rotated| Shape {
+                size: f,
+                folded: true,
+                rotated,
+            })
+    })
+}
+
 /// The orientation of an object's footprint in a block of size `block`: `Some(false)` as
 /// given (w along x), `Some(true)` turned by 90°, `None` when it does not fit either way.
 /// As given is preferred when both fit.
@@ -171,7 +211,18 @@ pub(crate) fn fit_slots(
     for (i, o) in objects.iter().enumerate() {
         for (g, &(j, s, first, spanning)) in surfaces.iter().enumerate() {
             let sf = &receptacles[j].surfaces[s];
+            // Either shape the object can take (as it is, or folded).
             let mut b = blocks_for(o.size, cells[first].size, sf.grid, sf.clearance);
+            if let Some(folded) = o.folded {
+                for k in blocks_for(folded, cells[first].size, sf.grid, sf.clearance) {
+                    if !b.contains(&k) {
+                        b.push(k);
+                    }
+                }
+                if b.contains(&[1, 1]) {
+                    b = vec![[1, 1]];
+                }
+            }
             if !spanning && b != [[1, 1]] {
                 b.clear();
             }
@@ -364,6 +415,27 @@ mod tests {
         assert_eq!(orientation([0.5, 0.2, 0.1], [0.3, 0.6]), Some(true));
         assert_eq!(orientation([0.2, 0.5, 0.1], [0.3, 0.6]), Some(false));
         assert_eq!(orientation([0.7, 0.5, 0.1], [0.3, 0.6]), None);
+    }
+
+    #[test]
+    fn soft_goods_take_the_shape_that_fits() {
+        // A tea towel hangs 0.4 m tall and folds to 3 cm.
+        let (hanging, folded) = ([0.25, 0.03, 0.4], Some([0.25, 0.18, 0.03]));
+        // A drawer (12 cm of room): folded only, and turned to fit a 0.2 × 0.3 cell.
+        let s = shape_in(hanging, folded, [0.2, 0.3], Some(0.12)).expect("fits folded");
+        assert!(s.folded && s.rotated, "{s:?}");
+        assert_eq!(s.size, [0.25, 0.18, 0.03]);
+        // A rail (4 cm deep, 45 cm of room): as it is, hanging.
+        let s = shape_in(hanging, folded, [0.3, 0.04], Some(0.45)).expect("hangs");
+        assert!(!s.folded && !s.rotated);
+        // Where both fit, it stays as it is; where neither does, nothing.
+        assert!(
+            !shape_in(hanging, folded, [0.3, 0.3], None)
+                .expect("fits")
+                .folded
+        );
+        assert_eq!(shape_in(hanging, folded, [0.1, 0.1], Some(0.12)), None);
+        assert_eq!(shape_in(hanging, None, [0.2, 0.3], Some(0.12)), None);
     }
 
     #[test]

@@ -25,7 +25,7 @@ mod validate;
 
 pub use affinity::Affinity;
 pub use error::SceneError;
-pub use geometry::{Cell, Slot, orientation, reach_accessibility};
+pub use geometry::{Cell, Shape, Slot, orientation, reach_accessibility, shape_in};
 pub use model::{Access, SceneFile};
 pub use objects::{AccessibilitySource, Object, Receptacle, Surface};
 pub use reference::{REFERENCE_SCENES, not_found, reference};

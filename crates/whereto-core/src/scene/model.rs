@@ -61,6 +61,10 @@ pub struct ObjectFile {
     pub name: Option<String>,
     /// [w, d, h] in metres; footprint w along x, d along y.
     pub size: [f64; 3],
+    /// [w, d, h] when folded, for soft goods (a tea towel hangs 0.4 m tall but folds
+    /// flat into a drawer): the object may go wherever either shape fits.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub folded: Option<[f64; 3]>,
     /// Usage frequency uᵢ (uses per week).
     pub usage: f64,
     /// Spatial prior location v*ᵢ in the room frame (metres); `null` when the object

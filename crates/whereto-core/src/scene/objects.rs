@@ -9,6 +9,8 @@ pub struct Object {
     pub id: String,
     pub name: String,
     pub size: [f64; 3],
+    /// The size when folded (soft goods), when it can be.
+    pub folded: Option<[f64; 3]>,
     pub usage: f64,
     /// v*ᵢ; `None` when the object has none (f1 neutral for it).
     pub spatial_prior: Option<Vector3<f64>>,

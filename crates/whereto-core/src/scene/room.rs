@@ -61,7 +61,18 @@ impl Scene {
     /// Is object `object` turned by 90° in slot `slot` (its footprint's w along the
     /// surface's y axis)? `None` when it does not fit there.
     pub fn rotated(&self, object: usize, slot: usize) -> Option<bool> {
-        geometry::orientation(self.objects[object].size, self.slots[slot].cell)
+        self.shape(object, slot).map(|s| s.rotated)
+    }
+    /// The shape object `object` takes in slot `slot`: as it is when it fits, else
+    /// folded (soft goods), and turned or not. `None` when it does not fit there.
+    pub fn shape(&self, object: usize, slot: usize) -> Option<geometry::Shape> {
+        let (o, s) = (self.objects.get(object)?, self.slots.get(slot)?);
+        let clearance = self
+            .receptacles
+            .get(s.receptacle)
+            .and_then(|r| r.surfaces.get(s.surface))
+            .and_then(|sf| sf.clearance);
+        geometry::shape_in(o.size, o.folded, s.cell, clearance)
     }
     /// Check that an arrangement (slot per object) is feasible: every object in a slot it
     /// fits, and no two objects sharing a cell. The error names the first problem.

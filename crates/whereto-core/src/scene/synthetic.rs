@@ -75,6 +75,7 @@ pub fn synthetic_with(n: usize, m: usize, seed: u64, big: f64) -> SceneFile {
                     r3(rng.random_range(0.05..0.28)),
                     r3(rng.random_range(0.03..0.3)),
                 ],
+                folded: None,
                 usage: [0.25, 1.0, 3.0, 7.0, 14.0][rng.random_range(0..5)],
                 spatial_prior: Some([
                     r3(rng.random_range(0.0..6.0)),

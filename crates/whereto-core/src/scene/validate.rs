@@ -169,6 +169,10 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
             cx.positive(&f(&format!("size[{k}]")), *v)?;
             cx.range(&f(&format!("size[{k}]")), *v, 0.0, 10.0)?;
         }
+        for (k, v) in o.folded.iter().flatten().enumerate() {
+            cx.positive(&f(&format!("folded[{k}]")), *v)?;
+            cx.range(&f(&format!("folded[{k}]")), *v, 0.0, 10.0)?;
+        }
         let usage = cx.finite(&f("usage"), o.usage)?;
         if usage < 0.0 {
             return Err(cx.err(
@@ -196,6 +200,7 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
             id: o.id.clone(),
             name,
             size: o.size,
+            folded: o.folded,
             usage,
             spatial_prior: prior,
             spatial_anchor: o.spatial_anchor.as_deref().map(clean_name),
