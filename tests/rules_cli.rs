@@ -69,6 +69,23 @@ impl Home {
         self.dir.path()
     }
 
+    /// A person `user` with the demonstration stored for the room (`demo add`).
+    fn store_demo_of(&self, user: &str) {
+        common::new_user(&self.path().join("whereto.db"), user);
+        let added = self
+            .whereto()
+            .args(["demo", "add", "--user", user, "--scene"])
+            .arg(&self.scene)
+            .arg(&self.demo)
+            .output()
+            .unwrap();
+        assert!(
+            added.status.success(),
+            "{}",
+            String::from_utf8_lossy(&added.stderr)
+        );
+    }
+
     /// The binary with a clean LLM environment, this home's database and config.
     fn whereto(&self) -> assert_cmd::Command {
         let mut c = cargo_bin_cmd!("whereto");
@@ -411,20 +428,7 @@ fn a_persons_stored_demonstration_is_read_too() {
     let home = Home::new();
     let (rt, server) = server();
     mount(&rt, &server, rules_reply(&good_reply()));
-    let db = home.path().join("whereto.db");
-    common::new_user(&db, "ann");
-    let added = home
-        .whereto()
-        .args(["demo", "add", "--user", "ann", "--scene"])
-        .arg(&home.scene)
-        .arg(&home.demo)
-        .output()
-        .unwrap();
-    assert!(
-        added.status.success(),
-        "{}",
-        String::from_utf8_lossy(&added.stderr)
-    );
+    home.store_demo_of("ann");
     let out = home
         .whereto()
         .arg("plan")
@@ -458,20 +462,7 @@ fn chat_reads_the_rules_of_a_persons_stored_demonstration() {
     let home = Home::new();
     let (rt, server) = server();
     mount(&rt, &server, rules_reply(&good_reply()));
-    let db = home.path().join("whereto.db");
-    common::new_user(&db, "ann");
-    let added = home
-        .whereto()
-        .args(["demo", "add", "--user", "ann", "--scene"])
-        .arg(&home.scene)
-        .arg(&home.demo)
-        .output()
-        .unwrap();
-    assert!(
-        added.status.success(),
-        "{}",
-        String::from_utf8_lossy(&added.stderr)
-    );
+    home.store_demo_of("ann");
     let out = home
         .whereto()
         .arg("chat")
