@@ -424,8 +424,14 @@ fn soft_goods_fold_into_drawers() {
             let mut sorted = fp.clone();
             sorted.sort_by(f64::total_cmp);
             assert_eq!(sorted, vec![0.18, 0.25], "the folded footprint: {p}");
+            let why = p["explanation"].as_str().unwrap();
+            assert!(why.starts_with("Tea towel → drawers (folded)"), "{why}");
         } else {
             assert_eq!(p["folded"], false, "{p}");
+            assert!(
+                !p["explanation"].as_str().unwrap().contains("folded"),
+                "{p}"
+            );
         }
     }
     // Why not on the fridge's shelves, folded? It fits there; the reason is another.

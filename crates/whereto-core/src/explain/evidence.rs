@@ -61,6 +61,19 @@ impl Ctx<'_> {
             ("Object", capitalise(self.object_name())),
             ("object", self.object_name().to_string()),
             ("receptacle", self.rec_name(self.here).to_string()),
+            (
+                "folded",
+                if self
+                    .x
+                    .get(self.object)
+                    .and_then(|&s| self.scene.shape(self.object, s))
+                    .is_some_and(|s| s.folded)
+                {
+                    " (folded)".to_string()
+                } else {
+                    String::new()
+                },
+            ),
             ("alternative", self.rec_name(self.alt).to_string()),
             (
                 "in_receptacle",
