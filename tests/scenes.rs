@@ -517,6 +517,47 @@ fn object_too_large_for_every_slot_is_rejected() {
 }
 
 #[test]
+fn a_folded_size_is_validated_and_can_make_an_object_fit() {
+    let v = kitchen_value();
+    let i = v["objects"]
+        .as_array()
+        .expect("objects")
+        .iter()
+        .position(|o| o["id"] == "bananas")
+        .expect("bananas");
+    for bad in [
+        json!([0.0, 0.1, 0.1]),
+        json!([0.1, -1.0, 0.1]),
+        json!([0.1, 0.1, 11.0]),
+    ] {
+        let mut w = v.clone();
+        w["objects"][i]["folded"] = bad;
+        assert_mentions(&load_err(&w), &[&format!("objects[{i}] (bananas).folded[")]);
+    }
+    // A structural error names the item it is in.
+    let mut w = v.clone();
+    w["objects"][i]["folded"] = json!([0.1, 0.1]);
+    assert_mentions(
+        &load_err(&w),
+        &[
+            &format!("objects[{i}] (bananas)"),
+            "expected an array of length 3",
+        ],
+    );
+    // Too big for every slot as it is, but not folded: it loads, and fits only folded.
+    let mut w = v.clone();
+    w["objects"][i]["size"] = json!([2.5, 2.0, 0.1]);
+    w["objects"][i]["folded"] = json!([0.2, 0.1, 0.05]);
+    let text = serde_json::to_string(&w).expect("serialise");
+    let s = scene::from_json_str(&text, "test.json").expect("folded, it fits");
+    let o = obj(&s, "bananas");
+    assert!(!s.fits[o].is_empty());
+    for &slot in &s.fits[o] {
+        assert!(s.shape(o, slot).expect("a shape").folded);
+    }
+}
+
+#[test]
 fn more_objects_than_slots_is_rejected() {
     let mut v = kitchen_value();
     // Keep only the fruit bowl (2 slots): ten objects cannot be placed.

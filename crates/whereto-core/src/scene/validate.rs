@@ -33,9 +33,35 @@ pub fn from_json_str(text: &str, source_name: &str) -> Result<Scene, SceneError>
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let file: SceneFile = serde_json::from_str(text).map_err(|e| SceneError::Parse {
         source_name: source_name.to_string(),
-        error: e.to_string(),
+        error: match locate_error(text) {
+            Some(item) => format!("{item}: {e}"),
+            None => e.to_string(),
+        },
     })?;
     validate(file, source_name)
+}
+
+/// Which item of a scene file that is valid JSON but not a valid scene the problem is
+/// in ("objects[3] (bananas)"), found by reading each item of the lists on its own.
+fn locate_error(text: &str) -> Option<String> {
+    use super::model::{AffinityFile, CommonsenseFile, ObjectFile, ReceptacleFile};
+    use serde::de::DeserializeOwned;
+    fn first_bad<T: DeserializeOwned>(v: &serde_json::Value, key: &str) -> Option<String> {
+        v.get(key)?
+            .as_array()?
+            .iter()
+            .enumerate()
+            .find(|(_, item)| serde_json::from_value::<T>((*item).clone()).is_err())
+            .map(|(i, item)| match item.get("id").and_then(|x| x.as_str()) {
+                Some(id) => format!("{key}[{i}] ({})", crate::text::sanitize_snippet(id, 40)),
+                None => format!("{key}[{i}]"),
+            })
+    }
+    let v: serde_json::Value = serde_json::from_str(text).ok()?;
+    first_bad::<ObjectFile>(&v, "objects")
+        .or_else(|| first_bad::<ReceptacleFile>(&v, "receptacles"))
+        .or_else(|| first_bad::<AffinityFile>(&v, "affinities"))
+        .or_else(|| first_bad::<CommonsenseFile>(&v, "commonsense"))
 }
 
 struct Ctx<'a> {
