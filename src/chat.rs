@@ -236,7 +236,21 @@ impl ChatDriver {
                     };
                     Event::IntentFromLlm(reply)
                 }
-                Effect::Undo { words } => Event::Undone(self.undo(&words)),
+                Effect::Undo { words } => {
+                    let rules = self.session.rules.clone();
+                    let undone = self.undo(&words);
+                    // Re-learning after an undone demonstration may read new rules.
+                    if self.session.rules != rules
+                        && let Some(r) = &self.session.rules
+                    {
+                        out.push(ChatOutput::Text(format!(
+                            "Note: {}{}",
+                            crate::session::RULES_NOTICE,
+                            sanitize(r)
+                        )));
+                    }
+                    Event::Undone(undone)
+                }
                 Effect::UseLearned { words } => Event::Learned {
                     words,
                     learned: self.learned_weights(),

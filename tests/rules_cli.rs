@@ -72,11 +72,16 @@ impl Home {
     /// A person `user` with the demonstration stored for the room (`demo add`).
     fn store_demo_of(&self, user: &str) {
         common::new_user(&self.path().join("whereto.db"), user);
+        self.add_demo(user, &self.demo);
+    }
+
+    /// `demo add` of the demonstration file `demo` for `user`.
+    fn add_demo(&self, user: &str, demo: &Path) {
         let added = self
             .whereto()
             .args(["demo", "add", "--user", user, "--scene"])
             .arg(&self.scene)
-            .arg(&self.demo)
+            .arg(demo)
             .output()
             .unwrap();
         assert!(
@@ -486,4 +491,58 @@ fn chat_reads_the_rules_of_a_persons_stored_demonstration() {
         "the rules are shown once: {text}"
     );
     assert_eq!(requests(&rt, &server).0, 1, "one rules request");
+}
+
+#[test]
+fn undoing_a_demonstration_in_chat_shows_the_rules_read_again() {
+    let home = Home::new();
+    let (rt, server) = server();
+    // The second demonstration shows the rubber duck too; its rules say so.
+    const DUCK_RULES: &str = "Shirts go in the drawer. Toys and ducks go in the toy box.";
+    rt.block_on(
+        Mock::given(method("POST"))
+            .and(body_string_contains(RULES_REQUEST))
+            .and(body_string_contains(r#"\"object\":\"rubber_duck\""#))
+            .respond_with(rules_reply(&json!({"rules": DUCK_RULES, "implied": [
+                {"object": "dark_purple_shirt", "receptacle": "drawer"}]})))
+            .with_priority(1)
+            .mount(&server),
+    );
+    mount(&rt, &server, rules_reply(&good_reply()));
+    home.store_demo_of("ann");
+    let duck = home.path().join("duck.json");
+    std::fs::write(
+        &duck,
+        json!({"scene": "laundry", "placements": [
+            {"object": "rubber duck", "receptacle": "toy box"}]})
+        .to_string(),
+    )
+    .unwrap();
+    home.add_demo("ann", &duck);
+    let out = home
+        .whereto()
+        .arg("chat")
+        .arg("--scene")
+        .arg(&home.scene)
+        .args(["--user", "ann", "--embed", "lexical"])
+        .args(refs(&llm_args(&server, "rules-undo")))
+        .write_stdin("undo\nquit\n")
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let first = text
+        .find(&format!(
+            "Note: your rules, as the LLM read them: {DUCK_RULES}"
+        ))
+        .unwrap_or_else(|| panic!("the rules of both demonstrations first: {text}"));
+    let again = text
+        .find(&format!("Note: your rules, as the LLM read them: {RULES}"))
+        .unwrap_or_else(|| panic!("the rules read again after undo: {text}"));
+    assert!(first < again, "{text}");
+    assert_eq!(requests(&rt, &server).0, 2, "one rules request per reading");
 }
