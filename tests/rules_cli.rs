@@ -69,6 +69,23 @@ impl Home {
         self.dir.path()
     }
 
+    /// `chat` in the room as `user`, with `llm` and lexical embeddings, `input` typed:
+    /// what it printed (it must succeed).
+    fn chat(&self, user: &str, llm: &[String], input: &str) -> String {
+        let out = self
+            .whereto()
+            .arg("chat")
+            .arg("--scene")
+            .arg(&self.scene)
+            .args(["--user", user, "--embed", "lexical"])
+            .args(refs(llm))
+            .write_stdin(input.to_string())
+            .output()
+            .unwrap();
+        succeeded(&out);
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    }
+
     /// A person `user` with the demonstration stored for the room (`demo add`).
     fn store_demo_of(&self, user: &str) {
         common::new_user(&self.path().join("whereto.db"), user);
@@ -84,11 +101,7 @@ impl Home {
             .arg(demo)
             .output()
             .unwrap();
-        assert!(
-            added.status.success(),
-            "{}",
-            String::from_utf8_lossy(&added.stderr)
-        );
+        succeeded(&added);
     }
 
     /// The binary with a clean LLM environment, this home's database and config.
@@ -152,6 +165,15 @@ fn llm_args(server: &MockServer, model: &str) -> Vec<String> {
     .iter()
     .map(|s| s.to_string())
     .collect()
+}
+
+/// Assert that a run of the binary succeeded, showing its stderr if not.
+fn succeeded(out: &std::process::Output) {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 fn refs(v: &[String]) -> Vec<&str> {
@@ -405,11 +427,7 @@ fn without_an_llm_nothing_is_asked_and_nothing_changes() {
         ])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let plan: Value = serde_json::from_slice(&out.stdout).unwrap();
     let demo = plan["demonstration"].as_object().unwrap();
     assert_eq!(
@@ -443,11 +461,7 @@ fn a_persons_stored_demonstration_is_read_too() {
         .args(refs(&llm_args(&server, "rules-stored")))
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    succeeded(&out);
     let plan: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(plan["demonstration"]["rules"], RULES, "{plan}");
     assert_eq!(plan["demonstration"]["objects"], 4);
@@ -468,22 +482,7 @@ fn chat_reads_the_rules_of_a_persons_stored_demonstration() {
     let (rt, server) = server();
     mount(&rt, &server, rules_reply(&good_reply()));
     home.store_demo_of("ann");
-    let out = home
-        .whereto()
-        .arg("chat")
-        .arg("--scene")
-        .arg(&home.scene)
-        .args(["--user", "ann", "--embed", "lexical"])
-        .args(refs(&llm_args(&server, "rules-chat")))
-        .write_stdin("quit\n")
-        .output()
-        .unwrap();
-    let text = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let text = home.chat("ann", &llm_args(&server, "rules-chat"), "quit\n");
     assert_eq!(
         text.matches(&format!("Note: your rules, as the LLM read them: {RULES}"))
             .count(),
@@ -519,22 +518,7 @@ fn undoing_a_demonstration_in_chat_shows_the_rules_read_again() {
     )
     .unwrap();
     home.add_demo("ann", &duck);
-    let out = home
-        .whereto()
-        .arg("chat")
-        .arg("--scene")
-        .arg(&home.scene)
-        .args(["--user", "ann", "--embed", "lexical"])
-        .args(refs(&llm_args(&server, "rules-undo")))
-        .write_stdin("undo\nquit\n")
-        .output()
-        .unwrap();
-    let text = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let text = home.chat("ann", &llm_args(&server, "rules-undo"), "undo\nquit\n");
     let first = text
         .find(&format!(
             "Note: your rules, as the LLM read them: {DUCK_RULES}"

@@ -408,6 +408,16 @@ fn assert_mentions(msg: &str, parts: &[&str]) {
     }
 }
 
+/// The index of object `id` in a scene file's `objects`.
+fn object_at(v: &Value, id: &str) -> usize {
+    v["objects"]
+        .as_array()
+        .expect("objects")
+        .iter()
+        .position(|o| o["id"] == id)
+        .unwrap_or_else(|| panic!("no object {id}"))
+}
+
 fn find_commonsense(v: &Value, o: &str, r: &str) -> usize {
     v["commonsense"]
         .as_array()
@@ -500,12 +510,7 @@ fn missing_commonsense_pair_is_rejected() {
 #[test]
 fn object_too_large_for_every_slot_is_rejected() {
     let mut v = kitchen_value();
-    let i = v["objects"]
-        .as_array()
-        .expect("objects")
-        .iter()
-        .position(|o| o["id"] == "bananas")
-        .expect("bananas");
+    let i = object_at(&v, "bananas");
     v["objects"][i]["size"] = json!([2.5, 2.0, 0.1]);
     assert_mentions(
         &load_err(&v),
@@ -519,12 +524,7 @@ fn object_too_large_for_every_slot_is_rejected() {
 #[test]
 fn a_folded_size_is_validated_and_can_make_an_object_fit() {
     let v = kitchen_value();
-    let i = v["objects"]
-        .as_array()
-        .expect("objects")
-        .iter()
-        .position(|o| o["id"] == "bananas")
-        .expect("bananas");
+    let i = object_at(&v, "bananas");
     for bad in [
         json!([0.0, 0.1, 0.1]),
         json!([0.1, -1.0, 0.1]),
