@@ -3,8 +3,8 @@
 //! model, prompt hash). On any failure the cached or curated priors are returned with
 //! the error, so planning proceeds and the caller can tell the person.
 
-use super::cache::{PriorCache, cache_key};
-use super::client::{ChatBackend, hex_sha256};
+use super::cache::{CachedRequest, PriorCache};
+use super::client::ChatBackend;
 use super::json::{FormatMode, json_messages, json_request};
 use super::prompt::{COMMONSENSE_TEMPLATE, Template, data_json, render};
 use crate::scene::Scene;
@@ -475,22 +475,16 @@ pub fn derive_priors(
     let schema = reply_schema();
     let (system, user) = commonsense_prompt(scene, opts.arrangement.as_deref());
     let messages = json_messages(&system, &user, &schema);
-    let base_url = backend.base_url().to_string();
     let model = backend.model().to_string();
-    let hashed = json!({"model": model, "messages": messages, "schema": schema});
-    let prompt_hash = hex_sha256(hashed.to_string().as_bytes());
-    let key = cache_key(&base_url, &model, &prompt_hash);
-    outcome.base_url = Some(base_url.clone());
-    outcome.prompt_hash = Some(prompt_hash.clone());
+    let req = CachedRequest::new(backend.base_url(), &model, None, &messages, &schema);
+    outcome.base_url = Some(req.base_url.clone());
+    outcome.prompt_hash = Some(req.prompt_hash.clone());
 
     let from_cache = |outcome: &mut PriorsOutcome| -> bool {
-        let Some(text) = cache.get(&key) else {
+        let Some(cached) = req.cached(cache) else {
             return false;
         };
-        let parsed = serde_json::from_str::<Value>(&text)
-            .map_err(|e| e.to_string())
-            .and_then(|v| validate_reply(&v, scene));
-        match parsed {
+        match cached.and_then(|v| validate_reply(&v, scene)) {
             Ok((entries, malformed)) => {
                 let (scores, from_llm, warnings) = merge(scene, &entries, malformed);
                 outcome.scores = scores;
@@ -525,15 +519,7 @@ pub fn derive_priors(
     match result {
         Ok(((value, (entries, malformed)), warnings, meta)) => {
             let (scores, from_llm, merge_warnings) = merge(scene, &entries, malformed);
-            let request = serde_json::to_string(&messages).unwrap_or_default();
-            cache.put(
-                &key,
-                &base_url,
-                &model,
-                &prompt_hash,
-                &request,
-                &value.to_string(),
-            );
+            req.store(cache, &value);
             outcome.scores = scores;
             outcome.from_llm = from_llm;
             outcome.source = PriorSource::Llm;

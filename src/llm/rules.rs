@@ -9,8 +9,8 @@
 //! placements). Never fails: on an LLM failure the outcome carries the error and no
 //! rules. The core's [`crate::learn::rules`] does the conditioning.
 
-use super::cache::{PriorCache, cache_key};
-use super::client::{ChatBackend, hex_sha256};
+use super::cache::{CachedRequest, PriorCache};
+use super::client::ChatBackend;
 use super::json::{FormatMode, json_messages, json_request};
 use super::prompt::{RULES_TEMPLATE, Template, data_json, render};
 use crate::learn::Demonstration;
@@ -291,17 +291,16 @@ pub fn derive_rules(
     let schema = reply_schema();
     let (system, user) = rules_prompt(scene, demo);
     let messages = json_messages(&system, &user, &schema);
-    let base_url = backend.base_url().to_string();
-    let hashed =
-        json!({"task": SCHEMA_NAME, "model": model, "messages": messages, "schema": schema});
-    let prompt_hash = hex_sha256(hashed.to_string().as_bytes());
-    let key = cache_key(&base_url, &model, &prompt_hash);
+    let req = CachedRequest::new(
+        backend.base_url(),
+        &model,
+        Some(SCHEMA_NAME),
+        &messages,
+        &schema,
+    );
 
-    if let Some(text) = cache.get(&key) {
-        let parsed = serde_json::from_str::<Value>(&text)
-            .map_err(|e| e.to_string())
-            .and_then(|v| validate_reply(&v));
-        match parsed {
+    if let Some(cached) = req.cached(cache) {
+        match cached.and_then(|v| validate_reply(&v)) {
             Ok(raw) => {
                 let (implied, warnings) = check(scene, demo, &raw);
                 outcome.rules = Some(raw.rules);
@@ -321,15 +320,7 @@ pub fn derive_rules(
     });
     match result {
         Ok(((value, raw), warnings, meta)) => {
-            let request = serde_json::to_string(&messages).unwrap_or_default();
-            cache.put(
-                &key,
-                &base_url,
-                &model,
-                &prompt_hash,
-                &request,
-                &value.to_string(),
-            );
+            req.store(cache, &value);
             let (implied, check_warnings) = check(scene, demo, &raw);
             outcome.rules = Some(raw.rules);
             outcome.implied = implied;
