@@ -14,17 +14,7 @@ use wiremock::{Mock, ResponseTemplate};
 
 /// The binary with a clean LLM environment and a fresh database under `home`.
 fn whereto(home: &std::path::Path) -> Command {
-    let mut c = Command::cargo_bin("whereto").unwrap();
-    for k in [
-        "OPENAI_API_KEY",
-        "OPENAI_BASE_URL",
-        "WHERETO_LLM",
-        "WHERETO_LLM_MODEL",
-        "WHERETO_LLM_TIMEOUT",
-        "WHERETO_CONFIG",
-    ] {
-        c.env_remove(k);
-    }
+    let mut c = whereto_without_llm_env();
     c.env("XDG_CONFIG_HOME", home);
     c.env("WHERETO_DB", home.join("whereto.db"));
     c.env("XDG_DATA_HOME", home);

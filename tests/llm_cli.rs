@@ -15,17 +15,7 @@ const SCENE: &str = "tests/fixtures/kitchen_scene.json";
 
 /// The binary with a clean LLM environment (no user config, no keys).
 fn whereto(config_home: &std::path::Path) -> Command {
-    let mut c = Command::cargo_bin("whereto").unwrap();
-    for k in [
-        "OPENAI_API_KEY",
-        "OPENAI_BASE_URL",
-        "WHERETO_LLM",
-        "WHERETO_LLM_MODEL",
-        "WHERETO_LLM_TIMEOUT",
-        "WHERETO_CONFIG",
-    ] {
-        c.env_remove(k);
-    }
+    let mut c = whereto_without_llm_env();
     c.env("XDG_CONFIG_HOME", config_home);
     // A fresh database (and so a fresh LLM cache) per test.
     c.env("WHERETO_DB", config_home.join("whereto.db"));

@@ -8,8 +8,7 @@
 
 mod common;
 
-use assert_cmd::cargo::cargo_bin_cmd;
-use common::llm::{completion, server};
+use common::llm::{completion, server, whereto_without_llm_env};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 use wiremock::matchers::{body_string_contains, method};
@@ -106,18 +105,8 @@ impl Home {
 
     /// The binary with a clean LLM environment, this home's database and config.
     fn whereto(&self) -> assert_cmd::Command {
-        let mut c = cargo_bin_cmd!("whereto");
-        for k in [
-            "OPENAI_API_KEY",
-            "OPENAI_BASE_URL",
-            "WHERETO_LLM",
-            "WHERETO_LLM_MODEL",
-            "WHERETO_LLM_TIMEOUT",
-            "WHERETO_CONFIG",
-            "WHERETO_DB",
-        ] {
-            c.env_remove(k);
-        }
+        let mut c = whereto_without_llm_env();
+        c.env_remove("WHERETO_DB");
         c.env("XDG_CONFIG_HOME", self.path())
             .env("XDG_DATA_HOME", self.path())
             .arg("--db")

@@ -7,6 +7,26 @@ use whereto::llm::{HttpBackend, LlmConfig};
 use whereto::scene::Scene;
 use wiremock::MockServer;
 
+/// The environment that points whereto at an LLM (keys, server, model, timeout, config
+/// file): a test removes it so that it sees only what it sets itself.
+pub const LLM_ENV: [&str; 6] = [
+    "OPENAI_API_KEY",
+    "OPENAI_BASE_URL",
+    "WHERETO_LLM",
+    "WHERETO_LLM_MODEL",
+    "WHERETO_LLM_TIMEOUT",
+    "WHERETO_CONFIG",
+];
+
+/// The binary without [`LLM_ENV`].
+pub fn whereto_without_llm_env() -> assert_cmd::Command {
+    let mut c = assert_cmd::cargo::cargo_bin_cmd!("whereto");
+    for k in LLM_ENV {
+        c.env_remove(k);
+    }
+    c
+}
+
 /// A runtime for wiremock (its servers run on their own thread; the runtime only drives
 /// setup), and a started server.
 pub fn server() -> (tokio::runtime::Runtime, MockServer) {

@@ -318,9 +318,17 @@ mod tests {
     use crate::learn::{Demonstration, personalize};
 
     fn kitchen() -> Scene {
-        crate::scene::reference("kitchen")
-            .expect("a reference scene")
-            .expect("it loads")
+        crate::scene::loaded_reference("kitchen")
+    }
+
+    /// A demonstration of the kitchen: the bananas in the drawers.
+    fn bananas_in_the_drawers(base: &Scene) -> Demonstration {
+        Demonstration::parse(
+            r#"{"placements": [{"object": "bananas", "receptacle": "drawers"}]}"#,
+            base,
+            "t",
+        )
+        .expect("parses")
     }
 
     fn idx(scene: &Scene, id: &str) -> (usize, usize) {
@@ -356,12 +364,7 @@ mod tests {
         let (apples, _) = idx(&base, "apples");
         let (bananas, _) = idx(&base, "bananas");
         let (_, drawers) = idx(&base, "drawers");
-        let demo = Demonstration::parse(
-            r#"{"placements": [{"object": "bananas", "receptacle": "drawers"}]}"#,
-            &base,
-            "t",
-        )
-        .expect("parses");
+        let demo = bananas_in_the_drawers(&base);
         let sim = only_alike(base.n_objects(), apples, bananas, 0.95);
         let (scene, _) = personalize(&base, &[demo], Some(&sim));
         assert_ne!(
@@ -391,12 +394,7 @@ mod tests {
     fn shown_objects_keep_their_own_commonsense() {
         let base = kitchen();
         let (bananas, _) = idx(&base, "bananas");
-        let demo = Demonstration::parse(
-            r#"{"placements": [{"object": "bananas", "receptacle": "drawers"}]}"#,
-            &base,
-            "t",
-        )
-        .expect("parses");
+        let demo = bananas_in_the_drawers(&base);
         let sim = only_alike(base.n_objects(), 0, 1, 0.0);
         let (scene, _) = personalize(&base, &[demo], Some(&sim));
         for r in 0..base.n_receptacles() {

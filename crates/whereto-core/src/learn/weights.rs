@@ -160,9 +160,7 @@ mod tests {
     use super::*;
 
     fn kitchen() -> Scene {
-        crate::scene::reference("kitchen")
-            .expect("a reference scene")
-            .expect("it loads")
+        crate::scene::loaded_reference("kitchen")
     }
 
     #[test]

@@ -358,13 +358,13 @@ mod tests {
     use super::*;
 
     fn kitchen() -> Scene {
-        crate::scene::reference("kitchen").unwrap().unwrap()
+        crate::scene::loaded_reference("kitchen")
     }
 
     #[test]
     fn reference_scenes_have_real_geometry_and_names_only_do_not() {
         assert!(has_real_geometry(&kitchen()));
-        let living = crate::scene::reference("living_room").unwrap().unwrap();
+        let living = crate::scene::loaded_reference("living_room");
         assert!(has_real_geometry(&living));
         // Every surface at the same spot: no real geometry.
         let mut file = kitchen().file.clone();
@@ -435,7 +435,7 @@ mod tests {
 
     #[test]
     fn living_room_reads_its_reach_model() {
-        let living = crate::scene::reference("living_room").unwrap().unwrap();
+        let living = crate::scene::loaded_reference("living_room");
         let p = Picture::new(&living, &[]);
         assert_eq!(p.reach, [0.4, 1.35]);
     }

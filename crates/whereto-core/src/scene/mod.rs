@@ -28,6 +28,8 @@ pub use error::SceneError;
 pub use geometry::{Cell, Shape, Slot, orientation, reach_accessibility, shape_in};
 pub use model::{Access, SceneFile};
 pub use objects::{AccessibilitySource, Object, Receptacle, Surface};
+#[cfg(test)]
+pub(crate) use reference::loaded_reference;
 pub use reference::{REFERENCE_SCENES, not_found, reference};
 pub use room::Scene;
 pub use validate::{

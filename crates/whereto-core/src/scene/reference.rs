@@ -21,6 +21,12 @@ pub fn reference(id: &str) -> Option<Result<Scene, SceneError>> {
         .map(|(id, text)| from_json_str(text, &format!("embedded:{id}")))
 }
 
+/// A reference scene that must load (for the core's unit tests).
+#[cfg(test)]
+pub(crate) fn loaded_reference(id: &str) -> Scene {
+    reference(id).expect("a reference scene").expect("it loads")
+}
+
 /// The error for a name that is neither a reference scene nor a file.
 pub fn not_found(name: &str) -> SceneError {
     SceneError::NotFound {
