@@ -256,29 +256,25 @@ impl Session {
     /// Replace the commonsense priors with the language model's (asked once per scene
     /// and model; answers are cached in `store`), with a notice when it could not be used
     /// and what was used instead: the same step for `plan --llm`, `chat --llm` and
-    /// `tui --llm`. The demonstrations are learned from again on the new priors.
-    pub fn derive_llm_priors(&mut self, backend: &dyn crate::llm::ChatBackend, store: &Store) {
+    /// `tui --llm`. From then on [`Session::learn`] also asks `backend` for the person's
+    /// rules; the demonstrations are learned from again on the new priors (and rules).
+    pub fn derive_llm_priors(&mut self, backend: crate::llm::SharedBackend, store: &Store) {
         let opts = crate::llm::PriorsOptions {
             refresh: false,
             arrangement: None,
         };
-        let outcome = crate::llm::derive_priors(self.priors_scene(), Some(backend), store, &opts);
+        let outcome = crate::llm::derive_priors(self.priors_scene(), Some(&backend), store, &opts);
+        self.llm = Some(backend);
         self.apply_priors(&outcome);
         if !self.demonstrations.is_empty() {
             self.learn(Some(store));
         }
     }
 
-    /// Let [`Session::learn`] ask `backend` for the person's rules (the next time it
-    /// runs); `None` stops it asking.
-    pub fn set_llm(&mut self, backend: Option<crate::llm::SharedBackend>) {
-        self.llm = backend;
-    }
-
     /// Learn from the session's demonstrations: personal priors blended with the room's
     /// (generalising to the objects not shown by the similarity of their descriptions),
     /// and — when nobody's weights were given — the weights under which the demonstration
-    /// is closest to optimal. With an LLM set ([`Session::set_llm`]), the LLM also reads
+    /// is closest to optimal. With an LLM set ([`Session::derive_llm_priors`]), the LLM also reads
     /// the examples and writes the person's rules, which are shown (a notice) and
     /// condition the commonsense of the objects not shown; its answer is cached in
     /// `store` when there is one. Idempotent: the population priors are kept aside.

@@ -176,8 +176,7 @@ pub fn apply_llm(
     };
     let store = open_store(db)?;
     let shared = whereto::llm::SharedBackend::new(backend);
-    session.set_llm(Some(shared.clone()));
-    session.derive_llm_priors(&shared, &store);
+    session.derive_llm_priors(shared.clone(), &store);
     Ok(Some(Box::new(shared)))
 }
 

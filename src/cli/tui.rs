@@ -107,8 +107,7 @@ pub fn run(args: &TuiArgs, db: &Path) -> Result<()> {
                 // One backend: the priors, the person's rules when the session learns from
                 // demonstrations (here and after "Show me"), and the chat's intents.
                 let shared = whereto::llm::SharedBackend::new(b);
-                session.set_llm(Some(shared.clone()));
-                session.derive_llm_priors(&shared, &store);
+                session.derive_llm_priors(shared.clone(), &store);
                 Box::new(whereto::llm::LlmIntent::new(Box::new(shared)))
                     as Box<dyn whereto::dialogue::IntentModel>
             })
