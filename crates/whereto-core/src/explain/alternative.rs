@@ -183,19 +183,13 @@ fn why_not_fit(scene: &Scene, object: usize, receptacle: usize) -> String {
     let rec = &scene.receptacles[receptacle];
     // The shapes it can take: as it is, and folded (soft goods).
     let shapes: Vec<[f64; 3]> = std::iter::once(o.size).chain(o.folded).collect();
-    let footprint_fits = |size: [f64; 3], cell: [f64; 2]| {
-        const E: f64 = 1e-9;
-        let [w, d, _] = size;
-        (w <= cell[0] + E && d <= cell[1] + E) || (d <= cell[0] + E && w <= cell[1] + E)
-    };
     // The lowest height among the shapes whose footprint fits some spot there.
     let lowest = shapes
         .iter()
         .filter(|&&size| {
-            scene
-                .slots
-                .iter()
-                .any(|s| s.receptacle == receptacle && footprint_fits(size, s.cell))
+            scene.slots.iter().any(|s| {
+                s.receptacle == receptacle && crate::scene::orientation(size, s.cell).is_some()
+            })
         })
         .map(|size| size[2])
         .fold(None, |acc: Option<f64>, h| {

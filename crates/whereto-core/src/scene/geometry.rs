@@ -112,26 +112,16 @@ pub fn shape_in(
     block: [f64; 2],
     clearance: Option<f64>,
 ) -> Option<Shape> {
-    let tall = |h: f64| clearance.is_some_and(|c| h > c + EPS);
-    let as_is = (!tall(size[2]))
-        .then(|| orientation(size, block))
-        .flatten()
-        .map(|rotated| Shape {
+    let take = |size: [f64; 3], folded: bool| {
+        let tall = clearance.is_some_and(|c| size[2] > c + EPS);
+        let rotated = orientation(size, block).filter(|_| !tall)?;
+        Some(Shape {
             size,
-            folded: false,
+            folded,
             rotated,
-        });
-    as_is.or_else(|| {
-        let f = folded?;
-        (!tall(f[2]))
-            .then(|| orientation(f, block))
-            .flatten()
-            .map(|rotated| Shape {
-                size: f,
-                folded: true,
-                rotated,
-            })
-    })
+        })
+    };
+    take(size, false).or_else(|| take(folded?, true))
 }
 
 /// The orientation of an object's footprint in a block of size `block`: `Some(false)` as
