@@ -440,7 +440,7 @@ mod tests {
             let sum: f64 = p.iter().sum();
             assert!((sum - 1.0).abs() < 1e-9, "object {o}: {sum}");
             for (r, &x) in p.iter().enumerate() {
-                let fits = base.fits[o].iter().any(|&s| base.slots[s].receptacle == r);
+                let fits = base.fits_in(o, r);
                 assert!(fits || x == 0.0, "object {o} does not fit {r}");
             }
         }

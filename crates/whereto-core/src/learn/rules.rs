@@ -31,16 +31,6 @@ pub const KAPPA_RULES: f64 = 1.0;
 /// prefix).
 pub const MAX_NOTE_CHARS: usize = 80;
 
-/// Does object `o` fit somewhere in receptacle `r`?
-fn fits(scene: &Scene, o: usize, r: usize) -> bool {
-    scene
-        .fits
-        .get(o)
-        .into_iter()
-        .flatten()
-        .any(|&s| scene.slots.get(s).is_some_and(|slot| slot.receptacle == r))
-}
-
 /// The row `c` shrunk toward the one-hot row of `r_hat` with strength `kappa` (see the
 /// module documentation). `kappa` below 0 or not finite counts as 0 (nothing changes).
 pub fn shrink_toward(c: &[f64], r_hat: usize, kappa: f64) -> Vec<f64> {
@@ -153,7 +143,7 @@ pub fn condition_on_rules(
             continue;
         }
         // Shown objects keep what the person did; an object not in `shown` was not shown.
-        if shown.get(o).copied().flatten().is_some() || !fits(scene, o, r_hat) {
+        if shown.get(o).copied().flatten().is_some() || !scene.fits_in(o, r_hat) {
             continue;
         }
         let row: Vec<f64> = (0..m).map(|r| scene.commonsense_score(o, r)).collect();

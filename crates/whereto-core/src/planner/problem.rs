@@ -110,10 +110,7 @@ impl<'a> Problem<'a> {
     ) -> Result<Problem<'a>, PlanError> {
         let n = scene.n_objects();
         for &(o, r) in &constraints.pins {
-            let fits_there = scene.fits[o]
-                .iter()
-                .any(|&s| scene.slots[s].receptacle == r);
-            if !fits_there {
+            if !scene.fits_in(o, r) {
                 return Err(PlanError::PinImpossible {
                     object: scene.objects[o].name.clone(),
                     receptacle: scene.receptacles[r].name.clone(),

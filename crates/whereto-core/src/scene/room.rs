@@ -58,6 +58,15 @@ impl Scene {
     pub fn slots_overlap(&self, a: usize, b: usize) -> bool {
         self.slots[a].overlaps(&self.slots[b])
     }
+    /// Does object `object` fit some slot of receptacle `receptacle`? (`false` for ids out
+    /// of range.)
+    pub fn fits_in(&self, object: usize, receptacle: usize) -> bool {
+        self.fits.get(object).into_iter().flatten().any(|&s| {
+            self.slots
+                .get(s)
+                .is_some_and(|slot| slot.receptacle == receptacle)
+        })
+    }
     /// Is object `object` turned by 90° in slot `slot` (its footprint's w along the
     /// surface's y axis)? `None` when it does not fit there.
     pub fn rotated(&self, object: usize, slot: usize) -> Option<bool> {
