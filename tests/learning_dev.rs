@@ -6,7 +6,10 @@
 //!
 //! 1. personal arrangements of the two reference scenes (`tests/learning/personas.json`,
 //!    written for this set): several seeded half/half splits per person;
-//! 2. few-example sorting rooms given as names-only scenes (`tests/learning/sorting.json`);
+//! 2. few-example sorting rooms given as names-only scenes: with receptacle names that
+//!    tell the rule (`tests/learning/sorting.json`: "paper bin", "shoe rack") and with
+//!    plain ones that do not (`tests/learning/sorting_generic.json`: "drawer", "left
+//!    bin"), where only the examples carry it;
 //! 3. rooms from Housekeep's annotations (`../shared/datasets/housekeep/`): per room, the
 //!    categories with a clear most-voted receptacle, half shown; with and without
 //!    Housekeep's votes in the commonsense prior (with them it is partly circular: the
@@ -228,11 +231,12 @@ fn names_scene(v: &Value, housekeep: bool) -> Scene {
     whereto::scenes::scene_with(v, "dev-set", housekeep).expect("a names-only scene")
 }
 
-fn sorting() -> (Tally, Tally) {
-    let text = std::fs::read_to_string("tests/learning/sorting.json").expect("sorting.json");
-    let data: Value = serde_json::from_str(&text).expect("sorting.json is JSON");
+/// The sorting rooms of `tests/learning/{file}`.
+fn sorting(file: &str, what: &str) -> (Tally, Tally) {
+    let text = std::fs::read_to_string(format!("tests/learning/{file}")).expect(file);
+    let data: Value = serde_json::from_str(&text).expect("a sorting file is JSON");
     let (mut with, mut without) = (Tally::default(), Tally::default());
-    println!("\n  few-example sorting rooms (names-only): with / without");
+    println!("\n  few-example sorting rooms ({what}): with / without");
     for room in data["rooms"].as_array().expect("rooms") {
         let scene = names_scene(&room["scene"], true);
         let (examples, unseen) = (map_of(&room["examples"]), map_of(&room["unseen"]));
@@ -355,7 +359,8 @@ fn development_set() {
     let model = local_model();
     println!("\n  sentence embeddings: {}", backend());
     let (p_with, p_without) = personas();
-    let (s_with, s_without) = sorting();
+    let (s_with, s_without) = sorting("sorting.json", "names-only, telling names");
+    let (g_with, g_without) = sorting("sorting_generic.json", "names-only, plain names");
     let hk = housekeep();
 
     // A demonstration must help, whatever the backend.
@@ -371,6 +376,12 @@ fn development_set() {
         s_with.rate(),
         s_without.rate()
     );
+    assert!(
+        g_with.rate() > g_without.rate() + 0.1,
+        "sorting with plain names: demo {:.3} vs none {:.3}",
+        g_with.rate(),
+        g_without.rate()
+    );
     if let Some(t) = hk {
         assert!(
             t[2].rate() > t[3].rate(),
@@ -380,7 +391,16 @@ fn development_set() {
         );
     }
     // Floors well below the figures measured with each backend.
-    let (p_floor, s_floor) = if model { (0.52, 0.75) } else { (0.42, 0.33) };
+    let (p_floor, s_floor, g_floor) = if model {
+        (0.52, 0.75, 0.78)
+    } else {
+        (0.42, 0.33, 0.45)
+    };
+    assert!(
+        g_with.rate() >= g_floor,
+        "sorting with plain names {:.3} < {g_floor}",
+        g_with.rate()
+    );
     assert!(
         p_with.rate() >= p_floor,
         "personas {:.3} < {p_floor}",
