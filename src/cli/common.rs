@@ -106,6 +106,21 @@ impl Target {
 }
 
 /// What the weights were resolved from, for display.
+/// The `--scene` argument as the person gave it, for a command line to copy: a
+/// reference scene's name or a file's path (single-quoted when the shell would split or
+/// expand it; control characters removed).
+pub fn scene_for_hint(scene_arg: &str) -> String {
+    let s = whereto::text::sanitize_line(scene_arg);
+    if !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "_./-".contains(c))
+    {
+        s
+    } else {
+        format!("'{}'", s.replace('\'', "'\\''"))
+    }
+}
+
 pub fn describe_source(w: &WeightArgs) -> String {
     if let Some(u) = &w.user {
         format!("user {u}")

@@ -33,6 +33,8 @@ pub struct LearnArgs {
 struct Report {
     user: String,
     scene: String,
+    /// The `--scene` argument, for the commands it suggests.
+    scene_hint: String,
     n_objects: usize,
     sources: String,
     shown: usize,
@@ -102,6 +104,7 @@ fn learn(store: &Store, user: &str, scene_arg: &str) -> Result<Report> {
     Ok(Report {
         user: user.to_string(),
         scene: scene_id,
+        scene_hint: super::common::scene_for_hint(scene_arg),
         n_objects,
         sources,
         shown,
@@ -182,7 +185,7 @@ fn print(r: &Report, out: &mut dyn Write) -> Result<()> {
         writeln!(
             out,
             "\nto plan with the learned weights: say \"use what you learned\" in `whereto chat --user {user} --scene {}`, or `whereto profile set-weights {user} {s:.2},{h:.2},{se:.2},{c:.2} --scene {}`",
-            r.scene, r.scene
+            r.scene_hint, r.scene
         )?;
     }
     Ok(())
