@@ -558,3 +558,103 @@ fn every_session_of_the_person_has_their_demonstrations() {
     let nobody = Session::open("kitchen", Whose::Default, None).unwrap();
     assert!(nobody.demonstrations.is_empty());
 }
+
+/// TidyBot's light/dark rule through the binary: a names-only closet whose receptacles'
+/// names say nothing of the rule, two light and two dark examples, and the unshown
+/// clothes follow their shade, with explanations that say so. Lexical embeddings, so
+/// the figure does not depend on the model installed.
+#[test]
+fn a_rule_by_shade_generalises_and_is_cited() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    let scene = write(
+        dir.path(),
+        "closet.json",
+        &json!({"id": "closet", "receptacles": ["drawer", "closet"], "objects": [
+            "yellow shirt", "white socks", "dark purple shirt", "black shirt",
+            "cream sweater", "light blue blouse", "navy jeans", "charcoal hoodie"]}),
+    );
+    let demo = write(
+        dir.path(),
+        "shown.json",
+        &json!({"scene": "closet", "placements": [
+            {"object": "yellow shirt", "receptacle": "drawer"},
+            {"object": "white socks", "receptacle": "drawer"},
+            {"object": "dark purple shirt", "receptacle": "closet"},
+            {"object": "black shirt", "receptacle": "closet"}]}),
+    );
+    let plan = |extra: &[&str]| -> Value {
+        let mut args = vec!["plan", "--scene", s(&scene), "--json"];
+        args.extend_from_slice(extra);
+        let out = common::whereto(&db)
+            .env("WHERETO_EMBED", "lexical")
+            .args(&args)
+            .output()
+            .expect("runs");
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let p = plan(&["--demo", s(&demo)]);
+    let placed = |p: &Value, object: &str| -> (String, String) {
+        let x = p["placements"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|x| x["object"] == object)
+            .unwrap_or_else(|| panic!("{object} placed"));
+        (
+            x["receptacle"].as_str().unwrap().to_string(),
+            x["explanation"].as_str().unwrap().to_string(),
+        )
+    };
+    for (object, light) in [
+        ("cream_sweater", true),
+        ("light_blue_blouse", true),
+        ("navy_jeans", false),
+        ("charcoal_hoodie", false),
+    ] {
+        let (r, why) = placed(&p, object);
+        assert_eq!(
+            r,
+            if light { "drawer" } else { "closet" },
+            "{object}: {why}"
+        );
+        assert!(
+            why.contains("you sort by how light or dark things are"),
+            "{object}: {why}"
+        );
+    }
+    // Without the examples, nothing says so.
+    let none = plan(&[]);
+    let (_, why) = placed(&none, "navy_jeans");
+    assert!(!why.contains("light or dark"), "{why}");
+    // Stored for a person, the hints name the scene file, and `learn` shows the rule.
+    new_user(&db, "ann");
+    let added = ok(
+        &db,
+        &[
+            "demo",
+            "add",
+            "--user",
+            "ann",
+            "--scene",
+            s(&scene),
+            s(&demo),
+        ],
+    );
+    let hint = format!("`whereto plan --user ann --scene {}`", s(&scene));
+    assert!(added.contains(&hint), "{added}");
+    let learned = ok(&db, &["learn", "--user", "ann", "--scene", s(&scene)]);
+    assert!(
+        learned.contains("sorting by how light or dark things are: posterior"),
+        "{learned}"
+    );
+    assert!(
+        learned.contains(&format!("`whereto chat --user ann --scene {}`", s(&scene))),
+        "{learned}"
+    );
+}

@@ -23,6 +23,11 @@
 //!   name keeps "boots" off the sock drawer although boots are nearer socks than
 //!   trainers).
 //!
+//! - when the person's examples show that they sort by **colour** ([`ColourRule`]: how
+//!   light or dark things are, or their colour, explains the examples better than what
+//!   they are), the colour expert's P_colour is mixed into P_r below with weight π, the
+//!   rule's posterior, and π joins the evidence e.
+//!
 //! The experts multiply, each with a floor so that none vetoes alone:
 //! `P_r ∝ (c(o, r) + 0.05) · (0.1 + Q_r)^[m ≥ MIN] · (0.2 + T_r)^(κ_a·min(A, 1))` (without
 //! receptacle cosines, `0.1 + S_r` stands for `0.1 + Q_r`), with κ_a = [`KAPPA_ANALOGY`]. The commonsense score becomes
@@ -42,6 +47,7 @@ use crate::scene::Scene;
 use crate::scene::names_only::sigma_from_cosine;
 use nalgebra::Vector3;
 
+use super::colour::ColourRule;
 use super::similarity::Similarity;
 
 /// Shrinkage of the commonsense score and of v* toward the similar shown objects.
@@ -185,18 +191,20 @@ impl Prototypes {
 
 /// Condition the f1 and f4 priors of the objects not shown (`shown[o] == None`) on the
 /// shown ones; `points[j]`: where shown object j was put. Returns how many objects
-/// changed.
+/// changed, and the colour rule when the examples had one to weigh.
 pub fn condition_unshown(
     scene: &mut Scene,
     base: &Scene,
     shown: &[Option<usize>],
     points: &[Option<Vector3<f64>>],
     similarity: Option<&Similarity>,
-) -> usize {
+) -> (usize, Option<ColourRule>) {
     let n = base.n_objects();
     let m_r = base.n_receptacles();
     let profiles = choice_profiles(base);
     let prototypes = similarity.and_then(|sim| Prototypes::new(sim, shown, m_r));
+    let names: Vec<&str> = base.objects.iter().map(|x| x.name.as_str()).collect();
+    let by_colour = ColourRule::learn(&names, shown, m_r, similarity);
     let mut changed = 0;
     for o in (0..n).filter(|&o| shown[o].is_none()) {
         // Per receptacle: the most similar shown object put there (S_r), and the analogy
@@ -234,7 +242,10 @@ pub fn condition_unshown(
         let m = best.iter().map(|b| b.0).fold(0.0, f64::max);
         let s_evidence = if m >= MIN_EVIDENCE { 1.0 } else { 0.0 };
         let a_total: f64 = analog.iter().map(|a| a.0).sum();
-        if s_evidence == 0.0 && a_total < MIN_EVIDENCE {
+        let colour = by_colour
+            .as_ref()
+            .and_then(|rule| Some((rule, rule.predict(names[o])?)));
+        if s_evidence == 0.0 && a_total < MIN_EVIDENCE && colour.is_none() {
             continue;
         }
         // A product of experts: the population's score, the similar shown objects and the
@@ -261,12 +272,16 @@ pub fn condition_unshown(
                     * (FLOOR_ANALOGY + t).powf(KAPPA_ANALOGY * a_strength)
             })
             .collect();
+        let (post, colour_strength) = match &colour {
+            Some((rule, (p, _))) => (rule.mix(&post, p), rule.strength()),
+            None => (post, 0.0),
+        };
         let top = post.iter().cloned().fold(0.0, f64::max);
         if top <= 0.0 {
             continue;
         }
         // Blend into the commonsense score by the strength of the evidence.
-        let e = s_evidence * m + KAPPA_ANALOGY * a_strength;
+        let e = s_evidence * m + KAPPA_ANALOGY * a_strength + colour_strength;
         let lambda = e / (e + KAPPA_COMMONSENSE);
         let row: Vec<f64> = (0..m_r)
             .map(|r| {
@@ -282,14 +297,31 @@ pub fn condition_unshown(
             scene.set_commonsense(o, r, c);
             scene.commonsense_notes.remove(&(o, r));
         }
-        // The shown object that speaks for r̂: the most similar one, else the best analogy.
+        // The shown object that speaks for r̂: the one nearest in colour when the person
+        // sorts by colour, else the most similar one, else the best analogy.
         let (s_hat, j_sim) = best[r_hat];
-        let speaker = match j_sim.filter(|_| s_hat >= MIN_EVIDENCE) {
-            Some(j) => Some((
+        let by_shade = colour
+            .as_ref()
+            .filter(|(rule, _)| rule.strength() > 0.5)
+            .and_then(|(rule, (_, nearest))| Some((rule, nearest[r_hat]?)));
+        let speaker = match (by_shade, j_sim.filter(|_| s_hat >= MIN_EVIDENCE)) {
+            (Some((rule, j)), _) => Some((
+                j,
+                format!(
+                    "like the {}, which you put there: you sort by {}",
+                    base.objects[j].name,
+                    if rule.by_lightness() {
+                        "how light or dark things are"
+                    } else {
+                        "colour"
+                    }
+                ),
+            )),
+            (None, Some(j)) => Some((
                 j,
                 format!("like the {}, which you put there", base.objects[j].name),
             )),
-            None => analog[r_hat].1.map(|j| {
+            (None, None) => analog[r_hat].1.map(|j| {
                 (
                     j,
                     format!(
@@ -309,7 +341,7 @@ pub fn condition_unshown(
             }
         }
     }
-    changed
+    (changed, by_colour)
 }
 
 #[cfg(test)]

@@ -5,6 +5,7 @@
 //! population evidence for rooms given as a list of names. [`rules`] conditions the
 //! objects not shown on the person's rules, as an LLM read them from the demonstration.
 
+pub mod colour;
 pub mod demo;
 pub mod generalise;
 pub mod housekeep;

@@ -177,12 +177,15 @@ pub fn personalize(
 
     // f1 and f4 of the objects not shown, conditioned on the similar shown ones.
     {
-        let changed =
+        let (changed, colour) =
             super::generalise::condition_unshown(&mut scene, base, &shown, &points, similarity);
         provenance.push(format!(
             "commonsense and v* of {changed} object(s) not shown: shrunk toward where the most similar shown object went, kappa {}",
             super::generalise::KAPPA_COMMONSENSE
         ));
+        if let Some(rule) = colour {
+            provenance.push(rule.describe());
+        }
     }
 
     // α: where the most-used things went.

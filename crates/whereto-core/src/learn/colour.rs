@@ -1,0 +1,432 @@
+//! Sorting by colour: when the person's examples are explained better by how light or
+//! dark things are (or by their colour) than by what they are, the objects not shown
+//! follow the examples of their shade. "Yellow shirt and white socks in the drawer, dark
+//! purple shirt and black shirt in the closet" is TidyBot's light/dark rule; sentence
+//! embeddings of short names barely tell light from dark ("light blue" is nearer "dark
+//! purple" than "white" in all-MiniLM-L6-v2), so the colour is read from the name's words
+//! instead, as a point in CIELAB.
+//!
+//! **Colours.** A colour word that modifies the name (not its head noun: "orange" the
+//! fruit is no colour, "orange towel" is) is looked up in [`COLOURS`] (sRGB, the CSS
+//! Color Module's values where it names the colour) and becomes CIELAB (D65): L* is how
+//! light it is. "Light"/"pale"/"pastel" or "dark"/"deep" before it take CSS's shade
+//! where CSS has one ([`SHADES`]: "light blue" is `lightblue`), else move L* halfway
+//! toward white or black.
+//!
+//! **Which explanation.** Three hypotheses about the person's sorting compete on their
+//! own examples by leave-one-out: H₀ what things are (the kinship of their names,
+//! [`sigma_from_cosine`]), H₁ how light they are (a kernel exp(−ΔL*²/2τ₁²), τ₁ =
+//! [`TAU_LIGHTNESS`]) and H₂ their colour (exp(−ΔE²/2τ₂²), the CIE76 distance, τ₂ =
+//! [`TAU_COLOUR`]). Under each, an example's receptacle is predicted from the other
+//! coloured examples: P_h(r | o) ∝ ε + max_{j in r} k_h(o, j), ε = [`EPSILON`]. Only an
+//! example whose receptacle holds another coloured example is informative; with fewer
+//! than two of them, or the coloured examples all in one receptacle, colour says nothing.
+//! The posterior is π_h ∝ prior_h · Π P_h(r_j | j), with the priors [`PRIOR_NAMES`]
+//! against the two colour hypotheses: colour has to earn its place.
+//!
+//! An unshown object with a colour then gets P_colour(r) = (π₁P₁ + π₂P₂)/(π₁ + π₂),
+//! mixed into the learned distribution with weight π₁ + π₂ ([`ColourRule::mix`]).
+
+use crate::learn::similarity::Similarity;
+use crate::scene::names_only::sigma_from_cosine;
+
+/// Named colours (sRGB). From the CSS Color Module Level 4 keywords where it names the
+/// colour; burgundy, charcoal, cream and mustard, which it lacks, from their common web
+/// values. Words that are as often food or drink ("chocolate", "wine", "olive", "lemon")
+/// are left out: a "wine bottle" is not wine-coloured.
+pub const COLOURS: &[(&str, [u8; 3])] = &[
+    ("white", [255, 255, 255]),
+    ("black", [0, 0, 0]),
+    ("grey", [128, 128, 128]),
+    ("gray", [128, 128, 128]),
+    ("silver", [192, 192, 192]),
+    ("red", [255, 0, 0]),
+    ("crimson", [220, 20, 60]),
+    ("scarlet", [255, 36, 0]),
+    ("maroon", [128, 0, 0]),
+    ("burgundy", [128, 0, 32]),
+    ("pink", [255, 192, 203]),
+    ("orange", [255, 165, 0]),
+    ("yellow", [255, 255, 0]),
+    ("gold", [255, 215, 0]),
+    ("golden", [255, 215, 0]),
+    ("mustard", [225, 173, 1]),
+    ("cream", [255, 253, 208]),
+    ("ivory", [255, 255, 240]),
+    ("beige", [245, 245, 220]),
+    ("tan", [210, 180, 140]),
+    ("khaki", [240, 230, 140]),
+    ("brown", [150, 75, 0]),
+    ("green", [0, 128, 0]),
+    ("teal", [0, 128, 128]),
+    ("turquoise", [64, 224, 208]),
+    ("cyan", [0, 255, 255]),
+    ("blue", [0, 0, 255]),
+    ("navy", [0, 0, 128]),
+    ("indigo", [75, 0, 130]),
+    ("purple", [128, 0, 128]),
+    ("violet", [238, 130, 238]),
+    ("lilac", [200, 162, 200]),
+    ("lavender", [230, 230, 250]),
+    ("magenta", [255, 0, 255]),
+    ("charcoal", [54, 69, 79]),
+];
+
+/// The CSS keywords for a light or dark shade of a colour ("light blue" → `lightblue`),
+/// used as they stand; other shades move L* halfway toward white or black. (CSS's
+/// `darkgray` is lighter than its `gray`, so dark greys are left to the rule.)
+pub const SHADES: &[(&str, [u8; 3])] = &[
+    ("lightblue", [173, 216, 230]),
+    ("lightgreen", [144, 238, 144]),
+    ("lightgrey", [211, 211, 211]),
+    ("lightgray", [211, 211, 211]),
+    ("lightpink", [255, 182, 193]),
+    ("lightyellow", [255, 255, 224]),
+    ("lightcyan", [224, 255, 255]),
+    ("darkblue", [0, 0, 139]),
+    ("darkgreen", [0, 100, 0]),
+    ("darkred", [139, 0, 0]),
+    ("darkviolet", [148, 0, 211]),
+    ("darkorange", [255, 140, 0]),
+    ("darkcyan", [0, 139, 139]),
+    ("darkmagenta", [139, 0, 139]),
+];
+
+/// Kernel widths: ΔL* for the lightness hypothesis, ΔE for the colour one.
+pub const TAU_LIGHTNESS: f64 = 15.0;
+pub const TAU_COLOUR: f64 = 25.0;
+/// The floor of every receptacle in a leave-one-out prediction.
+pub const EPSILON: f64 = 0.05;
+/// The prior of H₀ (what things are); the colour hypotheses share the rest.
+pub const PRIOR_NAMES: f64 = 0.8;
+
+/// A colour in CIELAB (D65).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lab {
+    pub l: f64,
+    pub a: f64,
+    pub b: f64,
+}
+
+fn linear(c: u8) -> f64 {
+    let c = f64::from(c) / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// sRGB → CIELAB (D65 white).
+pub fn lab([r, g, b]: [f64; 3]) -> Lab {
+    let to_u8 = |x: f64| (x.clamp(0.0, 255.0)).round() as u8;
+    let (r, g, b) = (linear(to_u8(r)), linear(to_u8(g)), linear(to_u8(b)));
+    let x = (0.4124 * r + 0.3576 * g + 0.1805 * b) / 0.95047;
+    let y = 0.2126 * r + 0.7152 * g + 0.0722 * b;
+    let z = (0.0193 * r + 0.1192 * g + 0.9505 * b) / 1.08883;
+    let f = |t: f64| {
+        if t > 216.0 / 24389.0 {
+            t.cbrt()
+        } else {
+            (24389.0 / 27.0 * t + 16.0) / 116.0
+        }
+    };
+    let (fx, fy, fz) = (f(x), f(y), f(z));
+    Lab {
+        l: 116.0 * fy - 16.0,
+        a: 500.0 * (fx - fy),
+        b: 200.0 * (fy - fz),
+    }
+}
+
+/// The colour a name gives its object, if a colour word modifies it ("dark purple
+/// shirt", "white socks"); `None` for "orange" alone or "teddy bear".
+pub fn colour_of(name: &str) -> Option<Lab> {
+    let words: Vec<String> = name
+        .to_lowercase()
+        .split(|c: char| !c.is_alphanumeric())
+        .filter(|w| !w.is_empty())
+        .map(str::to_string)
+        .collect();
+    let head = words.len().checked_sub(1)?;
+    let (i, rgb) = words[..head].iter().enumerate().find_map(|(i, w)| {
+        COLOURS
+            .iter()
+            .find(|(c, _)| c == w)
+            .map(|(_, rgb)| (i, rgb.map(f64::from)))
+    })?;
+    let shade = words[..i].iter().rev().find_map(|w| match w.as_str() {
+        "dark" | "deep" => Some(("dark", 0.0)),
+        "light" | "pale" | "pastel" | "baby" => Some(("light", 100.0)),
+        _ => None,
+    });
+    let Some((kind, toward)) = shade else {
+        return Some(lab(rgb));
+    };
+    let keyword = format!("{kind}{}", words[i]);
+    if let Some((_, css)) = SHADES.iter().find(|(k, _)| *k == keyword) {
+        return Some(lab(css.map(f64::from)));
+    }
+    let c = lab(rgb);
+    Some(Lab {
+        l: (c.l + toward) / 2.0,
+        ..c
+    })
+}
+
+/// The kernel of hypothesis h (1: lightness, 2: colour) between two colours.
+fn kernel(h: usize, x: &Lab, y: &Lab) -> f64 {
+    if h == 1 {
+        let d = x.l - y.l;
+        (-(d * d) / (2.0 * TAU_LIGHTNESS * TAU_LIGHTNESS)).exp()
+    } else {
+        let d2 = (x.l - y.l).powi(2) + (x.a - y.a).powi(2) + (x.b - y.b).powi(2);
+        (-d2 / (2.0 * TAU_COLOUR * TAU_COLOUR)).exp()
+    }
+}
+
+/// What the person's coloured examples say: the posterior of the two colour hypotheses
+/// and the examples themselves.
+#[derive(Debug, Clone)]
+pub struct ColourRule {
+    /// π₁ (lightness) and π₂ (colour).
+    pub posterior: [f64; 2],
+    /// (example, its colour, its receptacle).
+    examples: Vec<(usize, Lab, usize)>,
+    m: usize,
+}
+
+impl ColourRule {
+    /// Weigh the hypotheses on the shown objects (`shown[j]`: the receptacle of j) of a
+    /// room with `names`; `None` when colour cannot be told from the examples.
+    pub fn learn(
+        names: &[&str],
+        shown: &[Option<usize>],
+        m: usize,
+        similarity: Option<&Similarity>,
+    ) -> Option<ColourRule> {
+        let examples: Vec<(usize, Lab, usize)> = shown
+            .iter()
+            .enumerate()
+            .filter_map(|(j, r)| Some((j, colour_of(names.get(j)?)?, (*r)?)))
+            .filter(|&(_, _, r)| r < m)
+            .collect();
+        let first = examples.first()?.2;
+        if examples.iter().all(|e| e.2 == first) {
+            return None;
+        }
+        let informative: Vec<usize> = (0..examples.len())
+            .filter(|&i| {
+                let r = examples[i].2;
+                examples.iter().enumerate().any(|(k, e)| k != i && e.2 == r)
+            })
+            .collect();
+        if informative.len() < 2 {
+            return None;
+        }
+        let names_kernel = |o: usize, j: usize| {
+            similarity.map_or(0.0, |s| {
+                let (full, heads) = s.get(o, j);
+                sigma_from_cosine(full, heads).max(0.0)
+            })
+        };
+        let mut log_l = [0.0f64; 3];
+        for &i in &informative {
+            let (o, col, truth) = examples[i];
+            for (h, l) in log_l.iter_mut().enumerate() {
+                let mut best = vec![0.0f64; m];
+                for (k, &(j, cj, r)) in examples.iter().enumerate() {
+                    if k == i {
+                        continue;
+                    }
+                    let kv = if h == 0 {
+                        names_kernel(o, j)
+                    } else {
+                        kernel(h, &col, &cj)
+                    };
+                    best[r] = best[r].max(kv);
+                }
+                let z: f64 = best.iter().map(|b| EPSILON + b).sum();
+                *l += ((EPSILON + best[truth]) / z).ln();
+            }
+        }
+        let prior = [
+            PRIOR_NAMES,
+            (1.0 - PRIOR_NAMES) / 2.0,
+            (1.0 - PRIOR_NAMES) / 2.0,
+        ];
+        let top = (0..3)
+            .map(|h| prior[h].ln() + log_l[h])
+            .fold(f64::NEG_INFINITY, f64::max);
+        let w: Vec<f64> = (0..3)
+            .map(|h| (prior[h].ln() + log_l[h] - top).exp())
+            .collect();
+        let z: f64 = w.iter().sum();
+        Some(ColourRule {
+            posterior: [w[1] / z, w[2] / z],
+            examples,
+            m,
+        })
+    }
+
+    /// π₁ + π₂: how sure it is that the person sorts by colour.
+    pub fn strength(&self) -> f64 {
+        self.posterior[0] + self.posterior[1]
+    }
+
+    /// Did lightness (rather than colour) win?
+    pub fn by_lightness(&self) -> bool {
+        self.posterior[0] >= self.posterior[1]
+    }
+
+    /// One line for the person: what the examples say about sorting by colour.
+    pub fn describe(&self) -> String {
+        let what = if self.by_lightness() {
+            "how light or dark things are"
+        } else {
+            "colour"
+        };
+        format!(
+            "sorting by {what}: posterior {:.2} from {} coloured example(s) (lightness {:.2}, colour {:.2}, what things are {:.2})",
+            self.strength(),
+            self.examples.len(),
+            self.posterior[0],
+            self.posterior[1],
+            1.0 - self.strength()
+        )
+    }
+
+    /// P_colour(r) for an object named `name`, with the example nearest in colour per
+    /// receptacle; `None` when the name has no colour.
+    pub fn predict(&self, name: &str) -> Option<(Vec<f64>, Vec<Option<usize>>)> {
+        let col = colour_of(name)?;
+        let s = self.strength();
+        if s <= 0.0 {
+            return None;
+        }
+        let mut p = vec![0.0; self.m];
+        let mut nearest: Vec<(f64, Option<usize>)> = vec![(0.0, None); self.m];
+        for h in 1..=2 {
+            let pi = self.posterior[h - 1] / s;
+            let mut best = vec![0.0f64; self.m];
+            for &(j, cj, r) in &self.examples {
+                let k = kernel(h, &col, &cj);
+                best[r] = best[r].max(k);
+                if k > nearest[r].0 {
+                    nearest[r] = (k, Some(j));
+                }
+            }
+            let z: f64 = best.iter().map(|b| EPSILON + b).sum();
+            for (pr, b) in p.iter_mut().zip(&best) {
+                *pr += pi * (EPSILON + b) / z;
+            }
+        }
+        Some((p, nearest.into_iter().map(|n| n.1).collect()))
+    }
+
+    /// Mix P_colour into a learned distribution `post` (any scale) with weight
+    /// [`ColourRule::strength`]; `post` is returned normalised.
+    pub fn mix(&self, post: &[f64], colour: &[f64]) -> Vec<f64> {
+        let z: f64 = post.iter().sum();
+        let s = self.strength();
+        post.iter()
+            .zip(colour)
+            .map(|(p, c)| (1.0 - s) * if z > 0.0 { p / z } else { 0.0 } + s * c)
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn colours_are_read_from_the_modifiers() {
+        let white = colour_of("white socks").expect("white");
+        assert!((white.l - 100.0).abs() < 0.1, "{white:?}");
+        let black = colour_of("black shirt").expect("black");
+        assert!(black.l.abs() < 0.1);
+        let green = colour_of("green jacket").expect("green").l;
+        let dark = colour_of("dark green jacket").expect("dark green").l;
+        let light = colour_of("Light-Green jacket").expect("light green").l;
+        assert!(dark < green && green < light, "{dark} {green} {light}");
+        // CSS's own shade where it has one; halfway in L* where it does not.
+        let blue = colour_of("blue mug").expect("blue").l;
+        let light_blue = colour_of("light blue blouse").expect("light blue").l;
+        assert!((light_blue - lab([173.0, 216.0, 230.0]).l).abs() < 1e-9);
+        assert!(light_blue > blue);
+        let grey = colour_of("grey mug").expect("grey").l;
+        let dark_grey = colour_of("dark grey trousers").expect("dark grey").l;
+        assert!((dark_grey - grey / 2.0).abs() < 1e-9);
+        assert!(colour_of("navy jeans").expect("navy").l < 20.0);
+        assert!(colour_of("cream sweater").expect("cream").l > 95.0);
+        // Not a colour: the head noun, a name without one, food words.
+        assert_eq!(colour_of("orange"), None);
+        assert_eq!(colour_of("teddy bear"), None);
+        assert_eq!(colour_of("wine bottle"), None);
+        assert_eq!(colour_of(""), None);
+        assert!(colour_of("orange towel").is_some());
+    }
+
+    fn names_sim(n: usize) -> Similarity {
+        // Every name equally unlike every other: H₀ explains nothing.
+        let m: Vec<Vec<f32>> = (0..n)
+            .map(|i| (0..n).map(|j| if i == j { 1.0 } else { 0.3 }).collect())
+            .collect();
+        Similarity::new(m.clone(), m).expect("square")
+    }
+
+    #[test]
+    fn light_and_dark_examples_make_a_rule() {
+        let names = [
+            "yellow shirt",
+            "white socks",
+            "dark purple shirt",
+            "black shirt",
+            "cream sweater",
+            "navy jeans",
+        ];
+        let shown = [Some(0), Some(0), Some(1), Some(1), None, None];
+        let sim = names_sim(names.len());
+        let rule = ColourRule::learn(&names, &shown, 2, Some(&sim)).expect("a colour rule");
+        assert!(rule.strength() > 0.5, "{:?}", rule.posterior);
+        assert!(
+            rule.describe()
+                .starts_with("sorting by how light or dark things are: posterior"),
+            "{}",
+            rule.describe()
+        );
+        let (p, nearest) = rule.predict("cream sweater").expect("a colour");
+        assert!(p[0] > 0.8, "{p:?}");
+        assert!((p.iter().sum::<f64>() - 1.0).abs() < 1e-9);
+        assert!(nearest[0].is_some());
+        let (p, _) = rule.predict("navy jeans").expect("a colour");
+        assert!(p[1] > 0.8, "{p:?}");
+        assert!(rule.predict("socks").is_none());
+        let mixed = rule.mix(&[3.0, 1.0], &[0.0, 1.0]);
+        assert!((mixed.iter().sum::<f64>() - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn colour_that_does_not_explain_the_examples_stays_out() {
+        // Sorted by what things are: a red and a green apple in the bowl, a red and a
+        // green shirt in the drawer.
+        let names = ["red apple", "green apple", "red shirt", "green shirt"];
+        let shown = [Some(0), Some(0), Some(1), Some(1)];
+        let full = vec![
+            vec![1.0, 0.8, 0.3, 0.2],
+            vec![0.8, 1.0, 0.2, 0.3],
+            vec![0.3, 0.2, 1.0, 0.8],
+            vec![0.2, 0.3, 0.8, 1.0],
+        ];
+        let sim = Similarity::new(full.clone(), full).expect("square");
+        let rule = ColourRule::learn(&names, &shown, 2, Some(&sim)).expect("coloured examples");
+        assert!(rule.strength() < 0.05, "{:?}", rule.posterior);
+        // One example per receptacle: nothing to tell the hypotheses apart.
+        let shown = [Some(0), None, Some(1), None];
+        assert!(ColourRule::learn(&names, &shown, 2, Some(&sim)).is_none());
+        // All in one receptacle: nothing either.
+        let shown = [Some(0), Some(0), Some(0), Some(0)];
+        assert!(ColourRule::learn(&names, &shown, 2, Some(&sim)).is_none());
+    }
+}
