@@ -37,6 +37,8 @@ pub const KAPPA_AFFINITY: f64 = 0.5;
 pub const KAPPA_ACCESSIBILITY: f64 = 2.0;
 /// Two shown objects this close on one surface count as together.
 pub const TOGETHER_DISTANCE: f64 = 0.6;
+/// An unshown object gets σ with at most this many shown objects, the most similar.
+pub const MAX_SIMILAR_PARTNERS: usize = 8;
 
 /// What was learned, for reports and explanations.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -145,12 +147,19 @@ pub fn personalize(
     let mut similar = 0;
     if let Some(sim) = similarity {
         for i in (0..n).filter(|&i| shown[i].is_none()) {
-            for &j in &shown_ids {
-                let (full, heads) = sim.get(i, j);
-                let s = sigma_from_cosine(full, heads);
-                if s <= 0.0 {
-                    continue;
-                }
+            // Its nearest shown objects only: a whole home of like names would otherwise
+            // tie every unshown object to hundreds of shown ones.
+            let mut near: Vec<(usize, f64)> = shown_ids
+                .iter()
+                .map(|&j| {
+                    let (full, heads) = sim.get(i, j);
+                    (j, sigma_from_cosine(full, heads))
+                })
+                .filter(|&(_, s)| s > 0.0)
+                .collect();
+            near.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+            near.truncate(MAX_SIMILAR_PARTNERS);
+            for (j, s) in near {
                 let key = (i.min(j), i.max(j));
                 let pop = sigma.get(&key).copied().unwrap_or(0.0);
                 if pop >= 0.0 && s > pop {
@@ -172,7 +181,7 @@ pub fn personalize(
     scene.affinity = Affinity::from_pairs(n, &pairs);
     scene.affinity_reasons = reasons;
     provenance.push(format!(
-        "sigma: co-location of the shown objects (together 1, same receptacle 0.7), kappa {KAPPA_AFFINITY}; {similar} pair(s) of an unshown object and a similar shown one (similarity of their descriptions)"
+        "sigma: co-location of the shown objects (together 1, same receptacle 0.7), kappa {KAPPA_AFFINITY}; {similar} pair(s) of an unshown object and a similar shown one (similarity of their descriptions; the {MAX_SIMILAR_PARTNERS} most similar per object at most)"
     ));
 
     // f1 and f4 of the objects not shown, conditioned on the similar shown ones.
@@ -225,4 +234,61 @@ pub fn personalize(
             provenance,
         },
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{from_scene_file, synthetic::synthetic};
+
+    #[test]
+    fn an_unshown_object_is_tied_to_its_nearest_shown_objects_only() {
+        // 20 of 30 objects shown, every pair of names alike: each unshown object gets σ
+        // with at most MAX_SIMILAR_PARTNERS shown ones, the most similar.
+        let base = from_scene_file(synthetic(30, 6, 1), "t").expect("a synthetic scene");
+        let n = base.n_objects();
+        let placements: Vec<String> = (0..20)
+            .filter_map(|o| {
+                let r = (0..base.n_receptacles()).find(|&r| base.fits_in(o, r))?;
+                Some(format!(
+                    r#"{{"object": "{}", "receptacle": "{}"}}"#,
+                    base.objects[o].id, base.receptacles[r].id
+                ))
+            })
+            .collect();
+        let text = format!(r#"{{"placements": [{}]}}"#, placements.join(","));
+        let demo = Demonstration::parse(&text, &base, "t").expect("parses");
+        let cos: Vec<Vec<f32>> = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| {
+                        if i == j {
+                            1.0
+                        } else {
+                            0.7 + 0.01 * (j % 7) as f32
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let sim = Similarity::new(cos.clone(), cos).expect("square");
+        let (scene, learned) = personalize(&base, &[demo], Some(&sim));
+        let shown = &learned.shown;
+        assert!(learned.objects_shown() > MAX_SIMILAR_PARTNERS);
+        for i in (0..n).filter(|&i| shown[i].is_none()) {
+            let like: Vec<usize> = (0..n)
+                .filter(|&j| shown[j].is_some())
+                .filter(|&j| {
+                    scene
+                        .affinity_reasons
+                        .get(&(i.min(j), i.max(j)))
+                        .is_some_and(|r| r.starts_with("like the"))
+                })
+                .collect();
+            assert!(like.len() <= MAX_SIMILAR_PARTNERS, "object {i}: {like:?}");
+            assert!(!like.is_empty(), "object {i} has similar shown objects");
+            // The most similar shown objects (j % 7 == 6) come first.
+            assert!(like.iter().any(|&j| j % 7 == 6), "object {i}: {like:?}");
+        }
+    }
 }
