@@ -4,7 +4,6 @@
 //! the local model when installed, else the lexical fallback; cached in the store when
 //! there is one), which the core uses to generalise from the objects shown to the rest.
 
-use crate::dialogue::semantic::cosine;
 use crate::embed::{CachedEmbedder, EmbedSettings, Embedder, build_embedder};
 use crate::learn::Similarity;
 use crate::scene::Scene;
@@ -47,21 +46,25 @@ pub fn similarity(scene: &Scene, store: Option<&Store>) -> Result<(Similarity, S
         None => embedder.embed(&refs),
     }
     .map_err(|e| e.to_string())?;
-    let row = |a: usize| -> Vec<f32> { (0..n).map(|b| cosine(&vectors[a], &vectors[b])).collect() };
-    let full: Vec<Vec<f32>> = (0..n).map(row).collect();
-    let heads: Vec<Vec<f32>> = (0..n)
-        .map(|a| {
-            (0..n)
-                .map(|b| cosine(&vectors[n + a], &vectors[n + b]))
-                .collect()
-        })
-        .collect();
+    // Unit vectors once, then dot products over each table's upper triangle: at
+    // whole-home scale (N = 1000) these tables are millions of cosines.
+    let dim = vectors.first().map_or(0, Vec::len);
+    let units: Vec<Vec<f32>> = vectors.iter().map(|v| unit(v, dim)).collect();
+    let table = |offset: usize| -> Vec<Vec<f32>> {
+        let mut t = vec![vec![0.0f32; n]; n];
+        for a in 0..n {
+            t[a][a] = dot(&units[offset + a], &units[offset + a]);
+            for b in a + 1..n {
+                let c = dot(&units[offset + a], &units[offset + b]);
+                t[a][b] = c;
+                t[b][a] = c;
+            }
+        }
+        t
+    };
+    let (full, heads) = (table(0), table(n));
     let rec: Vec<Vec<f32>> = (0..n)
-        .map(|a| {
-            (0..m)
-                .map(|r| cosine(&vectors[a], &vectors[2 * n + r]))
-                .collect()
-        })
+        .map(|a| (0..m).map(|r| dot(&units[a], &units[2 * n + r])).collect())
         .collect();
     Similarity::new(full, heads)
         .and_then(|s| {
@@ -73,4 +76,37 @@ pub fn similarity(scene: &Scene, store: Option<&Store>) -> Result<(Similarity, S
         })
         .map(|s| (s, embedder.model_id().to_string()))
         .ok_or_else(|| "the similarity table is not square".to_string())
+}
+
+/// `v` scaled to length 1 (all zeros when it is zero, empty or not `dim` long, as
+/// [`whereto_core::dialogue::semantic::cosine`] treats such vectors).
+fn unit(v: &[f32], dim: usize) -> Vec<f32> {
+    let norm = v.iter().map(|x| x * x).sum::<f32>().sqrt();
+    if v.len() != dim || v.is_empty() || norm <= 0.0 || !norm.is_finite() {
+        return vec![0.0; dim];
+    }
+    v.iter().map(|x| x / norm).collect()
+}
+
+fn dot(a: &[f32], b: &[f32]) -> f32 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use whereto_core::dialogue::semantic::cosine;
+
+    #[test]
+    fn unit_dot_is_the_cosine() {
+        let (a, b) = (vec![1.0f32, 2.0, 3.0], vec![-2.0f32, 0.5, 4.0]);
+        let c = dot(&unit(&a, 3), &unit(&b, 3));
+        assert!((c - cosine(&a, &b)).abs() < 1e-6);
+        assert_eq!(dot(&unit(&[0.0, 0.0, 0.0], 3), &unit(&b, 3)), 0.0);
+        assert_eq!(
+            unit(&[1.0, 2.0], 3),
+            vec![0.0; 3],
+            "a vector of another length"
+        );
+    }
 }
