@@ -93,17 +93,45 @@ fn contributions(scene: &Scene, demo: &Demonstration) -> Vec<(usize, Vec<Option<
         .collect()
 }
 
-fn log_likelihood(data: &[(usize, Vec<Option<[f64; 4]>>)], w: &[f64; 4], beta: f64) -> f64 {
-    let u = |g: &[f64; 4]| (0..4).map(|k| w[k] * g[k]).sum::<f64>() * beta;
-    let mut ll = 0.0;
-    for (chosen, row) in data {
-        let Some(Some(gc)) = row.get(*chosen) else {
-            continue;
-        };
-        let us: Vec<f64> = row.iter().flatten().map(u).collect();
-        let top = us.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-        let z: f64 = us.iter().map(|x| (x - top).exp()).sum();
-        ll += u(gc) - top - z.ln();
+/// One shown object's choice: the contributions of its alternatives (the receptacles it
+/// fits), the chosen one first.
+struct Choice {
+    alternatives: Vec<[f64; 4]>,
+}
+
+fn choices_of(data: &[(usize, Vec<Option<[f64; 4]>>)]) -> Vec<Choice> {
+    data.iter()
+        .filter_map(|(chosen, row)| {
+            let gc = (*row.get(*chosen)?)?;
+            let rest = row
+                .iter()
+                .enumerate()
+                .filter(|&(r, _)| r != *chosen)
+                .filter_map(|(_, g)| *g);
+            Some(Choice {
+                alternatives: std::iter::once(gc).chain(rest).collect(),
+            })
+        })
+        .collect()
+}
+
+/// The log-likelihood of the choices under `w`, at each temperature β = n/τ of [`TAUS`];
+/// `buf` is scratch space.
+fn log_likelihoods(choices: &[Choice], w: &[f64; 4], n: f64, buf: &mut Vec<f64>) -> [f64; 4] {
+    let mut ll = [0.0; 4];
+    for c in choices {
+        buf.clear();
+        buf.extend(
+            c.alternatives
+                .iter()
+                .map(|g| (0..4).map(|k| w[k] * g[k]).sum::<f64>()),
+        );
+        let top = buf.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        for (t, tau) in TAUS.iter().enumerate() {
+            let beta = n / tau;
+            let z: f64 = buf.iter().map(|u| (beta * (u - top)).exp()).sum();
+            ll[t] += beta * (buf[0] - top) - z.ln();
+        }
     }
     ll
 }
@@ -119,6 +147,8 @@ pub fn infer(scene: &Scene, demo: &Demonstration) -> Option<Inferred> {
         return None;
     }
     let n = scene.n_objects() as f64;
+    let choices_data = choices_of(&data);
+    let mut buf = Vec::new();
     let mut grid: Vec<([f64; 4], f64)> = Vec::new();
     for a in 0..=STEP {
         for b in 0..=STEP - a {
@@ -126,9 +156,8 @@ pub fn infer(scene: &Scene, demo: &Demonstration) -> Option<Inferred> {
                 let d = STEP - a - b - c;
                 let w = [a, b, c, d].map(|x| x as f64 / STEP as f64);
                 let prior: f64 = w.iter().map(|x| x.max(1e-3).ln()).sum();
-                let ll = TAUS
-                    .iter()
-                    .map(|tau| log_likelihood(&data, &w, n / tau))
+                let ll = log_likelihoods(&choices_data, &w, n, &mut buf)
+                    .into_iter()
                     .fold(f64::NEG_INFINITY, f64::max);
                 grid.push((w, ll + prior));
             }
