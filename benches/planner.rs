@@ -118,9 +118,58 @@ fn scale(c: &mut Criterion) {
     g.finish();
 }
 
+/// Learning at whole-home scale: N = 1,000, M = 200, half the objects shown (where the
+/// greedy plan puts them), and the worst case for the similarity: every pair of names
+/// alike (cosine 0.8, as MiniLM finds "o123 (category4)" and "o456 (category1)").
+/// Personalising, inferring the weights, and one MCTS iteration on the learned scene
+/// beside `n1000-m200/mcts-1-iteration` on the population's.
+fn learning(c: &mut Criterion) {
+    use whereto::learn::{Demonstration, Similarity, infer, personalize};
+    let scene = from_scene_file(synthetic(1000, 200, 1), "synthetic").expect("synthetic");
+    let p = Problem::new(&scene, Weights::uniform(), Constraints::default()).expect("satisfiable");
+    let x = greedy(&p).arrangement;
+    let placements: Vec<serde_json::Value> = (0..500)
+        .map(|o| {
+            serde_json::json!({"object": scene.objects[o].id,
+                "receptacle": scene.receptacles[scene.slots[x[o]].receptacle].id})
+        })
+        .collect();
+    let text = serde_json::json!({ "placements": placements }).to_string();
+    let demo = Demonstration::parse(&text, &scene, "bench").expect("a demonstration");
+    let n = scene.n_objects();
+    let alike: Vec<Vec<f32>> = (0..n)
+        .map(|i| (0..n).map(|j| if i == j { 1.0 } else { 0.8 }).collect())
+        .collect();
+    let sim = Similarity::new(alike.clone(), alike).expect("square");
+    let mut g = c.benchmark_group("learn-n1000-m200-500-shown");
+    g.sample_size(10);
+    let demos = [demo];
+    g.bench_function("personalize", |b| {
+        b.iter(|| black_box(personalize(&scene, &demos, Some(&sim)).1.objects_shown()))
+    });
+    g.bench_function("infer-weights", |b| {
+        b.iter(|| black_box(infer(&scene, &demos[0]).map(|i| i.confidence)))
+    });
+    let (learned, _) = personalize(&scene, &demos, Some(&sim));
+    let lp =
+        Problem::new(&learned, Weights::uniform(), Constraints::default()).expect("satisfiable");
+    let cfg = MctsConfig {
+        budget: Budget::iterations(1),
+        ..MctsConfig::default()
+    };
+    g.bench_function("mcts-1-iteration-learned", |b| {
+        b.iter_batched(
+            || lp.with_weights(lp.weights),
+            |f| black_box(mcts(&f, &cfg, None).reward),
+            BatchSize::LargeInput,
+        )
+    });
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20).measurement_time(std::time::Duration::from_secs(3));
-    targets = reference, throughput, scale
+    targets = reference, throughput, scale, learning
 }
 criterion_main!(benches);
