@@ -628,6 +628,30 @@ fn a_rule_by_shade_generalises_and_is_cited() {
             "{object}: {why}"
         );
     }
+    // `explain --demo` explains the same plan, in the same words.
+    let why: Value = serde_json::from_slice(
+        &common::whereto(&db)
+            .env("WHERETO_EMBED", "lexical")
+            .args([
+                "explain",
+                "--scene",
+                s(&scene),
+                "--demo",
+                s(&demo),
+                "--object",
+                "navy jeans",
+                "--json",
+            ])
+            .output()
+            .expect("runs")
+            .stdout,
+    )
+    .unwrap();
+    assert_eq!(
+        why["explanation"].as_str(),
+        Some(placed(&p, "navy_jeans").1.as_str()),
+        "{why}"
+    );
     // Without the examples, nothing says so.
     let none = plan(&[]);
     let (_, why) = placed(&none, "navy_jeans");

@@ -21,10 +21,18 @@ pub struct ExplainArgs {
     pub versus: Option<String>,
     #[arg(long)]
     pub json: bool,
+    /// A demonstration of the room, as `plan --demo` takes it (repeatable), so that the
+    /// plan explained is the one `plan` made with it.
+    #[arg(long = "demo", value_name = "FILE")]
+    pub demos: Vec<std::path::PathBuf>,
 }
 
 pub fn run(args: &ExplainArgs, db: &Path) -> Result<()> {
-    let session = args.target.session(db)?;
+    let mut session = args.target.session(db)?;
+    super::plan::add_demos(&mut session, &args.demos)?;
+    if !args.demos.is_empty() {
+        session.learn(None);
+    }
     for n in &session.notices {
         eprintln!("note: {}", whereto::text::sanitize(n));
     }

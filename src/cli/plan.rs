@@ -35,10 +35,7 @@ pub fn run(args: &PlanArgs, db: &Path) -> Result<()> {
         bail!("--svg - and --json both write to stdout: give --svg a file name");
     }
     let mut session = args.target.session(db)?;
-    for path in &args.demos {
-        let demo = super::demo::read_demo_file(path, session.priors_scene())?;
-        session.demonstrations.push(demo);
-    }
+    add_demos(&mut session, &args.demos)?;
     // With an LLM, the session has learned from the demonstrations already, on the
     // LLM's priors and with the person's rules (`apply_llm`); without one, learn here.
     let llm_on = super::common::apply_llm(&mut session, &args.llm, db)?.is_some();
@@ -65,6 +62,16 @@ pub fn run(args: &PlanArgs, db: &Path) -> Result<()> {
         );
     } else {
         print_plan(&session, &outcome, &describe_source(&args.target.weights));
+    }
+    Ok(())
+}
+
+/// Read the `--demo` files and add them to the session's demonstrations (after the
+/// person's stored ones); the caller learns.
+pub fn add_demos(session: &mut Session, paths: &[PathBuf]) -> Result<()> {
+    for path in paths {
+        let demo = super::demo::read_demo_file(path, session.priors_scene())?;
+        session.demonstrations.push(demo);
     }
     Ok(())
 }
