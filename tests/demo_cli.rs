@@ -583,12 +583,11 @@ fn a_rule_by_shade_generalises_and_is_cited() {
             {"object": "dark purple shirt", "receptacle": "closet"},
             {"object": "black shirt", "receptacle": "closet"}]}),
     );
-    let plan = |extra: &[&str]| -> Value {
-        let mut args = vec!["plan", "--scene", s(&scene), "--json"];
-        args.extend_from_slice(extra);
+    // JSON out of a command run with lexical embeddings.
+    let lexical = |args: &[&str]| -> Value {
         let out = common::whereto(&db)
             .env("WHERETO_EMBED", "lexical")
-            .args(&args)
+            .args(args)
             .output()
             .expect("runs");
         assert!(
@@ -597,6 +596,11 @@ fn a_rule_by_shade_generalises_and_is_cited() {
             String::from_utf8_lossy(&out.stderr)
         );
         serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let plan = |extra: &[&str]| -> Value {
+        let mut args = vec!["plan", "--scene", s(&scene), "--json"];
+        args.extend_from_slice(extra);
+        lexical(&args)
     };
     let p = plan(&["--demo", s(&demo)]);
     let placed = |p: &Value, object: &str| -> (String, String) {
@@ -629,24 +633,16 @@ fn a_rule_by_shade_generalises_and_is_cited() {
         );
     }
     // `explain --demo` explains the same plan, in the same words.
-    let why: Value = serde_json::from_slice(
-        &common::whereto(&db)
-            .env("WHERETO_EMBED", "lexical")
-            .args([
-                "explain",
-                "--scene",
-                s(&scene),
-                "--demo",
-                s(&demo),
-                "--object",
-                "navy jeans",
-                "--json",
-            ])
-            .output()
-            .expect("runs")
-            .stdout,
-    )
-    .unwrap();
+    let why = lexical(&[
+        "explain",
+        "--scene",
+        s(&scene),
+        "--demo",
+        s(&demo),
+        "--object",
+        "navy jeans",
+        "--json",
+    ]);
     assert_eq!(
         why["explanation"].as_str(),
         Some(placed(&p, "navy_jeans").1.as_str()),

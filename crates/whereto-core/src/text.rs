@@ -143,14 +143,18 @@ pub fn number(x: f64) -> String {
     }
 }
 
-/// The head noun of a name ("dark purple shirt" → "shirt", "bag of potatoes" → "bag").
-pub fn head_noun(name: &str) -> String {
-    let words: Vec<String> = name
-        .to_lowercase()
+/// The words of a name, lower-cased ("Light-Blue shirt" → light, blue, shirt).
+pub fn words(name: &str) -> Vec<String> {
+    name.to_lowercase()
         .split(|c: char| !c.is_alphanumeric())
         .filter(|w| !w.is_empty())
         .map(str::to_string)
-        .collect();
+        .collect()
+}
+
+/// The head noun of a name ("dark purple shirt" → "shirt", "bag of potatoes" → "bag").
+pub fn head_noun(name: &str) -> String {
+    let words = words(name);
     let cut = words
         .iter()
         .position(|w| matches!(w.as_str(), "of" | "for" | "with" | "on" | "in"))

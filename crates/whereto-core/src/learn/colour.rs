@@ -142,12 +142,7 @@ pub fn lab([r, g, b]: [f64; 3]) -> Lab {
 /// The colour a name gives its object, if a colour word modifies it ("dark purple
 /// shirt", "white socks"); `None` for "orange" alone or "teddy bear".
 pub fn colour_of(name: &str) -> Option<Lab> {
-    let words: Vec<String> = name
-        .to_lowercase()
-        .split(|c: char| !c.is_alphanumeric())
-        .filter(|w| !w.is_empty())
-        .map(str::to_string)
-        .collect();
+    let words = crate::text::words(name);
     let head = words.len().checked_sub(1)?;
     let (i, rgb) = words[..head].iter().enumerate().find_map(|(i, w)| {
         COLOURS

@@ -80,12 +80,7 @@ impl Table {
     /// no; "toy vehicle" → `toy_vehicle`), else its head noun, singular or plural, naming
     /// exactly one entry ("apples" → `apple`, "top shelf" → `shelf`).
     fn by_words<'a>(name: &str, names: impl Iterator<Item = &'a String> + Clone) -> Option<String> {
-        let words: Vec<String> = name
-            .to_lowercase()
-            .split(|c: char| !c.is_alphanumeric())
-            .filter(|w| !w.is_empty())
-            .map(str::to_string)
-            .collect();
+        let words = crate::text::words(name);
         let same = |a: &str, b: &str| crate::dialogue::names::word_eq(a, b);
         let joined = words.join("_");
         if let Some(hit) = names.clone().find(|n| n.replace(' ', "_") == joined) {
