@@ -151,10 +151,24 @@ pub fn plan_json(session: &Session, outcome: &PlanOutcome) -> Value {
     v
 }
 
+/// What the coloured examples said: `{"by": "lightness"|"colour", "posterior",
+/// "lightness", "colour", "coloured_examples"}` (`posterior`: that the person sorts by
+/// colour at all; `by`: the likelier of the two).
+pub fn colour_rule_json(rule: &crate::learn::colour::ColourRule) -> Value {
+    json!({
+        "by": if rule.by_lightness() { "lightness" } else { "colour" },
+        "posterior": rule.strength(),
+        "lightness": rule.posterior[0],
+        "colour": rule.posterior[1],
+        "coloured_examples": rule.coloured_examples(),
+    })
+}
+
 /// `demonstration` of `plan --json`: how many distinct objects the person's
-/// demonstrations show and where they came from (joined with " + "), and `rules`, the
-/// person's rules as the LLM read them (only when an LLM read them); `null` without any
-/// demonstration.
+/// demonstrations show and where they came from (joined with " + "), `rules`, the
+/// person's rules as the LLM read them (only when an LLM read them), and `colour_rule`
+/// (only when the coloured examples could say anything, [`colour_rule_json`]); `null`
+/// without any demonstration.
 fn demonstration_json(session: &Session) -> Value {
     if session.demonstrations.is_empty() {
         return Value::Null;
@@ -163,6 +177,9 @@ fn demonstration_json(session: &Session) -> Value {
     let mut v = json!({"objects": merged.placements.len(), "source": merged.source});
     if let Some(rules) = &session.rules {
         v["rules"] = json!(rules);
+    }
+    if let Some(rule) = session.learned.as_ref().and_then(|l| l.colour.as_ref()) {
+        v["colour_rule"] = colour_rule_json(rule);
     }
     v
 }

@@ -603,6 +603,13 @@ fn a_rule_by_shade_generalises_and_is_cited() {
         lexical(&args)
     };
     let p = plan(&["--demo", s(&demo)]);
+    let rule = &p["demonstration"]["colour_rule"];
+    assert_eq!(rule["by"], "lightness", "{rule}");
+    assert_eq!(rule["coloured_examples"], 4, "{rule}");
+    assert!(
+        rule["posterior"].as_f64().is_some_and(|x| x > 0.5),
+        "{rule}"
+    );
     let placed = |p: &Value, object: &str| -> (String, String) {
         let x = p["placements"]
             .as_array()
@@ -668,6 +675,12 @@ fn a_rule_by_shade_generalises_and_is_cited() {
     );
     let hint = format!("`whereto plan --user ann --scene {}`", s(&scene));
     assert!(added.contains(&hint), "{added}");
+    let as_json: Value = serde_json::from_str(&ok(
+        &db,
+        &["learn", "--user", "ann", "--scene", s(&scene), "--json"],
+    ))
+    .unwrap();
+    assert_eq!(as_json["colour_rule"]["by"], "lightness", "{as_json}");
     let learned = ok(&db, &["learn", "--user", "ann", "--scene", s(&scene)]);
     assert!(
         learned.contains("sorting by how light or dark things are: posterior"),

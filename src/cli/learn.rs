@@ -43,6 +43,8 @@ struct Report {
     stored: Option<Weights>,
     stored_source: String,
     provenance: Vec<String>,
+    /// `learn --json`'s `colour_rule` (null when the examples could say nothing of it).
+    colour_rule: Value,
     notices: Vec<String>,
 }
 
@@ -95,6 +97,11 @@ fn learn(store: &Store, user: &str, scene_arg: &str) -> Result<Report> {
     session.demonstrations = demos;
     session.learn(Some(store));
     let inferred = session.inferred_weights();
+    let colour_rule = session
+        .learned
+        .as_ref()
+        .and_then(|l| l.colour.as_ref())
+        .map_or(Value::Null, whereto::report::colour_rule_json);
     let (sources, shown, provenance) = match &session.learned {
         Some(l) => (l.sources.clone(), l.objects_shown(), l.provenance.clone()),
         None => (String::new(), 0, Vec::new()),
@@ -113,6 +120,7 @@ fn learn(store: &Store, user: &str, scene_arg: &str) -> Result<Report> {
         stored: state.weights,
         stored_source: state.weights_source.to_string(),
         provenance,
+        colour_rule,
         notices,
     })
 }
@@ -131,6 +139,7 @@ fn to_json(r: &Report) -> Value {
         "stored_weights": r.stored.map(|w| w.to_json()),
         "stored_weights_source": r.stored_source,
         "provenance": r.provenance,
+        "colour_rule": r.colour_rule,
         "notices": r.notices,
     })
 }

@@ -182,7 +182,7 @@ fn kernel(h: usize, x: &Lab, y: &Lab) -> f64 {
 
 /// What the person's coloured examples say: the posterior of the two colour hypotheses
 /// and the examples themselves.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ColourRule {
     /// π₁ (lightness) and π₂ (colour).
     pub posterior: [f64; 2],
@@ -262,6 +262,11 @@ impl ColourRule {
             examples,
             m,
         })
+    }
+
+    /// How many shown objects had a colour.
+    pub fn coloured_examples(&self) -> usize {
+        self.examples.len()
     }
 
     /// π₁ + π₂: how sure it is that the person sorts by colour.

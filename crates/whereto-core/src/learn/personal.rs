@@ -49,6 +49,9 @@ pub struct Learned {
     pub sources: String,
     /// One line per kind of learned value.
     pub provenance: Vec<String>,
+    /// What the coloured examples said about sorting by colour, when they could say
+    /// anything ([`super::colour::ColourRule::learn`]).
+    pub colour: Option<super::colour::ColourRule>,
 }
 
 impl Learned {
@@ -185,6 +188,7 @@ pub fn personalize(
     ));
 
     // f1 and f4 of the objects not shown, conditioned on the similar shown ones.
+    let colour_rule;
     {
         let (changed, colour) =
             super::generalise::condition_unshown(&mut scene, base, &shown, &points, similarity);
@@ -192,9 +196,10 @@ pub fn personalize(
             "commonsense and v* of {changed} object(s) not shown: shrunk toward where the most similar shown object went, kappa {}",
             super::generalise::KAPPA_COMMONSENSE
         ));
-        if let Some(rule) = colour {
+        if let Some(rule) = &colour {
             provenance.push(rule.describe());
         }
+        colour_rule = colour;
     }
 
     // α: where the most-used things went.
@@ -232,6 +237,7 @@ pub fn personalize(
             shown,
             sources: merged.source,
             provenance,
+            colour: colour_rule,
         },
     )
 }
