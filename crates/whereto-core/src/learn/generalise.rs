@@ -298,11 +298,12 @@ pub fn condition_unshown(
             scene.commonsense_notes.remove(&(o, r));
         }
         // The shown object that speaks for r̂: the one nearest in colour when the person
-        // sorts by colour, else the most similar one, else the best analogy.
+        // sorts by colour and the colour points to r̂, else the most similar one, else the
+        // best analogy.
         let (s_hat, j_sim) = best[r_hat];
         let by_shade = colour
             .as_ref()
-            .filter(|(rule, _)| rule.strength() > 0.5)
+            .filter(|(rule, (p, _))| rule.strength() > 0.5 && p.iter().all(|&x| x <= p[r_hat]))
             .and_then(|(rule, (_, nearest))| Some((rule, nearest[r_hat]?)));
         let speaker = match (by_shade, j_sim.filter(|_| s_hat >= MIN_EVIDENCE)) {
             (Some((rule, j)), _) => Some((
