@@ -51,6 +51,11 @@ fn mine() -> Value {
     ]})
 }
 
+/// `whereto demo add --user USER --scene SCENE FILE`, which must succeed: its stdout.
+fn demo_add(db: &Path, user: &str, scene: &str, file: &str) -> String {
+    ok(db, &["demo", "add", "--user", user, "--scene", scene, file])
+}
+
 fn list_json(db: &Path, user: &str) -> Vec<Value> {
     serde_json::from_str(&ok(db, &["demo", "list", "--user", user, "--json"])).unwrap()
 }
@@ -61,18 +66,7 @@ fn add_list_show_delete_undo_round_trip() {
     let db = dir.path().join("w.db");
     new_user(&db, "ann");
     let file = write(dir.path(), "mine.json", &mine());
-    let out = ok(
-        &db,
-        &[
-            "demo",
-            "add",
-            "--user",
-            "ann",
-            "--scene",
-            "kitchen",
-            s(&file),
-        ],
-    );
+    let out = demo_add(&db, "ann", "kitchen", s(&file));
     assert!(
         out.contains("stored demonstration #13 of kitchen for ann: 2 placements from mine.json"),
         "{out}"
@@ -115,18 +109,7 @@ fn add_list_show_delete_undo_round_trip() {
     );
     // The shown demonstration is a file `demo add` reads.
     let again = write(dir.path(), "again.json", &shown["demonstration"]);
-    ok(
-        &db,
-        &[
-            "demo",
-            "add",
-            "--user",
-            "ann",
-            "--scene",
-            "kitchen",
-            s(&again),
-        ],
-    );
+    demo_add(&db, "ann", "kitchen", s(&again));
     let text = ok(&db, &["demo", "show", "--user", "ann", "13"]);
     assert!(
         text.contains("apples → fridge_interior")
@@ -282,18 +265,7 @@ fn plan_uses_the_stored_demonstrations_then_the_files() {
     let db = dir.path().join("w.db");
     new_user(&db, "ann");
     let stored = write(dir.path(), "mine.json", &mine());
-    ok(
-        &db,
-        &[
-            "demo",
-            "add",
-            "--user",
-            "ann",
-            "--scene",
-            "kitchen",
-            s(&stored),
-        ],
-    );
+    demo_add(&db, "ann", "kitchen", s(&stored));
     let one = write(
         dir.path(),
         "one.json",
@@ -348,17 +320,11 @@ fn a_stored_demonstration_that_no_longer_fits_is_a_notice() {
     let dir = tempfile::tempdir().unwrap();
     let db = dir.path().join("w.db");
     new_user(&db, "ann");
-    ok(
+    demo_add(
         &db,
-        &[
-            "demo",
-            "add",
-            "--user",
-            "ann",
-            "--scene",
-            "kitchen",
-            s(&write(dir.path(), "mine.json", &mine())),
-        ],
+        "ann",
+        "kitchen",
+        s(&write(dir.path(), "mine.json", &mine())),
     );
     ok(
         &db,
@@ -444,14 +410,8 @@ fn profile_files_carry_demonstrations() {
     let db = dir.path().join("w.db");
     new_user(&db, "ann");
     let f = write(dir.path(), "mine.json", &mine());
-    ok(
-        &db,
-        &["demo", "add", "--user", "ann", "--scene", "kitchen", s(&f)],
-    );
-    ok(
-        &db,
-        &["demo", "add", "--user", "ann", "--scene", "kitchen", s(&f)],
-    );
+    demo_add(&db, "ann", "kitchen", s(&f));
+    demo_add(&db, "ann", "kitchen", s(&f));
     ok(&db, &["demo", "delete", "--user", "ann", "13"]);
     let file = dir.path().join("ann.json");
     ok(&db, &["profile", "export", "ann", "--out", s(&file)]);
@@ -517,27 +477,13 @@ fn every_session_of_the_person_has_their_demonstrations() {
     let db = dir.path().join("w.db");
     new_user(&db, "ann");
     let f = write(dir.path(), "mine.json", &mine());
-    ok(
-        &db,
-        &["demo", "add", "--user", "ann", "--scene", "kitchen", s(&f)],
-    );
+    demo_add(&db, "ann", "kitchen", s(&f));
     let towel = write(
         dir.path(),
         "towel.json",
         &json!({"placements": [{"object": "apples", "receptacle": "countertop"}]}),
     );
-    ok(
-        &db,
-        &[
-            "demo",
-            "add",
-            "--user",
-            "ann",
-            "--scene",
-            "kitchen",
-            s(&towel),
-        ],
-    );
+    demo_add(&db, "ann", "kitchen", s(&towel));
     let store = Store::open_read_only(&db).unwrap();
     let session = Session::open("kitchen", Whose::User("ann".into()), Some(&store)).unwrap();
     assert_eq!(session.demonstrations.len(), 2);
@@ -661,18 +607,7 @@ fn a_rule_by_shade_generalises_and_is_cited() {
     assert!(!why.contains("light or dark"), "{why}");
     // Stored for a person, the hints name the scene file, and `learn` shows the rule.
     new_user(&db, "ann");
-    let added = ok(
-        &db,
-        &[
-            "demo",
-            "add",
-            "--user",
-            "ann",
-            "--scene",
-            s(&scene),
-            s(&demo),
-        ],
-    );
+    let added = demo_add(&db, "ann", s(&scene), s(&demo));
     let hint = format!("`whereto plan --user ann --scene {}`", s(&scene));
     assert!(added.contains(&hint), "{added}");
     let as_json: Value = serde_json::from_str(&ok(
