@@ -105,7 +105,6 @@ impl Target {
     }
 }
 
-/// What the weights were resolved from, for display.
 /// The `--scene` argument as the person gave it, for a command line to copy: a
 /// reference scene's name or a file's path (single-quoted when the shell would split or
 /// expand it; control characters removed).
@@ -121,6 +120,7 @@ pub fn scene_for_hint(scene_arg: &str) -> String {
     }
 }
 
+/// What the weights were resolved from, for display.
 pub fn describe_source(w: &WeightArgs) -> String {
     if let Some(u) = &w.user {
         format!("user {u}")

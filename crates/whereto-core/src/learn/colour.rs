@@ -281,19 +281,24 @@ impl ColourRule {
 
     /// One line for the person: what the examples say about sorting by colour.
     pub fn describe(&self) -> String {
-        let what = if self.by_lightness() {
-            "how light or dark things are"
-        } else {
-            "colour"
-        };
         format!(
-            "sorting by {what}: posterior {:.2} from {} coloured example(s) (lightness {:.2}, colour {:.2}, what things are {:.2})",
+            "sorting by {}: posterior {:.2} from {} coloured example(s) (lightness {:.2}, colour {:.2}, what things are {:.2})",
+            self.sorted_by(),
             self.strength(),
             self.examples.len(),
             self.posterior[0],
             self.posterior[1],
             1.0 - self.strength()
         )
+    }
+
+    /// What the person sorts by, in words: "how light or dark things are" or "colour".
+    pub fn sorted_by(&self) -> &'static str {
+        if self.by_lightness() {
+            "how light or dark things are"
+        } else {
+            "colour"
+        }
     }
 
     /// P_colour(r) for an object named `name`, with the example nearest in colour per

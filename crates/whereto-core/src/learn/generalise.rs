@@ -311,11 +311,7 @@ pub fn condition_unshown(
                 format!(
                     "like the {}, which you put there: you sort by {}",
                     base.objects[j].name,
-                    if rule.by_lightness() {
-                        "how light or dark things are"
-                    } else {
-                        "colour"
-                    }
+                    rule.sorted_by()
                 ),
             )),
             (None, Some(j)) => Some((

@@ -188,18 +188,14 @@ pub fn personalize(
     ));
 
     // f1 and f4 of the objects not shown, conditioned on the similar shown ones.
-    let colour_rule;
-    {
-        let (changed, colour) =
-            super::generalise::condition_unshown(&mut scene, base, &shown, &points, similarity);
-        provenance.push(format!(
-            "commonsense and v* of {changed} object(s) not shown: shrunk toward where the most similar shown object went, kappa {}",
-            super::generalise::KAPPA_COMMONSENSE
-        ));
-        if let Some(rule) = &colour {
-            provenance.push(rule.describe());
-        }
-        colour_rule = colour;
+    let (changed, colour) =
+        super::generalise::condition_unshown(&mut scene, base, &shown, &points, similarity);
+    provenance.push(format!(
+        "commonsense and v* of {changed} object(s) not shown: shrunk toward where the most similar shown object went, kappa {}",
+        super::generalise::KAPPA_COMMONSENSE
+    ));
+    if let Some(rule) = &colour {
+        provenance.push(rule.describe());
     }
 
     // α: where the most-used things went.
@@ -237,7 +233,7 @@ pub fn personalize(
             shown,
             sources: merged.source,
             provenance,
-            colour: colour_rule,
+            colour,
         },
     )
 }
