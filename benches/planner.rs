@@ -143,6 +143,60 @@ fn learning(c: &mut Criterion) {
     let sim = Similarity::new(alike.clone(), alike).expect("square");
     let mut g = c.benchmark_group("learn-n1000-m200-500-shown");
     g.sample_size(10);
+    // The names' kinship in WordNet: 1,000 household names (40 kinds, numbered).
+    let kinds = [
+        "wok",
+        "frying pan",
+        "toaster",
+        "coffee maker",
+        "kettle",
+        "spoon",
+        "fork",
+        "plate",
+        "mug",
+        "jar of jam",
+        "spice jar",
+        "apples",
+        "bananas",
+        "cheese",
+        "milk",
+        "bread",
+        "shirt",
+        "socks",
+        "jeans",
+        "sweater",
+        "sandals",
+        "boots",
+        "hat",
+        "scarf",
+        "novel",
+        "atlas",
+        "magazine",
+        "pencil",
+        "marker",
+        "stapler",
+        "hammer",
+        "pliers",
+        "screwdriver",
+        "towel",
+        "shampoo",
+        "soap",
+        "toy car",
+        "doll",
+        "candle",
+        "blanket",
+    ];
+    let names: Vec<String> = (0..n)
+        .map(|i| format!("{} {}", kinds[i % kinds.len()], i / kinds.len()))
+        .collect();
+    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    g.bench_function("wordnet-kinship", |b| {
+        b.iter_batched(
+            || sim.clone(),
+            |mut s| black_box(s.with_wordnet(&refs)),
+            BatchSize::LargeInput,
+        )
+    });
     let demos = [demo];
     g.bench_function("personalize", |b| {
         b.iter(|| black_box(personalize(&scene, &demos, Some(&sim)).1.objects_shown()))

@@ -1,6 +1,7 @@
 //! The shell side of learning from demonstrations: the similarity of the room's objects
 //! (sentence embeddings of "name (tags)" and of the head nouns, and of the receptacles'
-//! names, with the default backend:
+//! names, with the default backend, each raised to the names' kinship in WordNet where
+//! that is higher:
 //! the local model when installed, else the lexical fallback; cached in the store when
 //! there is one), which the core uses to generalise from the objects shown to the rest.
 
@@ -66,6 +67,7 @@ pub fn similarity(scene: &Scene, store: Option<&Store>) -> Result<(Similarity, S
     let rec: Vec<Vec<f32>> = (0..n)
         .map(|a| (0..m).map(|r| dot(&units[a], &units[2 * n + r])).collect())
         .collect();
+    let names: Vec<&str> = scene.objects.iter().map(|o| o.name.as_str()).collect();
     Similarity::new(full, heads)
         .and_then(|s| {
             if m > 0 {
@@ -74,7 +76,10 @@ pub fn similarity(scene: &Scene, store: Option<&Store>) -> Result<(Similarity, S
                 Some(s)
             }
         })
-        .map(|s| (s, embedder.model_id().to_string()))
+        .map(|mut s| {
+            s.with_wordnet(&names);
+            (s, embedder.model_id().to_string())
+        })
         .ok_or_else(|| "the similarity table is not square".to_string())
 }
 

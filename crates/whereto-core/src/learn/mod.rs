@@ -4,6 +4,7 @@
 //! the weights under which their arrangement is closest to optimal. [`housekeep`] is the
 //! population evidence for rooms given as a list of names. [`rules`] conditions the
 //! objects not shown on the person's rules, as an LLM read them from the demonstration.
+//! [`wordnet`] is the kinship of names from WordNet's noun hierarchy.
 
 pub mod colour;
 pub mod demo;
@@ -13,6 +14,7 @@ pub mod personal;
 pub mod rules;
 pub mod similarity;
 pub mod weights;
+pub mod wordnet;
 
 pub use demo::{DemoError, Demonstration, Placement};
 pub use personal::{Learned, personalize};

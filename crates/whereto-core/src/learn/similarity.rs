@@ -1,6 +1,7 @@
 //! How alike two objects' descriptions are: the cosines the shell's sentence embeddings
-//! give, for the whole description and for its head noun; and, when the shell gives them,
-//! the cosines of each object's description and each receptacle's name.
+//! give, for the whole description and for its head noun, each raised to the names'
+//! kinship in WordNet where that is higher ([`Similarity::with_wordnet`]); and, when the
+//! shell gives them, the cosines of each object's description and each receptacle's name.
 
 /// Cosine similarity of the objects' descriptions, row-major N×N (from the shell's
 /// sentence embeddings).
@@ -40,6 +41,30 @@ impl Similarity {
         self.receptacles = rec.into_iter().flatten().collect();
         self.m = m;
         Some(self)
+    }
+
+    /// Each pair's cosines raised to the kinship of the objects' names in WordNet's noun
+    /// hierarchy ([`super::wordnet`]) where both names are nouns it has and the kinship is
+    /// higher: two sources of what things are, the more knowing one counting ("wok" and
+    /// "frying pan": MiniLM 0.18, WordNet 0.70). `names` must be the N objects' names in
+    /// order (else nothing changes). Returns how many of the names WordNet read.
+    pub fn with_wordnet(&mut self, names: &[&str]) -> usize {
+        if names.len() != self.n {
+            return 0;
+        }
+        let kin = super::wordnet::Kinship::of(names);
+        for a in 0..self.n {
+            for b in a + 1..self.n {
+                let Some(k) = kin.get(a, b) else { continue };
+                for t in [&mut self.cos, &mut self.heads] {
+                    for (i, j) in [(a, b), (b, a)] {
+                        let c = &mut t[i * self.n + j];
+                        *c = c.max(k as f32);
+                    }
+                }
+            }
+        }
+        kin.read()
     }
 
     /// Were the receptacles' name cosines given ([`Similarity::with_receptacles`])?

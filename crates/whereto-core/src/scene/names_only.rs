@@ -426,24 +426,27 @@ pub fn derive(n: &NamesOnly, e: &Embeddings) -> Derived {
 pub fn derive_with(n: &NamesOnly, e: &Embeddings, housekeep: bool) -> Derived {
     let objects: Vec<&str> = n.objects.iter().map(|o| o.name.as_str()).collect();
     let heads: Vec<String> = n.objects.iter().map(|o| head_noun(&o.name)).collect();
+    let kin = crate::learn::wordnet::Kinship::of(&objects);
     let mut affinities = Vec::new();
     for i in 0..objects.len() {
         for j in i + 1..objects.len() {
-            let (Some(full), heads_cos) = (
-                e.similarity(objects[i], objects[j]),
-                e.similarity(&heads[i], &heads[j]).unwrap_or(0.0),
-            ) else {
+            // The names' cosine, or their kinship in WordNet where that is higher.
+            let full = e.similarity(objects[i], objects[j]);
+            let k = kin.get(i, j).map(|k| k as f32);
+            let by_kin = k.is_some_and(|k| full.is_none_or(|c| k > c));
+            let Some(c) = (if by_kin { k } else { full }) else {
                 continue;
             };
-            let s = sigma_from_cosine(full, heads_cos);
-            if s > 0.0 {
-                affinities.push((
-                    i,
-                    j,
-                    (s * 1000.0).round() / 1000.0,
-                    format!("similar names (cosine {full:.2})"),
-                ));
+            let h = e.similarity(&heads[i], &heads[j]).unwrap_or(0.0);
+            let s = sigma_from_cosine(c, h.max(k.unwrap_or(0.0)));
+            if s <= 0.0 {
+                continue;
             }
+            let why = match kin.reason(i, j).filter(|_| by_kin) {
+                Some(r) => format!("{r} ({c:.2})"),
+                None => format!("similar names (cosine {c:.2})"),
+            };
+            affinities.push((i, j, (s * 1000.0).round() / 1000.0, why));
         }
     }
     let hk = crate::learn::housekeep::table();
@@ -648,7 +651,7 @@ pub fn to_scene_file(n: &NamesOnly, d: &Derived, source: &str) -> Result<SceneFi
             "accessibility": format!("from height_m with the default reach model where given, else neutral ({NEUTRAL_ACCESSIBILITY})"),
             "usage": format!("usage_per_week where given, else {DEFAULT_USAGE} a week"),
             "spatial_prior": "none: f1 is neutral until a demonstration gives one",
-            "affinities": "sentence-embedding similarity of the names: sigma = clamp((max(cos(names), 0.9 cos(head nouns)) - 0.35) / 0.40, 0, 1)",
+            "affinities": "sentence-embedding similarity of the names, or their kinship in WordNet where higher (learn::wordnet): sigma = clamp((max(cos(names), 0.9 cos(head nouns)) - 0.35) / 0.40, 0, 1)",
             "commonsense": Value::Object(sources),
             "values": value_provenance(n, d),
         },

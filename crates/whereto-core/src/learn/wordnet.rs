@@ -1,0 +1,386 @@
+//! The kinship of object names from WordNet's noun hierarchy (WordNet 3.0, Princeton
+//! University, 2006; its licence is in the table's header): a wok is a pan, a pan a
+//! cooking utensil, and so is a frying pan, so the two are kin although all-MiniLM-L6-v2
+//! puts their names at a cosine of 0.18.
+//!
+//! A name's **features** are the hypernyms of its first three senses (most frequent
+//! first, as WordNet orders them) up to `entity`, each weighted by its information
+//! content: ln(N / the number of kept synsets under it), so that "artifact" counts for
+//! little and "pan" for much. The second sense counts half, the third a quarter (the
+//! largest weight wins where senses share a hypernym). Two names' **kinship** is the
+//! cosine of their features: 0.70 for "wok" and "frying pan", 0.58 for "sandals" and
+//! "sneakers", 0.09 for "sandals" and "socks".
+//!
+//! A name is read as WordNet reads compounds: the longest run of its last words that is
+//! a lemma ("frying pan", "alarm clock"; "dark purple shirt" → "shirt"), plural or not.
+//! "X of Y" is read as "Y X" ("bag of potatoes" → "potato bag"). A container named by
+//! what it holds is kin to what it holds: when the head is a container ("spice jar",
+//! "shoe box"), the words before it that are lemmas give the features, and the
+//! container's own count half.
+//!
+//! The table (`scenes/wordnet_nouns.tsv`, by `scenes/derive_wordnet_table.py`) keeps the
+//! synsets under artifact, food, plant part, natural object and substance, so a name's
+//! senses as a person or an animal are not read ("trainer" is the flight simulator, not
+//! the coach; "rubber duck" is not a bird).
+
+use std::collections::HashMap;
+use std::sync::OnceLock;
+
+const TABLE: &str = include_str!("../../../../scenes/wordnet_nouns.tsv");
+
+/// Senses of a name read (the first, then half, then a quarter).
+const SENSES: usize = 3;
+/// What the container's own features count when it is named by its content.
+const CONTAINER_WEIGHT: f64 = 0.5;
+
+/// The compiled-in hierarchy.
+#[derive(Debug, Default)]
+pub struct WordNet {
+    names: Vec<String>,
+    hypernyms: Vec<Vec<u32>>,
+    lemmas: HashMap<String, Vec<u32>>,
+    plurals: HashMap<String, String>,
+    /// Information content of each synset, ln(N / |synsets under it, itself included|).
+    ic: Vec<f64>,
+    container: Option<u32>,
+}
+
+/// A name's features: (synset, weight), sorted by synset, and their norm.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Features {
+    /// The lemma the name was read as ("frying_pan"), and the content's when the head
+    /// is a container named by it ("spice", for "spice jar").
+    pub lemma: String,
+    weights: Vec<(u32, f64)>,
+    norm: f64,
+}
+
+/// The table, read once.
+pub fn wordnet() -> &'static WordNet {
+    static W: OnceLock<WordNet> = OnceLock::new();
+    W.get_or_init(|| WordNet::parse(TABLE))
+}
+
+impl WordNet {
+    /// Read the table (lines starting `#` are comments; malformed lines and references
+    /// to synsets that are not in it are skipped).
+    pub fn parse(text: &str) -> WordNet {
+        let mut w = WordNet::default();
+        let mut senses_of: Vec<(String, Vec<u32>)> = Vec::new();
+        for line in text.lines().filter(|l| !l.starts_with('#')) {
+            let cols: Vec<&str> = line.split('\t').collect();
+            let ids = |s: &str| -> Vec<u32> {
+                s.split(',').filter_map(|x| x.parse::<u32>().ok()).collect()
+            };
+            match cols.as_slice() {
+                ["S", name, hyper] => {
+                    w.names.push(name.to_string());
+                    w.hypernyms.push(ids(hyper));
+                }
+                ["L", lemma, senses] => senses_of.push((lemma.to_string(), ids(senses))),
+                ["X", plural, lemma] => {
+                    w.plurals.insert(plural.to_string(), lemma.to_string());
+                }
+                _ => {}
+            }
+        }
+        let n = w.names.len() as u32;
+        for h in &mut w.hypernyms {
+            h.retain(|&p| p < n);
+        }
+        for (lemma, mut senses) in senses_of {
+            senses.retain(|&s| s < n);
+            if !senses.is_empty() {
+                w.lemmas.insert(lemma, senses);
+            }
+        }
+        let mut under = vec![0u32; w.names.len()];
+        for s in 0..n {
+            for a in w.ancestors(s) {
+                under[a as usize] += 1;
+            }
+        }
+        let total = f64::from(n.max(1));
+        w.ic = under
+            .iter()
+            .map(|&u| (total / f64::from(u.max(1))).ln())
+            .collect();
+        w.container = w.lemmas.get("container").and_then(|s| s.first().copied());
+        w
+    }
+
+    /// How many synsets the table holds.
+    pub fn len(&self) -> usize {
+        self.names.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.names.is_empty()
+    }
+
+    /// A synset and all its hypernyms up to the root (each once).
+    fn ancestors(&self, s: u32) -> Vec<u32> {
+        let mut seen = vec![s];
+        let mut stack = vec![s];
+        while let Some(x) = stack.pop() {
+            for &p in self.hypernyms.get(x as usize).into_iter().flatten() {
+                if !seen.contains(&p) {
+                    seen.push(p);
+                    stack.push(p);
+                }
+            }
+        }
+        seen
+    }
+
+    /// The lemma a word or compound is, as written or by WordNet's rules for plurals
+    /// ("knives" → "knife", "boxes" → "box", "potatoes" → "potato").
+    fn lemma(&self, word: &str) -> Option<&str> {
+        if let Some((l, _)) = self.lemmas.get_key_value(word) {
+            return Some(l.as_str());
+        }
+        if let Some(l) = self.plurals.get(word) {
+            return self.lemmas.get_key_value(l).map(|(l, _)| l.as_str());
+        }
+        const RULES: [(&str, &str); 8] = [
+            ("ses", "s"),
+            ("xes", "x"),
+            ("zes", "z"),
+            ("ches", "ch"),
+            ("shes", "sh"),
+            ("men", "man"),
+            ("ies", "y"),
+            ("s", ""),
+        ];
+        RULES.iter().find_map(|(suffix, with)| {
+            let stem = word.strip_suffix(suffix)?;
+            let candidate = format!("{stem}{with}");
+            self.lemmas
+                .get_key_value(&candidate)
+                .map(|(l, _)| l.as_str())
+        })
+    }
+
+    /// The longest run of the last words that is a lemma: (where it starts, the lemma);
+    /// failing that, of the words before the last ("wok 2"). Runs are tried joined as
+    /// WordNet writes compounds: "frying_pan", "t-shirt".
+    fn head<'a>(&'a self, words: &[String]) -> Option<(usize, &'a str)> {
+        (1..=words.len()).rev().find_map(|end| {
+            (0..end).find_map(|i| {
+                let run = &words[i..end];
+                ["_", "-", ""]
+                    .iter()
+                    .find_map(|sep| self.lemma(&run.join(sep)))
+                    .map(|l| (i, l))
+            })
+        })
+    }
+
+    /// The weighted hypernyms of a lemma's first senses, scaled by `scale`, into `out`
+    /// (the largest weight wins).
+    fn add_senses(&self, lemma: &str, scale: f64, out: &mut HashMap<u32, f64>) {
+        for (rank, &s) in self.lemmas[lemma].iter().take(SENSES).enumerate() {
+            let w = scale * 0.5f64.powi(rank as i32);
+            for a in self.ancestors(s) {
+                let x = w * self.ic[a as usize];
+                let e = out.entry(a).or_insert(0.0);
+                if x > *e {
+                    *e = x;
+                }
+            }
+        }
+    }
+
+    /// A name's features (`None`: no run of its words is a noun of the table).
+    pub fn features(&self, name: &str) -> Option<Features> {
+        let mut words = crate::text::words(name);
+        if let Some(k) = words.iter().position(|w| w == "of") {
+            let tail = words.split_off(k + 1);
+            words.pop();
+            words = tail.into_iter().chain(words).collect();
+        }
+        let (start, head) = self.head(&words)?;
+        let is_container = self.container.is_some_and(|c| {
+            self.lemmas[head]
+                .first()
+                .is_some_and(|&s| self.ancestors(s).contains(&c))
+        });
+        let contents: Vec<&str> = if is_container {
+            words[..start]
+                .iter()
+                .filter_map(|w| self.lemma(w))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let mut map = HashMap::new();
+        let lemma = if contents.is_empty() {
+            self.add_senses(head, 1.0, &mut map);
+            head.to_string()
+        } else {
+            self.add_senses(head, CONTAINER_WEIGHT, &mut map);
+            for c in &contents {
+                self.add_senses(c, 1.0, &mut map);
+            }
+            contents.join("+")
+        };
+        let mut weights: Vec<(u32, f64)> = map.into_iter().filter(|(_, w)| *w > 0.0).collect();
+        weights.sort_unstable_by_key(|(s, _)| *s);
+        let norm = weights.iter().map(|(_, w)| w * w).sum::<f64>().sqrt();
+        (norm > 0.0).then_some(Features {
+            lemma,
+            weights,
+            norm,
+        })
+    }
+
+    /// The first lemma of the most specific hypernym two names share ("pan" for "wok"
+    /// and "frying pan"): what makes them kin, for a reason.
+    pub fn shared(&self, a: &Features, b: &Features) -> Option<&str> {
+        let mut best: Option<(f64, u32)> = None;
+        let (mut i, mut j) = (0, 0);
+        while i < a.weights.len() && j < b.weights.len() {
+            let (sa, sb) = (a.weights[i].0, b.weights[j].0);
+            if sa == sb {
+                let ic = self.ic[sa as usize];
+                if best.is_none_or(|(b, _)| ic > b) {
+                    best = Some((ic, sa));
+                }
+                i += 1;
+                j += 1;
+            } else if sa < sb {
+                i += 1;
+            } else {
+                j += 1;
+            }
+        }
+        best.map(|(_, s)| self.names[s as usize].as_str())
+    }
+}
+
+/// The kinship of every pair of a room's names, each name read once.
+#[derive(Debug, Clone)]
+pub struct Kinship {
+    features: Vec<Option<Features>>,
+}
+
+impl Kinship {
+    pub fn of(names: &[&str]) -> Kinship {
+        let wn = wordnet();
+        Kinship {
+            features: names.iter().map(|n| wn.features(n)).collect(),
+        }
+    }
+
+    /// How many of the names WordNet read.
+    pub fn read(&self) -> usize {
+        self.features.iter().flatten().count()
+    }
+
+    /// The kinship of names i and j (`None`: WordNet does not have one of them).
+    pub fn get(&self, i: usize, j: usize) -> Option<f64> {
+        match (self.features.get(i)?, self.features.get(j)?) {
+            (Some(a), Some(b)) => Some(a.cosine(b)),
+            _ => None,
+        }
+    }
+
+    /// Why names i and j are kin: "both are kinds of pan".
+    pub fn reason(&self, i: usize, j: usize) -> Option<String> {
+        let (Some(Some(a)), Some(Some(b))) = (self.features.get(i), self.features.get(j)) else {
+            return None;
+        };
+        let shared = wordnet().shared(a, b)?.replace('_', " ");
+        Some(if a.lemma == b.lemma {
+            format!("the same kind of thing in WordNet ({shared})")
+        } else {
+            format!("both kinds of {shared} in WordNet")
+        })
+    }
+}
+
+impl Features {
+    /// The kinship of two names: the cosine of their features, in [0, 1].
+    pub fn cosine(&self, other: &Features) -> f64 {
+        let (a, b) = (&self.weights, &other.weights);
+        let (mut i, mut j, mut dot) = (0, 0, 0.0);
+        while i < a.len() && j < b.len() {
+            match a[i].0.cmp(&b[j].0) {
+                std::cmp::Ordering::Equal => {
+                    dot += a[i].1 * b[j].1;
+                    i += 1;
+                    j += 1;
+                }
+                std::cmp::Ordering::Less => i += 1,
+                std::cmp::Ordering::Greater => j += 1,
+            }
+        }
+        (dot / (self.norm * other.norm)).clamp(0.0, 1.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn kin(a: &str, b: &str) -> f64 {
+        let w = wordnet();
+        let fa = w.features(a).unwrap_or_else(|| panic!("{a} is read"));
+        let fb = w.features(b).unwrap_or_else(|| panic!("{b} is read"));
+        fa.cosine(&fb)
+    }
+
+    #[test]
+    fn the_compiled_table_is_whole() {
+        let w = wordnet();
+        assert!(w.len() > 15_000, "{} synsets", w.len());
+        assert!(w.lemmas.len() > 20_000);
+        assert_eq!(w.lemma("knives"), Some("knife"));
+        assert_eq!(w.lemma("potatoes"), Some("potato"));
+        assert_eq!(w.lemma("boxes"), Some("box"));
+    }
+
+    #[test]
+    fn kinship_follows_the_hierarchy() {
+        assert!(kin("wok", "frying pan") > 0.6);
+        assert!(kin("wok", "frying pan") > 3.0 * kin("wok", "shirt"));
+        assert!(kin("sandals", "sneakers") > 3.0 * kin("sandals", "socks"));
+        assert!(kin("cheese", "milk") > 5.0 * kin("cheese", "spoon"));
+        assert!((kin("kettle", "kettle") - 1.0).abs() < 1e-9);
+        let w = wordnet();
+        let (a, b) = (w.features("wok"), w.features("frying pan"));
+        let (Some(a), Some(b)) = (a, b) else {
+            panic!("both are read")
+        };
+        assert_eq!(w.shared(&a, &b), Some("pan"));
+    }
+
+    #[test]
+    fn names_are_read_as_compounds_heads_and_contents() {
+        let w = wordnet();
+        let lemma = |n: &str| w.features(n).map(|f| f.lemma);
+        assert_eq!(lemma("Frying Pan").as_deref(), Some("frying_pan"));
+        assert_eq!(lemma("dark purple shirt").as_deref(), Some("shirt"));
+        assert_eq!(lemma("light grey t-shirt").as_deref(), Some("t-shirt"));
+        assert_eq!(lemma("alarm clock").as_deref(), Some("alarm_clock"));
+        assert_eq!(lemma("wok 2").as_deref(), Some("wok"));
+        // A container named by what it holds is read as its content.
+        assert_eq!(lemma("spice jar").as_deref(), Some("spice"));
+        assert_eq!(lemma("bag of potatoes").as_deref(), Some("potato"));
+        assert!(kin("spice jar", "pepper") > kin("spice jar", "wine bottle"));
+        // Names WordNet 3.0 does not have, and no noun at all.
+        assert!(w.features("hoodie").is_none());
+        assert!(w.features("").is_none());
+        assert!(w.features("quickly").is_none());
+    }
+
+    #[test]
+    fn a_damaged_table_reads_as_far_as_it_goes() {
+        let w = WordNet::parse("# c\nS\troot\t\nS\tpan\t0,99\nL\tpan\t1,7\nbad line\nL\tx\t9\n");
+        assert_eq!(w.len(), 2);
+        assert_eq!(w.hypernyms[1], vec![0]);
+        assert_eq!(w.lemmas["pan"], vec![1]);
+        assert!(!w.lemmas.contains_key("x"));
+        assert!(WordNet::parse("").features("pan").is_none());
+    }
+}
