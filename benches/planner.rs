@@ -190,13 +190,27 @@ fn learning(c: &mut Criterion) {
         .map(|i| format!("{} {}", kinds[i % kinds.len()], i / kinds.len()))
         .collect();
     let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-    g.bench_function("wordnet-kinship", |b| {
-        b.iter_batched(
-            || sim.clone(),
-            |mut s| black_box(s.with_wordnet(&refs)),
-            BatchSize::LargeInput,
-        )
-    });
+    // The worst case: 1,000 distinct lemmas (every 25th of the table), each sense
+    // weighed against every other lemma's.
+    let lemmas: Vec<&str> = include_str!("../scenes/wordnet_nouns.tsv")
+        .lines()
+        .filter_map(|l| l.strip_prefix("L\t")?.split('\t').next())
+        .step_by(25)
+        .take(n)
+        .collect();
+    assert_eq!(lemmas.len(), n, "the table has {n} lemmas to spare");
+    for (id, names) in [
+        ("wordnet-kinship", &refs),
+        ("wordnet-kinship-distinct", &lemmas),
+    ] {
+        g.bench_function(id, |b| {
+            b.iter_batched(
+                || sim.clone(),
+                |mut s| black_box(s.with_wordnet(names)),
+                BatchSize::LargeInput,
+            )
+        });
+    }
     let demos = [demo];
     g.bench_function("personalize", |b| {
         b.iter(|| black_box(personalize(&scene, &demos, Some(&sim)).1.objects_shown()))

@@ -11,6 +11,10 @@
 //! cosine of their features: 0.70 for "wok" and "frying pan", 0.58 for "sandals" and
 //! "sneakers", 0.09 for "sandals" and "socks".
 //!
+//! In a room ([`Kinship::of`]) the other names tell which sense a name has: each sense
+//! counts by its prior weight times its kinship with the nearest sense of another of the
+//! room's names, so a highlighter among pencils is the marker, not the cosmetic.
+//!
 //! A name is read as WordNet reads compounds: the longest run of its last words that is
 //! a lemma ("frying pan", "alarm clock"; "dark purple shirt" → "shirt"), plural or not.
 //! "X of Y" is read as "Y X" ("bag of potatoes" → "potato bag"). A container named by
@@ -28,8 +32,11 @@ use std::sync::OnceLock;
 
 const TABLE: &str = include_str!("../../../../scenes/wordnet_nouns.tsv");
 
-/// Senses of a name read (the first, then half, then a quarter).
-const SENSES: usize = 3;
+/// The senses of a lemma read, and their prior weights (WordNet's order: most frequent
+/// first).
+const PRIOR: [f64; 3] = [1.0, 0.5, 0.25];
+/// The weight of a sense with no kin in the room, beside its kinship with the best.
+const CONTEXT_FLOOR: f64 = 0.05;
 /// What the container's own features count when it is named by its content.
 const CONTAINER_WEIGHT: f64 = 0.5;
 
@@ -176,23 +183,21 @@ impl WordNet {
         })
     }
 
-    /// The weighted hypernyms of a lemma's first senses, scaled by `scale`, into `out`
-    /// (the largest weight wins).
-    fn add_senses(&self, lemma: &str, scale: f64, out: &mut HashMap<u32, f64>) {
-        for (rank, &s) in self.lemmas[lemma].iter().take(SENSES).enumerate() {
-            let w = scale * 0.5f64.powi(rank as i32);
-            for a in self.ancestors(s) {
-                let x = w * self.ic[a as usize];
-                let e = out.entry(a).or_insert(0.0);
-                if x > *e {
-                    *e = x;
-                }
-            }
-        }
+    /// A sense's hypernyms, itself included, each weighted by its information content.
+    fn sense(&self, s: u32) -> Vec<(u32, f64)> {
+        let mut v: Vec<(u32, f64)> = self
+            .ancestors(s)
+            .into_iter()
+            .map(|a| (a, self.ic[a as usize]))
+            .filter(|(_, w)| *w > 0.0)
+            .collect();
+        v.sort_unstable_by_key(|(a, _)| *a);
+        v
     }
 
-    /// A name's features (`None`: no run of its words is a noun of the table).
-    pub fn features(&self, name: &str) -> Option<Features> {
+    /// How a name is read: the lemma it is shown as, and the lemmas whose senses make its
+    /// features, each with its scale (`None`: no run of its words is a noun of the table).
+    fn reading<'a>(&'a self, name: &str) -> Option<(String, Vec<(&'a str, f64)>)> {
         let mut words = crate::text::words(name);
         if let Some(k) = words.iter().position(|w| w == "of") {
             let tail = words.split_off(k + 1);
@@ -213,17 +218,35 @@ impl WordNet {
         } else {
             Vec::new()
         };
-        let mut map = HashMap::new();
-        let lemma = if contents.is_empty() {
-            self.add_senses(head, 1.0, &mut map);
-            head.to_string()
-        } else {
-            self.add_senses(head, CONTAINER_WEIGHT, &mut map);
-            for c in &contents {
-                self.add_senses(c, 1.0, &mut map);
+        if contents.is_empty() {
+            return Some((head.to_string(), vec![(head, 1.0)]));
+        }
+        let shown = contents.join("+");
+        let mut parts = vec![(head, CONTAINER_WEIGHT)];
+        parts.extend(contents.into_iter().map(|c| (c, 1.0)));
+        Some((shown, parts))
+    }
+
+    /// The features of a reading, each lemma's senses weighted by `weights(lemma)` (the
+    /// largest weight wins where senses share a hypernym).
+    fn combine<'a>(
+        &'a self,
+        (lemma, parts): (String, Vec<(&'a str, f64)>),
+        weights: impl Fn(&'a str) -> Vec<f64>,
+    ) -> Option<Features> {
+        let mut map: HashMap<u32, f64> = HashMap::new();
+        for (part, scale) in parts {
+            let senses = &self.lemmas[part];
+            for (&s, w) in senses.iter().zip(weights(part)) {
+                for (a, ic) in self.sense(s) {
+                    let x = scale * w * ic;
+                    let e = map.entry(a).or_insert(0.0);
+                    if x > *e {
+                        *e = x;
+                    }
+                }
             }
-            contents.join("+")
-        };
+        }
         let mut weights: Vec<(u32, f64)> = map.into_iter().filter(|(_, w)| *w > 0.0).collect();
         weights.sort_unstable_by_key(|(s, _)| *s);
         let norm = weights.iter().map(|(_, w)| w * w).sum::<f64>().sqrt();
@@ -232,6 +255,12 @@ impl WordNet {
             weights,
             norm,
         })
+    }
+
+    /// A name's features (`None`: no run of its words is a noun of the table), its
+    /// senses at their prior weights (1, ½, ¼).
+    pub fn features(&self, name: &str) -> Option<Features> {
+        self.combine(self.reading(name)?, |_| PRIOR.to_vec())
     }
 
     /// The first lemma of the most specific hypernym two names share ("pan" for "wok"
@@ -265,10 +294,67 @@ pub struct Kinship {
 }
 
 impl Kinship {
+    /// The room's names, each lemma's senses weighted by the room: a sense counts by
+    /// its prior weight times its kinship with the nearest sense of another of the
+    /// room's lemmas (plus [`CONTEXT_FLOOR`]), so that a highlighter among pencils is the
+    /// marker, not the cosmetic, and a primer among paint tins the paint, not the
+    /// schoolbook (Lesk's idea, with the room for the sentence).
     pub fn of(names: &[&str]) -> Kinship {
         let wn = wordnet();
+        let readings: Vec<_> = names.iter().map(|n| wn.reading(n)).collect();
+        let mut lemmas: Vec<&str> = readings
+            .iter()
+            .flatten()
+            .flat_map(|(_, parts)| parts.iter().map(|(l, _)| *l))
+            .collect();
+        lemmas.sort_unstable();
+        lemmas.dedup();
+        let senses: Vec<Vec<Features>> = lemmas
+            .iter()
+            .map(|l| {
+                wn.lemmas[*l]
+                    .iter()
+                    .take(PRIOR.len())
+                    .map(|&s| {
+                        let weights = wn.sense(s);
+                        let norm = weights.iter().map(|(_, w)| w * w).sum::<f64>().sqrt();
+                        Features {
+                            lemma: String::new(),
+                            weights,
+                            norm: norm.max(1e-12),
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let weights: HashMap<&str, Vec<f64>> = lemmas
+            .iter()
+            .enumerate()
+            .map(|(i, l)| {
+                if senses[i].len() < 2 {
+                    return (*l, PRIOR.to_vec());
+                }
+                let w: Vec<f64> = senses[i]
+                    .iter()
+                    .zip(PRIOR)
+                    .map(|(s, prior)| {
+                        let kin = (0..lemmas.len())
+                            .filter(|&j| j != i)
+                            .flat_map(|j| senses[j].iter().zip(PRIOR))
+                            .map(|(t, p)| p * s.cosine(t))
+                            .fold(0.0, f64::max);
+                        prior * (CONTEXT_FLOOR + kin)
+                    })
+                    .collect();
+                let top = w.iter().cloned().fold(0.0, f64::max);
+                (*l, w.iter().map(|x| x / top).collect())
+            })
+            .collect();
         Kinship {
-            features: names.iter().map(|n| wn.features(n)).collect(),
+            features: readings
+                .into_iter()
+                .map(|r| wn.combine(r?, |l| weights[l].clone()))
+                .collect(),
         }
     }
 
@@ -372,6 +458,30 @@ mod tests {
         assert!(w.features("hoodie").is_none());
         assert!(w.features("").is_none());
         assert!(w.features("quickly").is_none());
+    }
+
+    #[test]
+    fn the_room_tells_which_sense_a_name_has() {
+        // Out of context a highlighter is first the cosmetic; among pens, the marker.
+        let w = wordnet();
+        let alone = |a: &str, b: &str| {
+            w.features(a)
+                .zip(w.features(b))
+                .map(|(a, b)| a.cosine(&b))
+                .unwrap_or_default()
+        };
+        let office = Kinship::of(&["highlighter", "marker", "pencil", "stapler"]);
+        let marker = office.get(0, 1).unwrap_or_default();
+        assert!(marker > 0.5, "{marker}");
+        assert!(marker > 1.5 * alone("highlighter", "marker"));
+        let garage = Kinship::of(&["primer", "varnish", "hammer"]);
+        let varnish = garage.get(0, 1).unwrap_or_default();
+        assert!(varnish > 2.0 * alone("primer", "varnish"), "{varnish}");
+        // A room of one name has no context: its senses keep their prior weights.
+        let one = Kinship::of(&["highlighter"]);
+        assert!(one.get(0, 0).is_some_and(|k| (k - 1.0).abs() < 1e-9));
+        assert_eq!(Kinship::of(&["hoodie", "wok"]).get(0, 1), None);
+        assert_eq!(office.read(), 4);
     }
 
     #[test]
