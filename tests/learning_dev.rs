@@ -390,11 +390,13 @@ fn development_set() {
             t[3].rate()
         );
     }
-    // Floors well below the figures measured with each backend.
+    // Floors well below the figures measured with each backend (the lexical sorting
+    // floors sit above what it reached before the kinship of names in WordNet: 0.410
+    // and 0.592).
     let (p_floor, s_floor, g_floor) = if model {
-        (0.52, 0.75, 0.78)
+        (0.52, 0.80, 0.85)
     } else {
-        (0.42, 0.33, 0.45)
+        (0.42, 0.45, 0.65)
     };
     assert!(
         g_with.rate() >= g_floor,
