@@ -1,7 +1,8 @@
 //! The kinship of names from WordNet's noun hierarchy (`learn::wordnet`), through the
 //! real binary with the lexical embeddings (which know nothing of woks or toasters): a
 //! names-only room's affinities say where they came from, and a demonstration
-//! generalises by kind ("wok" with the frying pan, "coffee maker" with the toaster).
+//! generalises by kind ("wok" with the frying pan, "coffee maker" with the toaster) and
+//! says so ("like the frying pan, which you put there: both are kinds of pan").
 //! Everything runs in a temporary directory.
 
 mod common;
@@ -114,9 +115,17 @@ fn a_demonstration_generalises_by_kind() {
         );
         let (r, why) = placed(&p, "wok");
         assert_eq!(r, pans, "wok: {why}");
-        assert!(why.contains("like the frying pan"), "wok: {why}");
+        assert!(
+            why.contains("like the frying pan, which you put there: both are kinds of pan"),
+            "wok: {why}"
+        );
         let (r, why) = placed(&p, "coffee_maker");
         assert_eq!(r, appliances, "coffee maker: {why}");
-        assert!(why.contains("like the toaster"), "coffee maker: {why}");
+        assert!(
+            why.contains(
+                "like the toaster, which you put there: both are kinds of kitchen appliance"
+            ),
+            "coffee maker: {why}"
+        );
     }
 }

@@ -189,6 +189,16 @@ impl Prototypes {
     }
 }
 
+/// "like the frying pan, which you put there", and what kind of thing the two both are
+/// when WordNet's kinship is what made them alike (": both are kinds of pan").
+pub fn like(base: &Scene, similarity: Option<&Similarity>, o: usize, j: usize) -> String {
+    let name = &base.objects[j].name;
+    match similarity.and_then(|s| s.kind_shared(o, j)) {
+        Some(kind) => format!("like the {name}, which you put there: both are kinds of {kind}"),
+        None => format!("like the {name}, which you put there"),
+    }
+}
+
 /// Condition the f1 and f4 priors of the objects not shown (`shown[o] == None`) on the
 /// shown ones; `points[j]`: where shown object j was put. Returns how many objects
 /// changed, and the colour rule when the examples had one to weigh.
@@ -314,10 +324,7 @@ pub fn condition_unshown(
                     rule.sorted_by()
                 ),
             )),
-            (None, Some(j)) => Some((
-                j,
-                format!("like the {}, which you put there", base.objects[j].name),
-            )),
+            (None, Some(j)) => Some((j, like(base, similarity, o, j))),
             (None, None) => analog[r_hat].1.map(|j| {
                 (
                     j,

@@ -167,10 +167,7 @@ pub fn personalize(
                 let pop = sigma.get(&key).copied().unwrap_or(0.0);
                 if pop >= 0.0 && s > pop {
                     sigma.insert(key, s);
-                    reasons.insert(
-                        key,
-                        format!("like the {}, which you put there", base.objects[j].name),
-                    );
+                    reasons.insert(key, super::generalise::like(base, Some(sim), i, j));
                     similar += 1;
                 }
             }

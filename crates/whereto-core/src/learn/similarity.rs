@@ -13,6 +13,9 @@ pub struct Similarity {
     /// Object × receptacle cosines, row-major N×M (empty: not given).
     receptacles: Vec<f32>,
     m: usize,
+    /// The names' kinship in WordNet, when [`Similarity::with_wordnet`] raised the
+    /// cosines to it.
+    kin: Option<super::wordnet::Kinship>,
 }
 
 impl Similarity {
@@ -28,6 +31,7 @@ impl Similarity {
             heads: heads.into_iter().flatten().collect(),
             receptacles: Vec::new(),
             m: 0,
+            kin: None,
         })
     }
 
@@ -64,7 +68,20 @@ impl Similarity {
                 }
             }
         }
-        kin.read()
+        let read = kin.read();
+        self.kin = Some(kin);
+        read
+    }
+
+    /// What kind of thing objects i and j both are ("pan"), when their kinship in
+    /// WordNet is what makes them alike: it is at least their embedding cosines (the
+    /// whole names', and the head nouns' at the 0.9 they count for in
+    /// [`crate::scene::names_only::sigma_from_cosine`]).
+    pub fn kind_shared(&self, i: usize, j: usize) -> Option<String> {
+        let kin = self.kin.as_ref()?;
+        let k = kin.get(i, j)? as f32;
+        let (full, heads) = (*self.cos.get(i * self.n + j)?, self.heads[i * self.n + j]);
+        (k >= full && k >= 0.9 * heads).then(|| kin.shared(i, j))?
     }
 
     /// Were the receptacles' name cosines given ([`Similarity::with_receptacles`])?
@@ -79,5 +96,37 @@ impl Similarity {
 
     pub fn get(&self, i: usize, j: usize) -> (f32, f32) {
         (self.cos[i * self.n + j], self.heads[i * self.n + j])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wordnet_raises_the_cosines_and_says_why_where_it_decided() {
+        let low = |c: f32| -> Vec<Vec<f32>> {
+            (0..3)
+                .map(|i| (0..3).map(|j| if i == j { 1.0 } else { c }).collect())
+                .collect()
+        };
+        let mut s = Similarity::new(low(0.1), low(0.1)).expect("square");
+        assert_eq!(s.with_wordnet(&["wok", "frying pan", "hoodie"]), 2);
+        let (full, heads) = s.get(0, 1);
+        assert!(full > 0.6 && heads > 0.6, "{full} {heads}");
+        assert_eq!(s.kind_shared(0, 1).as_deref(), Some("pan"));
+        assert_eq!(s.kind_shared(1, 0).as_deref(), Some("pan"));
+        // WordNet lacks the hoodie: its cosines stay, and no kind is claimed.
+        assert_eq!(s.get(0, 2), (0.1, 0.1));
+        assert_eq!(s.kind_shared(0, 2), None);
+        // Where the embeddings already find the two nearer, they decided, not WordNet.
+        let mut t = Similarity::new(low(0.9), low(0.9)).expect("square");
+        t.with_wordnet(&["wok", "frying pan", "hoodie"]);
+        assert_eq!(t.get(0, 1), (0.9, 0.9));
+        assert_eq!(t.kind_shared(0, 1), None);
+        // Names that are not the N objects change nothing.
+        let mut u = Similarity::new(low(0.1), low(0.1)).expect("square");
+        assert_eq!(u.with_wordnet(&["wok"]), 0);
+        assert_eq!(u.get(0, 1), (0.1, 0.1));
     }
 }

@@ -288,7 +288,7 @@ impl WordNet {
 }
 
 /// The kinship of every pair of a room's names, each name read once.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Kinship {
     features: Vec<Option<Features>>,
 }
@@ -371,7 +371,19 @@ impl Kinship {
         }
     }
 
-    /// Why names i and j are kin: "both are kinds of pan".
+    /// The most specific kind of thing names i and j both are ("pan" for "wok" and
+    /// "frying pan"; `None` when WordNet lacks one of them or reads both as one lemma).
+    pub fn shared(&self, i: usize, j: usize) -> Option<String> {
+        let (Some(Some(a)), Some(Some(b))) = (self.features.get(i), self.features.get(j)) else {
+            return None;
+        };
+        if a.lemma == b.lemma {
+            return None;
+        }
+        Some(wordnet().shared(a, b)?.replace('_', " "))
+    }
+
+    /// Why names i and j are kin, for a provenance: "both kinds of pan in WordNet".
     pub fn reason(&self, i: usize, j: usize) -> Option<String> {
         let (Some(Some(a)), Some(Some(b))) = (self.features.get(i), self.features.get(j)) else {
             return None;
