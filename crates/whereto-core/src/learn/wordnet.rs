@@ -25,9 +25,11 @@
 //! The table (`scenes/wordnet_nouns.tsv`, by `scenes/derive_wordnet_table.py`) keeps the
 //! synsets under artifact, food, plant part, natural object and substance, so a name's
 //! senses as a person or an animal are not read ("trainer" is the flight simulator, not
-//! the coach; "rubber duck" is not a bird).
+//! the coach; "rubber duck" is not a bird). A compound WordNet has only outside them is
+//! not read at all: "video game" is an activity there, and reading it as its last word
+//! would make it the meat.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::sync::OnceLock;
 
 const TABLE: &str = include_str!("../../../../scenes/wordnet_nouns.tsv");
@@ -47,6 +49,8 @@ pub struct WordNet {
     hypernyms: Vec<Vec<u32>>,
     lemmas: HashMap<String, Vec<u32>>,
     plurals: HashMap<String, String>,
+    /// Compounds WordNet has only outside the kept roots ("video_game").
+    other: HashSet<String>,
     /// Information content of each synset, ln(N / |synsets under it, itself included|).
     ic: Vec<f64>,
     container: Option<u32>,
@@ -85,6 +89,9 @@ impl WordNet {
                     w.hypernyms.push(ids(hyper));
                 }
                 ["L", lemma, senses] => senses_of.push((lemma.to_string(), ids(senses))),
+                ["N", compound] => {
+                    w.other.insert(compound.to_string());
+                }
                 ["X", plural, lemma] => {
                     w.plurals.insert(plural.to_string(), lemma.to_string());
                 }
@@ -143,11 +150,18 @@ impl WordNet {
     /// The lemma a word or compound is, as written or by WordNet's rules for plurals
     /// ("knives" → "knife", "boxes" → "box", "potatoes" → "potato").
     fn lemma(&self, word: &str) -> Option<&str> {
-        if let Some((l, _)) = self.lemmas.get_key_value(word) {
-            return Some(l.as_str());
+        self.singular(word, |w| {
+            self.lemmas.get_key_value(w).map(|(l, _)| l.as_str())
+        })
+    }
+
+    /// `find` of the word as written, else of its singular by WordNet's rules.
+    fn singular<T>(&self, word: &str, find: impl Fn(&str) -> Option<T>) -> Option<T> {
+        if let Some(x) = find(word) {
+            return Some(x);
         }
-        if let Some(l) = self.plurals.get(word) {
-            return self.lemmas.get_key_value(l).map(|(l, _)| l.as_str());
+        if let Some(x) = self.plurals.get(word).and_then(|l| find(l)) {
+            return Some(x);
         }
         const RULES: [(&str, &str); 8] = [
             ("ses", "s"),
@@ -161,26 +175,33 @@ impl WordNet {
         ];
         RULES.iter().find_map(|(suffix, with)| {
             let stem = word.strip_suffix(suffix)?;
-            let candidate = format!("{stem}{with}");
-            self.lemmas
-                .get_key_value(&candidate)
-                .map(|(l, _)| l.as_str())
+            find(&format!("{stem}{with}"))
         })
     }
 
     /// The longest run of the last words that is a lemma: (where it starts, the lemma);
     /// failing that, of the words before the last ("wok 2"). Runs are tried joined as
     /// WordNet writes compounds: "frying_pan", "t-shirt".
+    /// A compound WordNet has only as something else ("video game", an activity) ends
+    /// the search: the name is not read (`Some(None)`).
     fn head<'a>(&'a self, words: &[String]) -> Option<(usize, &'a str)> {
-        (1..=words.len()).rev().find_map(|end| {
-            (0..end).find_map(|i| {
-                let run = &words[i..end];
-                ["_", "-", ""]
-                    .iter()
-                    .find_map(|sep| self.lemma(&run.join(sep)))
-                    .map(|l| (i, l))
+        (1..=words.len())
+            .rev()
+            .find_map(|end| {
+                (0..end).find_map(|i| {
+                    let run = &words[i..end];
+                    let found = ["_", "-", ""]
+                        .iter()
+                        .find_map(|sep| self.lemma(&run.join(sep)))
+                        .map(|l| Some((i, l)));
+                    let elsewhere = || {
+                        self.singular(&run.join("_"), |w| self.other.contains(w).then_some(()))
+                            .map(|()| None)
+                    };
+                    found.or_else(elsewhere)
+                })
             })
-        })
+            .flatten()
     }
 
     /// A sense's hypernyms, itself included, each weighted by its information content.
@@ -470,6 +491,10 @@ mod tests {
         assert!(w.features("hoodie").is_none());
         assert!(w.features("").is_none());
         assert!(w.features("quickly").is_none());
+        // A compound that is something else in WordNet is not read as its last word.
+        assert!(w.features("video games").is_none());
+        assert!(w.features("tax return").is_none());
+        assert_eq!(lemma("game").as_deref(), Some("game"));
     }
 
     #[test]
