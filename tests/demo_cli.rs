@@ -529,20 +529,7 @@ fn a_rule_by_shade_generalises_and_is_cited() {
             {"object": "dark purple shirt", "receptacle": "closet"},
             {"object": "black shirt", "receptacle": "closet"}]}),
     );
-    // JSON out of a command run with lexical embeddings.
-    let lexical = |args: &[&str]| -> Value {
-        let out = common::whereto(&db)
-            .env("WHERETO_EMBED", "lexical")
-            .args(args)
-            .output()
-            .expect("runs");
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        serde_json::from_slice(&out.stdout).unwrap()
-    };
+    let lexical = |args: &[&str]| common::json_lexical(&db, args);
     let plan = |extra: &[&str]| -> Value {
         let mut args = vec!["plan", "--scene", s(&scene), "--json"];
         args.extend_from_slice(extra);

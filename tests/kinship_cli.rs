@@ -7,6 +7,8 @@
 
 mod common;
 
+use common::json_lexical as lexical;
+
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 
@@ -18,21 +20,6 @@ fn write(dir: &Path, name: &str, v: &Value) -> PathBuf {
 
 fn s(p: &Path) -> &str {
     p.to_str().expect("a UTF-8 temp path")
-}
-
-/// The JSON a command prints, run with the lexical embeddings.
-fn lexical(db: &Path, args: &[&str]) -> Value {
-    let out = common::whereto(db)
-        .env("WHERETO_EMBED", "lexical")
-        .args(args)
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("JSON output")
 }
 
 fn galley(dir: &Path) -> PathBuf {

@@ -111,6 +111,22 @@ pub fn whereto(db: &Path) -> assert_cmd::Command {
     cmd
 }
 
+/// The JSON `whereto --db DB ARGS` prints with the lexical embeddings (which know
+/// nothing beyond the letters of names); it must succeed.
+pub fn json_lexical(db: &Path, args: &[&str]) -> serde_json::Value {
+    let out = whereto(db)
+        .env("WHERETO_EMBED", "lexical")
+        .args(args)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("stdout is JSON")
+}
+
 /// Run `whereto --db DB ARGS` with `stdin`: (success, stdout, stderr).
 pub fn run(db: &Path, args: &[&str], stdin: &str) -> (bool, String, String) {
     let out = whereto(db)
