@@ -116,3 +116,37 @@ fn a_demonstration_generalises_by_kind() {
         );
     }
 }
+
+#[test]
+fn scene_show_lists_the_strongest_affinities_and_why() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    let scene = galley(dir.path());
+    let show = |target: &str| -> String {
+        let out = common::whereto(&db)
+            .env("WHERETO_EMBED", "lexical")
+            .args(["scene", "show", target])
+            .output()
+            .expect("runs");
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let text = show(s(&scene));
+    let section = text
+        .split("affinities (σ, strongest first):")
+        .nth(1)
+        .unwrap_or_else(|| panic!("an affinities section in {text}"));
+    let wok = section
+        .lines()
+        .find(|l| l.contains("frying_pan ~ wok"))
+        .unwrap_or_else(|| panic!("the wok and the frying pan in {section}"));
+    assert!(wok.contains("both kinds of pan in WordNet"), "{wok}");
+    // The reference kitchen has 17 curated pairs: 12 shown, the rest counted.
+    let kitchen = show("kitchen");
+    assert!(kitchen.contains("apples ~ bananas"), "{kitchen}");
+    assert!(kitchen.contains("… and 5 more"), "{kitchen}");
+}

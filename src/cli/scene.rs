@@ -158,6 +158,7 @@ fn print_scene(scene: &whereto::scene::Scene) {
         let slots = scene.slots.iter().filter(|s| s.receptacle == j).count();
         println!("  {:<24} α = {:.3}  {} slots", r.id, r.accessibility, slots);
     }
+    print_affinities(scene);
     println!("\ncommonsense (best receptacle per object):");
     for (i, o) in scene.objects.iter().enumerate() {
         let (best, score) = (0..scene.n_receptacles())
@@ -166,6 +167,37 @@ fn print_scene(scene: &whereto::scene::Scene) {
         println!(
             "  {:<24} {} ({:.2})",
             o.id, scene.receptacles[best].id, score
+        );
+    }
+}
+
+/// The strongest affinities, with where each came from.
+fn print_affinities(scene: &whereto::scene::Scene) {
+    const SHOWN: usize = 12;
+    let mut pairs: Vec<(usize, usize, f64)> = scene.affinity.pairs().collect();
+    if pairs.is_empty() {
+        return;
+    }
+    pairs.sort_by(|a, b| {
+        b.2.abs()
+            .total_cmp(&a.2.abs())
+            .then((a.0, a.1).cmp(&(b.0, b.1)))
+    });
+    println!("\naffinities (σ, strongest first):");
+    for &(i, j, v) in pairs.iter().take(SHOWN) {
+        let pair = format!("{} ~ {}", scene.objects[i].id, scene.objects[j].id);
+        match scene.affinity_reasons.get(&(i, j)) {
+            Some(why) => println!(
+                "  {pair:<40} {v:+.2}  {}",
+                whereto::text::sanitize_line(why)
+            ),
+            None => println!("  {pair:<40} {v:+.2}"),
+        }
+    }
+    if pairs.len() > SHOWN {
+        println!(
+            "  … and {} more (`scene show --json` lists them all)",
+            pairs.len() - SHOWN
         );
     }
 }
