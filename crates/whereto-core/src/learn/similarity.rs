@@ -50,7 +50,7 @@ impl Similarity {
     /// Each pair's cosines raised to the kinship of the objects' names in WordNet's noun
     /// hierarchy ([`super::wordnet`]) where both names are nouns it has and the kinship is
     /// higher: two sources of what things are, the more knowing one counting ("wok" and
-    /// "frying pan": MiniLM 0.18, WordNet 0.70). `names` must be the N objects' names in
+    /// "frying pan": MiniLM 0.18, WordNet 0.65). `names` must be the N objects' names in
     /// order (else nothing changes). Returns how many of the names WordNet read.
     pub fn with_wordnet(&mut self, names: &[&str]) -> usize {
         if names.len() != self.n {

@@ -8,8 +8,8 @@
 //! content: ln(N / the number of kept synsets under it), so that "artifact" counts for
 //! little and "pan" for much. The second sense counts half, the third a quarter (the
 //! largest weight wins where senses share a hypernym). Two names' **kinship** is the
-//! cosine of their features: 0.70 for "wok" and "frying pan", 0.58 for "sandals" and
-//! "sneakers", 0.09 for "sandals" and "socks".
+//! cosine of their features: 0.65 for "wok" and "frying pan", 0.53 for "sandals" and
+//! "sneakers", 0.05 for "sandals" and "socks".
 //!
 //! In a room ([`Kinship::of`]) the other names tell which sense a name has: each sense
 //! counts by its prior weight times its kinship with the nearest sense of another of the
