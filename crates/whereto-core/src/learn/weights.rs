@@ -35,6 +35,10 @@ const STEP: usize = 20;
 /// enough evidence, and a bounded cost at whole-home scale.
 pub const MAX_CHOICES: usize = 150;
 const TAUS: [f64; 4] = [0.02, 0.05, 0.1, 0.2];
+/// β at each of [`TAUS`] as a whole multiple of β at the warmest (0.2 / τ), so that one
+/// exponential serves all four: e^{β·x} at τ = 0.02, 0.05, 0.1 is e^{β₀·x} to the 10th,
+/// 4th and 2nd power (`log_likelihoods`).
+const POWERS: [i32; 4] = [10, 4, 2, 1];
 
 /// The construct contributions g(i, r) for every shown object and receptacle it fits
 /// (`None`: it fits no slot there), with the index of the receptacle it was shown in.
@@ -127,10 +131,19 @@ fn log_likelihoods(choices: &[Choice], w: &[f64; 4], n: f64, buf: &mut Vec<f64>)
                 .map(|g| (0..4).map(|k| w[k] * g[k]).sum::<f64>()),
         );
         let top = buf.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        // One exponential per alternative, at the warmest temperature; the colder ones
+        // are its powers.
+        let beta0 = n / TAUS[3];
+        let mut z = [0.0; 4];
+        for u in buf.iter() {
+            let x = (beta0 * (u - top)).exp();
+            for (zt, p) in z.iter_mut().zip(POWERS) {
+                *zt += x.powi(p);
+            }
+        }
         for (t, tau) in TAUS.iter().enumerate() {
             let beta = n / tau;
-            let z: f64 = buf.iter().map(|u| (beta * (u - top)).exp()).sum();
-            ll[t] += beta * (buf[0] - top) - z.ln();
+            ll[t] += beta * (buf[0] - top) - z[t].ln();
         }
     }
     ll
@@ -187,6 +200,13 @@ pub fn infer(scene: &Scene, demo: &Demonstration) -> Option<Inferred> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn each_temperature_is_a_power_of_the_warmest() {
+        for (tau, p) in TAUS.iter().zip(POWERS) {
+            assert!((TAUS[3] / tau - f64::from(p)).abs() < 1e-9, "{tau} {p}");
+        }
+    }
 
     fn kitchen() -> Scene {
         crate::scene::loaded_reference("kitchen")
