@@ -6,7 +6,9 @@
 //!
 //! For an object o not shown, two kinds of shown objects j are evidence:
 //!
-//! - **similar** ones: s(o, j) = [`sigma_from_cosine`] of their descriptions. Per
+//! - **similar** ones: s(o, j) = [`sigma_from_cosine`] of their descriptions (each
+//!   cosine raised to the names' kinship in WordNet where that is higher,
+//!   [`Similarity::with_wordnet`]). Per
 //!   receptacle r, S_r = the largest s(o, j) over the shown objects put in r, and
 //!   m = max_r S_r; below [`MIN_EVIDENCE`] there is no similarity evidence.
 //! - **analogous** ones: a(o, j) = Σ_r p_o(r)·p_j(r), the chance that the population
