@@ -317,7 +317,7 @@ pub struct Kinship {
 impl Kinship {
     /// The room's names, each lemma's senses weighted by the room: a sense counts by
     /// its prior weight times its kinship with the nearest sense of another of the
-    /// room's lemmas (plus [`CONTEXT_FLOOR`]), so that a highlighter among pencils is the
+    /// room's lemmas (plus `CONTEXT_FLOOR`, 0.05), so that a highlighter among pencils is the
     /// marker, not the cosmetic, and a primer among paint tins the paint, not the
     /// schoolbook (Lesk's idea, with the room for the sentence).
     pub fn of(names: &[&str]) -> Kinship {
