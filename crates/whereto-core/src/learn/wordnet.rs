@@ -204,16 +204,28 @@ impl WordNet {
             .flatten()
     }
 
-    /// A sense's hypernyms, itself included, each weighted by its information content.
-    fn sense(&self, s: u32) -> Vec<(u32, f64)> {
-        let mut v: Vec<(u32, f64)> = self
-            .ancestors(s)
-            .into_iter()
-            .map(|a| (a, self.ic[a as usize]))
-            .filter(|(_, w)| *w > 0.0)
-            .collect();
-        v.sort_unstable_by_key(|(a, _)| *a);
-        v
+    /// A lemma's first senses (at most [`PRIOR`]'s length), each as its hypernyms, itself
+    /// included, weighted by their information content.
+    fn senses(&self, lemma: &str) -> Vec<Features> {
+        self.lemmas[lemma]
+            .iter()
+            .take(PRIOR.len())
+            .map(|&s| {
+                let mut weights: Vec<(u32, f64)> = self
+                    .ancestors(s)
+                    .into_iter()
+                    .map(|a| (a, self.ic[a as usize]))
+                    .filter(|(_, w)| *w > 0.0)
+                    .collect();
+                weights.sort_unstable_by_key(|(a, _)| *a);
+                let norm = weights.iter().map(|(_, w)| w * w).sum::<f64>().sqrt();
+                Features {
+                    lemma: lemma.to_string(),
+                    weights,
+                    norm: norm.max(1e-12),
+                }
+            })
+            .collect()
     }
 
     /// How a name is read: the lemma it is shown as, and the lemmas whose senses make its
@@ -248,18 +260,18 @@ impl WordNet {
         Some((shown, parts))
     }
 
-    /// The features of a reading, each lemma's senses weighted by `weights(lemma)` (the
-    /// largest weight wins where senses share a hypernym).
-    fn combine<'a>(
-        &'a self,
+    /// The features of a reading: each lemma's [`WordNet::senses`] and their weights,
+    /// as `senses(lemma)` gives them (the largest weight wins where senses share a
+    /// hypernym).
+    fn combine<'a, 'b>(
         (lemma, parts): (String, Vec<(&'a str, f64)>),
-        weights: impl Fn(&'a str) -> Vec<f64>,
+        senses: impl Fn(&'a str) -> (&'b [Features], &'b [f64]),
     ) -> Option<Features> {
         let mut map: HashMap<u32, f64> = HashMap::new();
         for (part, scale) in parts {
-            let senses = &self.lemmas[part];
-            for (&s, w) in senses.iter().zip(weights(part)) {
-                for (a, ic) in self.sense(s) {
+            let (senses, weights) = senses(part);
+            for (sense, w) in senses.iter().zip(weights) {
+                for &(a, ic) in &sense.weights {
                     let x = scale * w * ic;
                     let e = map.entry(a).or_insert(0.0);
                     if x > *e {
@@ -281,30 +293,26 @@ impl WordNet {
     /// A name's features (`None`: no run of its words is a noun of the table), its
     /// senses at their prior weights (1, ½, ¼).
     pub fn features(&self, name: &str) -> Option<Features> {
-        self.combine(self.reading(name)?, |_| PRIOR.to_vec())
+        let reading = self.reading(name)?;
+        let senses: HashMap<&str, Vec<Features>> = reading
+            .1
+            .iter()
+            .map(|(l, _)| (*l, self.senses(l)))
+            .collect();
+        Self::combine(reading, |l| (&senses[l], &PRIOR))
     }
 
     /// The first lemma of the most specific hypernym two names share ("pan" for "wok"
     /// and "frying pan"): what makes them kin, for a reason.
     pub fn shared(&self, a: &Features, b: &Features) -> Option<&str> {
-        let mut best: Option<(f64, u32)> = None;
-        let (mut i, mut j) = (0, 0);
-        while i < a.weights.len() && j < b.weights.len() {
-            let (sa, sb) = (a.weights[i].0, b.weights[j].0);
-            if sa == sb {
-                let ic = self.ic[sa as usize];
-                if best.is_none_or(|(b, _)| ic > b) {
-                    best = Some((ic, sa));
-                }
-                i += 1;
-                j += 1;
-            } else if sa < sb {
-                i += 1;
-            } else {
-                j += 1;
-            }
-        }
-        best.map(|(_, s)| self.names[s as usize].as_str())
+        a.common(b)
+            .map(|(s, _, _)| s)
+            .max_by(|&x, &y| {
+                self.ic[x as usize]
+                    .total_cmp(&self.ic[y as usize])
+                    .then(y.cmp(&x))
+            })
+            .map(|s| self.names[s as usize].as_str())
     }
 }
 
@@ -330,24 +338,7 @@ impl Kinship {
             .collect();
         lemmas.sort_unstable();
         lemmas.dedup();
-        let senses: Vec<Vec<Features>> = lemmas
-            .iter()
-            .map(|l| {
-                wn.lemmas[*l]
-                    .iter()
-                    .take(PRIOR.len())
-                    .map(|&s| {
-                        let weights = wn.sense(s);
-                        let norm = weights.iter().map(|(_, w)| w * w).sum::<f64>().sqrt();
-                        Features {
-                            lemma: String::new(),
-                            weights,
-                            norm: norm.max(1e-12),
-                        }
-                    })
-                    .collect()
-            })
-            .collect();
+        let senses: Vec<Vec<Features>> = lemmas.iter().map(|l| wn.senses(l)).collect();
         let weights: HashMap<&str, Vec<f64>> = lemmas
             .iter()
             .enumerate()
@@ -371,10 +362,11 @@ impl Kinship {
                 (*l, w.iter().map(|x| x / top).collect())
             })
             .collect();
+        let index: HashMap<&str, usize> = lemmas.iter().enumerate().map(|(i, l)| (*l, i)).collect();
         Kinship {
             features: readings
                 .into_iter()
-                .map(|r| wn.combine(r?, |l| weights[l].clone()))
+                .map(|r| WordNet::combine(r?, |l| (&senses[index[l]], &weights[l])))
                 .collect(),
         }
     }
@@ -384,20 +376,23 @@ impl Kinship {
         self.features.iter().flatten().count()
     }
 
+    /// The features of names i and j, when WordNet has both.
+    fn pair(&self, i: usize, j: usize) -> Option<(&Features, &Features)> {
+        Some((
+            self.features.get(i)?.as_ref()?,
+            self.features.get(j)?.as_ref()?,
+        ))
+    }
+
     /// The kinship of names i and j (`None`: WordNet does not have one of them).
     pub fn get(&self, i: usize, j: usize) -> Option<f64> {
-        match (self.features.get(i)?, self.features.get(j)?) {
-            (Some(a), Some(b)) => Some(a.cosine(b)),
-            _ => None,
-        }
+        self.pair(i, j).map(|(a, b)| a.cosine(b))
     }
 
     /// The most specific kind of thing names i and j both are ("pan" for "wok" and
     /// "frying pan"; `None` when WordNet lacks one of them or reads both as one lemma).
     pub fn shared(&self, i: usize, j: usize) -> Option<String> {
-        let (Some(Some(a)), Some(Some(b))) = (self.features.get(i), self.features.get(j)) else {
-            return None;
-        };
+        let (a, b) = self.pair(i, j)?;
         if a.lemma == b.lemma {
             return None;
         }
@@ -406,9 +401,7 @@ impl Kinship {
 
     /// Why names i and j are kin, for a provenance: "both kinds of pan in WordNet".
     pub fn reason(&self, i: usize, j: usize) -> Option<String> {
-        let (Some(Some(a)), Some(Some(b))) = (self.features.get(i), self.features.get(j)) else {
-            return None;
-        };
+        let (a, b) = self.pair(i, j)?;
         let shared = wordnet().shared(a, b)?.replace('_', " ");
         Some(if a.lemma == b.lemma {
             format!("the same kind of thing in WordNet ({shared})")
@@ -421,20 +414,30 @@ impl Kinship {
 impl Features {
     /// The kinship of two names: the cosine of their features, in [0, 1].
     pub fn cosine(&self, other: &Features) -> f64 {
-        let (a, b) = (&self.weights, &other.weights);
-        let (mut i, mut j, mut dot) = (0, 0, 0.0);
-        while i < a.len() && j < b.len() {
-            match a[i].0.cmp(&b[j].0) {
-                std::cmp::Ordering::Equal => {
-                    dot += a[i].1 * b[j].1;
-                    i += 1;
-                    j += 1;
-                }
-                std::cmp::Ordering::Less => i += 1,
-                std::cmp::Ordering::Greater => j += 1,
-            }
-        }
+        let dot: f64 = self.common(other).map(|(_, x, y)| x * y).sum();
         (dot / (self.norm * other.norm)).clamp(0.0, 1.0)
+    }
+
+    /// The synsets both feature vectors hold, with each one's weight: one merge of the
+    /// two sorted lists.
+    fn common<'a>(&'a self, other: &'a Features) -> impl Iterator<Item = (u32, f64, f64)> + 'a {
+        let (a, b) = (&self.weights, &other.weights);
+        let (mut i, mut j) = (0, 0);
+        std::iter::from_fn(move || {
+            while i < a.len() && j < b.len() {
+                match a[i].0.cmp(&b[j].0) {
+                    std::cmp::Ordering::Equal => {
+                        let hit = (a[i].0, a[i].1, b[j].1);
+                        i += 1;
+                        j += 1;
+                        return Some(hit);
+                    }
+                    std::cmp::Ordering::Less => i += 1,
+                    std::cmp::Ordering::Greater => j += 1,
+                }
+            }
+            None
+        })
     }
 }
 
