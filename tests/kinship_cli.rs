@@ -122,19 +122,7 @@ fn scene_show_lists_the_strongest_affinities_and_why() {
     let dir = tempfile::tempdir().unwrap();
     let db = dir.path().join("w.db");
     let scene = galley(dir.path());
-    let show = |target: &str| -> String {
-        let out = common::whereto(&db)
-            .env("WHERETO_EMBED", "lexical")
-            .args(["scene", "show", target])
-            .output()
-            .expect("runs");
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        String::from_utf8_lossy(&out.stdout).into_owned()
-    };
+    let show = |target: &str| common::stdout_lexical(&db, &["scene", "show", target]);
     let text = show(s(&scene));
     let section = text
         .split("affinities (σ, strongest first):")

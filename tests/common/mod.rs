@@ -111,9 +111,9 @@ pub fn whereto(db: &Path) -> assert_cmd::Command {
     cmd
 }
 
-/// The JSON `whereto --db DB ARGS` prints with the lexical embeddings (which know
-/// nothing beyond the letters of names); it must succeed.
-pub fn json_lexical(db: &Path, args: &[&str]) -> serde_json::Value {
+/// What `whereto --db DB ARGS` prints with the lexical embeddings (which know nothing
+/// beyond the letters of names); it must succeed.
+pub fn stdout_lexical(db: &Path, args: &[&str]) -> String {
     let out = whereto(db)
         .env("WHERETO_EMBED", "lexical")
         .args(args)
@@ -124,7 +124,12 @@ pub fn json_lexical(db: &Path, args: &[&str]) -> serde_json::Value {
         "{args:?}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
-    serde_json::from_slice(&out.stdout).expect("stdout is JSON")
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// [`stdout_lexical`], read as JSON.
+pub fn json_lexical(db: &Path, args: &[&str]) -> serde_json::Value {
+    serde_json::from_str(&stdout_lexical(db, args)).expect("stdout is JSON")
 }
 
 /// Run `whereto --db DB ARGS` with `stdin`: (success, stdout, stderr).
