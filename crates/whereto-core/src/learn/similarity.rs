@@ -74,14 +74,12 @@ impl Similarity {
     }
 
     /// What kind of thing objects i and j both are ("pan"), when their kinship in
-    /// WordNet is what makes them alike: it is at least their embedding cosines (the
-    /// whole names', and the head nouns' at the 0.9 they count for in
-    /// [`crate::scene::names_only::sigma_from_cosine`]).
+    /// WordNet is what makes them alike ([`crate::scene::names_only::kin_decides`]).
     pub fn kind_shared(&self, i: usize, j: usize) -> Option<String> {
         let kin = self.kin.as_ref()?;
         let k = kin.get(i, j)? as f32;
         let (full, heads) = (*self.cos.get(i * self.n + j)?, self.heads[i * self.n + j]);
-        (k >= full && k >= 0.9 * heads).then(|| kin.shared(i, j))?
+        crate::scene::names_only::kin_decides(k, full, heads).then(|| kin.shared(i, j))?
     }
 
     /// Were the receptacles' name cosines given ([`Similarity::with_receptacles`])?

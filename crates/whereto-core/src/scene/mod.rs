@@ -11,6 +11,7 @@
 //! ([`Scene::check_arrangement`] checks exactly that).
 
 mod affinity;
+mod cosines;
 mod error;
 mod geometry;
 pub mod matching;

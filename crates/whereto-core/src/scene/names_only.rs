@@ -21,6 +21,8 @@ use super::model::{Access, SceneFile};
 use crate::dialogue::semantic::{Embeddings, key};
 use serde_json::{Value, json};
 
+pub use super::cosines::{commonsense_from_cosines, kin_decides, sigma_from_cosine};
+
 /// Spacing of the abstract receptacles along x, in metres.
 pub const SPACING: f64 = 4.0;
 /// Cell pitch of the abstract surfaces, in metres.
@@ -387,24 +389,6 @@ fn receptacle_tags(r: &NamedReceptacle) -> Vec<String> {
     tags
 }
 
-/// Affinity σ of two objects from the cosine of their names: below 0.35 nothing, above
-/// that rising linearly to 1 at 0.75; the head nouns count too ("dark purple shirt" and
-/// "yellow shirt" share "shirt", at 0.9 of its weight).
-pub fn sigma_from_cosine(full: f32, heads: f32) -> f64 {
-    let c = f64::from(full.max(0.9 * heads));
-    ((c - 0.35) / 0.40).clamp(0.0, 1.0)
-}
-
-/// Commonsense of an object on a receptacle from the cosine of their names (typically
-/// 0.1–0.5 for MiniLM): 0.5 at the object's mean over the room's receptacles, ±0.15 of
-/// cosine moving it ±0.5, clamped to [0.05, 0.95].
-pub fn commonsense_from_cosines(cos: &[f32]) -> Vec<f64> {
-    let mean = cos.iter().map(|&c| f64::from(c)).sum::<f64>() / cos.len().max(1) as f64;
-    cos.iter()
-        .map(|&c| (0.5 + (f64::from(c) - mean) / 0.3).clamp(0.05, 0.95))
-        .collect()
-}
-
 /// Priors derived for a names-only scene.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Derived {
@@ -430,15 +414,21 @@ pub fn derive_with(n: &NamesOnly, e: &Embeddings, housekeep: bool) -> Derived {
     let mut affinities = Vec::new();
     for i in 0..objects.len() {
         for j in i + 1..objects.len() {
-            // The names' cosine, or their kinship in WordNet where that is higher.
+            // The names' cosines, each raised to their kinship in WordNet where that is
+            // higher; the reason names the kinship where it decided.
             let full = e.similarity(objects[i], objects[j]);
             let k = kin.get(i, j).map(|k| k as f32);
-            let by_kin = k.is_some_and(|k| full.is_none_or(|c| k > c));
-            let Some(c) = (if by_kin { k } else { full }) else {
+            let h = e.similarity(&heads[i], &heads[j]).unwrap_or(0.0);
+            let Some(raised) = full.into_iter().chain(k).reduce(f32::max) else {
                 continue;
             };
-            let h = e.similarity(&heads[i], &heads[j]).unwrap_or(0.0);
-            let s = sigma_from_cosine(c, h.max(k.unwrap_or(0.0)));
+            let by_kin = k.is_some_and(|k| kin_decides(k, full.unwrap_or(0.0), h));
+            let c = if by_kin {
+                raised
+            } else {
+                full.unwrap_or(raised)
+            };
+            let s = sigma_from_cosine(raised, h.max(k.unwrap_or(0.0)));
             if s <= 0.0 {
                 continue;
             }
