@@ -190,9 +190,14 @@ fn learning(c: &mut Criterion) {
         .map(|i| format!("{} {}", kinds[i % kinds.len()], i / kinds.len()))
         .collect();
     let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    // The table is parsed once per process, on the first names-only room or learning.
+    let table = include_str!("../scenes/wordnet_nouns.tsv");
+    g.bench_function("wordnet-parse", |b| {
+        b.iter(|| black_box(whereto::learn::wordnet::WordNet::parse(black_box(table)).len()))
+    });
     // The worst case: 1,000 distinct lemmas (every 25th of the table), each sense
     // weighed against every other lemma's.
-    let lemmas: Vec<&str> = include_str!("../scenes/wordnet_nouns.tsv")
+    let lemmas: Vec<&str> = table
         .lines()
         .filter_map(|l| l.strip_prefix("L\t")?.split('\t').next())
         .step_by(25)
