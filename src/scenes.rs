@@ -55,7 +55,9 @@ pub fn scene_with(
     let mut file = names_only::to_scene_file(&parsed, &derived, source)?;
     file.provenance
         .insert("vectors".into(), serde_json::json!(model));
-    from_scene_file(file, source)
+    let mut scene = from_scene_file(file, source)?;
+    scene.commonsense_from_names = names_only::scored_by_names(&derived);
+    Ok(scene)
 }
 
 /// A reference scene by id, or a scene file by path.

@@ -232,10 +232,14 @@ impl Session {
     /// Apply commonsense priors derived by an LLM (or read from the cache), telling the
     /// person when the LLM could not be used and what was used instead.
     pub fn apply_priors(&mut self, outcome: &crate::llm::PriorsOutcome) {
-        self.situation.set_commonsense(&outcome.scores);
-        if let Some(population) = &mut self.population {
-            for &(o, r, score) in &outcome.scores {
-                population.set_commonsense(o, r, score);
+        // Curated scores are the scene's own: nothing to replace (and a names-only
+        // room's scores stay read from the names).
+        if outcome.source != crate::llm::PriorSource::Curated {
+            self.situation.set_commonsense(&outcome.scores);
+            if let Some(population) = &mut self.population {
+                for &(o, r, score) in &outcome.scores {
+                    population.replace_commonsense(o, r, score);
+                }
             }
         }
         self.priors_source = outcome.source.as_str().to_string();

@@ -338,3 +338,33 @@ fn plural_objects_read_as_plurals() {
     assert!(plural(&living, "headphones") && plural(&living, "legos"));
     assert!(!plural(&living, "glasses_case") && !plural(&living, "puzzle_box"));
 }
+
+#[test]
+fn commonsense_read_from_the_names_is_not_called_what_most_people_expect() {
+    let w = Weights::new([0.05, 0.05, 0.05, 0.85]).unwrap();
+    let c = Constraints::default();
+    let mut s = tiny();
+    let x = arrangement(&s);
+    let said = |s: &Scene| explain_placement(s, &w, &x, BANANAS, &c).text;
+    let curated = said(&s);
+    assert!(
+        curated.contains("this is where most people would expect them"),
+        "{curated}"
+    );
+    // A names-only room's scores, read from the names' similarity alone.
+    let m = s.n_receptacles();
+    s.commonsense_from_names = (0..m).map(|r| (BANANAS, r)).collect();
+    let by_names = said(&s);
+    assert!(
+        by_names.contains("going by the names, this is the likeliest place for them"),
+        "{by_names}"
+    );
+    assert!(!by_names.contains("most people"), "{by_names}");
+    // An LLM's scores replace them: people's expectations again.
+    for r in 0..m {
+        let score = s.commonsense_score(BANANAS, r);
+        s.replace_commonsense(BANANAS, r, score);
+    }
+    assert!(s.commonsense_from_names.is_empty());
+    assert_eq!(said(&s), curated);
+}

@@ -102,9 +102,12 @@ impl PriorsOutcome {
     }
     /// Write the scores into the scene's commonsense table.
     pub fn apply(&self, scene: &mut Scene) {
+        if self.source == PriorSource::Curated {
+            return;
+        }
         for &(i, j, s) in &self.scores {
             if i < scene.n_objects() && j < scene.n_receptacles() {
-                scene.set_commonsense(i, j, s);
+                scene.replace_commonsense(i, j, s);
             }
         }
     }

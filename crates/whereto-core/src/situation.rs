@@ -183,8 +183,8 @@ impl Situation {
     pub fn set_commonsense(&mut self, scores: &[(usize, usize, f64)]) {
         let base = Arc::make_mut(&mut self.base);
         for &(o, r, s) in scores {
-            base.set_commonsense(o, r, s);
-            self.scene.set_commonsense(o, r, s);
+            base.replace_commonsense(o, r, s);
+            self.scene.replace_commonsense(o, r, s);
         }
     }
 }

@@ -99,6 +99,24 @@ impl Ctx<'_> {
         let refs: Vec<(&str, &str)> = vars.iter().map(|(k, v)| (*k, v.as_str())).collect();
         templates().fill(key, &refs)
     }
+    /// Was the commonsense of the object here or at the alternative read from the
+    /// names' similarity alone? Then the phrases say "going by the names", not "most
+    /// people" ([`Scene::commonsense_from_names`]).
+    fn by_names(&self, receptacles: &[usize]) -> bool {
+        receptacles.iter().any(|&r| {
+            self.scene
+                .commonsense_from_names
+                .contains(&(self.object, r))
+        })
+    }
+    /// `key`, or `key.by_names` when [`Ctx::by_names`].
+    fn commonsense_key(&self, key: &str, receptacles: &[usize]) -> String {
+        if self.by_names(receptacles) {
+            format!("{key}.by_names")
+        } else {
+            key.to_string()
+        }
+    }
     fn pos(&self, arrangement: &[usize], i: usize) -> nalgebra::Vector3<f64> {
         self.scene.slots[arrangement[i]].position
     }
@@ -399,7 +417,10 @@ fn tradeoff(cx: &Ctx<'_>, c: Construct, cmp: &Comparison) -> String {
             }
             None => cx.fill("tradeoff.semantic.general", &against),
         },
-        Construct::Commonsense => cx.fill("tradeoff.commonsense", &against),
+        Construct::Commonsense => cx.fill(
+            &cx.commonsense_key("tradeoff.commonsense", &[cx.here, cx.alt]),
+            &against,
+        ),
     }
 }
 
@@ -529,8 +550,14 @@ fn commonsense_evidence(cx: &Ctx<'_>) -> String {
         .map(|&s| scene.commonsense_score(cx.object, scene.slots[s].receptacle))
         .fold(0.0, f64::max);
     if scene.commonsense_score(cx.object, cx.here) >= best - 1e-12 {
-        cx.fill("evidence.commonsense.expected", &[])
+        cx.fill(
+            &cx.commonsense_key("evidence.commonsense.expected", &[cx.here]),
+            &[],
+        )
     } else {
-        cx.fill("evidence.commonsense.more_usual", &[])
+        cx.fill(
+            &cx.commonsense_key("evidence.commonsense.more_usual", &[cx.here, cx.alt]),
+            &[],
+        )
     }
 }

@@ -328,12 +328,16 @@ pub fn condition_unshown(
             )),
             (None, Some(j)) => Some((j, like(base, similarity, o, j))),
             (None, None) => analog[r_hat].1.map(|j| {
+                // The population's profiles rest on the names alone in a names-only
+                // room without votes: then that is what the reason says.
+                let whose = if base.commonsense_from_names.contains(&(o, r_hat)) {
+                    "going by the names, the two go together"
+                } else {
+                    "most people keep the two together"
+                };
                 (
                     j,
-                    format!(
-                        "where you put the {}; most people keep the two together",
-                        base.objects[j].name
-                    ),
+                    format!("where you put the {}; {whose}", base.objects[j].name),
                 )
             }),
         };

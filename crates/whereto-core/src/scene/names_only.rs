@@ -389,6 +389,9 @@ fn receptacle_tags(r: &NamedReceptacle) -> Vec<String> {
     tags
 }
 
+/// The source of a commonsense score read from the names' similarity alone.
+pub const NAME_SIMILARITY: &str = "name similarity";
+
 /// Priors derived for a names-only scene.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Derived {
@@ -472,10 +475,9 @@ pub fn derive_with(n: &NamesOnly, e: &Embeddings, housekeep: bool) -> Derived {
                         (Some((c, k, s)), false) => {
                             ((s * 1000.0).round() / 1000.0, format!("housekeep:{c}×{k}"))
                         }
-                        (None, true) => (
-                            (emb * 1000.0).round() / 1000.0,
-                            "name similarity".to_string(),
-                        ),
+                        (None, true) => {
+                            ((emb * 1000.0).round() / 1000.0, NAME_SIMILARITY.to_string())
+                        }
                         (None, false) => (0.5, "neutral (no vectors)".to_string()),
                     }
                 })
@@ -558,6 +560,22 @@ pub fn value_provenance(n: &NamesOnly, d: &Derived) -> Value {
         })
         .collect();
     json!({"objects": objects, "receptacles": receptacles, "commonsense": commonsense})
+}
+
+/// The (object, receptacle) pairs whose derived commonsense is the names' similarity
+/// alone, for [`crate::scene::Scene::commonsense_from_names`] (indices as in `n`, which
+/// are the scene's).
+pub fn scored_by_names(d: &Derived) -> std::collections::BTreeSet<(usize, usize)> {
+    d.commonsense
+        .iter()
+        .enumerate()
+        .flat_map(|(i, row)| {
+            row.iter()
+                .enumerate()
+                .filter(|(_, (_, why))| why == NAME_SIMILARITY)
+                .map(move |(j, _)| (i, j))
+        })
+        .collect()
 }
 
 /// The full scene file of a names-only scene with its derived priors.

@@ -5,7 +5,7 @@ use super::error::SceneError;
 use super::geometry::{self, Cell, Slot};
 use super::model::SceneFile;
 use super::objects::{Object, Receptacle};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 /// A validated scene: indices everywhere, dense prior tables, precomputed slots.
 #[derive(Debug, Clone)]
@@ -24,6 +24,10 @@ pub struct Scene {
     /// N×M commonsense scores (row-major, object-major).
     pub commonsense: Vec<f64>,
     pub commonsense_notes: BTreeMap<(usize, usize), String>,
+    /// The (object, receptacle) pairs whose commonsense score was read from the names'
+    /// similarity alone (a names-only room, where neither Housekeep's votes nor an LLM
+    /// gave it): explanations then say "going by the names", not "most people".
+    pub commonsense_from_names: BTreeSet<(usize, usize)>,
     /// All cells of all surfaces (surface by surface, row by row).
     pub cells: Vec<Cell>,
     /// All placement slots: first one slot per cell (in the order of `cells`), then the
@@ -136,6 +140,12 @@ impl Scene {
     pub fn set_commonsense(&mut self, object: usize, receptacle: usize, score: f64) {
         let m = self.receptacles.len();
         self.commonsense[object * m + receptacle] = score.clamp(0.0, 1.0);
+    }
+    /// [`Scene::set_commonsense`] with a score from another source than the names (an
+    /// LLM's): the pair is no longer [`Scene::commonsense_from_names`].
+    pub fn replace_commonsense(&mut self, object: usize, receptacle: usize, score: f64) {
+        self.set_commonsense(object, receptacle, score);
+        self.commonsense_from_names.remove(&(object, receptacle));
     }
     /// Override one object's usage frequency (a person's stated habit). Negative or
     /// non-finite values are rejected.

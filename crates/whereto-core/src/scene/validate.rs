@@ -596,6 +596,7 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
         affinity_reasons,
         commonsense,
         commonsense_notes,
+        commonsense_from_names: Default::default(),
         cells,
         slots,
         fits,
