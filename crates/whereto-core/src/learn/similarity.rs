@@ -63,7 +63,7 @@ impl Similarity {
                 for t in [&mut self.cos, &mut self.heads] {
                     for (i, j) in [(a, b), (b, a)] {
                         let c = &mut t[i * self.n + j];
-                        *c = c.max(k as f32);
+                        *c = crate::scene::names_only::with_kinship(*c, k as f32);
                     }
                 }
             }

@@ -11,6 +11,13 @@ pub fn sigma_from_cosine(full: f32, heads: f32) -> f64 {
     ((c - 0.35) / 0.40).clamp(0.0, 1.0)
 }
 
+/// An embedding cosine `c` of two names raised to their kinship `k` in WordNet: the
+/// larger, so that the more knowing source counts (the mean, 0.8/0.2 blends, a
+/// noisy-or and a 0.1·k tie-break were measured and dropped: `docs/learning.md`).
+pub fn with_kinship(c: f32, k: f32) -> f32 {
+    c.max(k)
+}
+
 /// Did the names' kinship in WordNet, `k`, decide how alike two objects are, rather than
 /// their embeddings? It did when it is at least both cosines as [`sigma_from_cosine`]
 /// counts them: the whole names', and the head nouns' at 0.9. The one rule behind every

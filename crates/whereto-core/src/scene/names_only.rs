@@ -21,7 +21,7 @@ use super::model::{Access, SceneFile};
 use crate::dialogue::semantic::{Embeddings, key};
 use serde_json::{Value, json};
 
-pub use super::cosines::{commonsense_from_cosines, kin_decides, sigma_from_cosine};
+pub use super::cosines::{commonsense_from_cosines, kin_decides, sigma_from_cosine, with_kinship};
 
 /// Spacing of the abstract receptacles along x, in metres.
 pub const SPACING: f64 = 4.0;
@@ -422,8 +422,11 @@ pub fn derive_with(n: &NamesOnly, e: &Embeddings, housekeep: bool) -> Derived {
             let full = e.similarity(objects[i], objects[j]);
             let k = kin.get(i, j).map(|k| k as f32);
             let h = e.similarity(&heads[i], &heads[j]).unwrap_or(0.0);
-            let Some(raised) = full.into_iter().chain(k).reduce(f32::max) else {
-                continue;
+            let raised = match (full, k) {
+                (Some(c), Some(k)) => with_kinship(c, k),
+                (Some(c), None) => c,
+                (None, Some(k)) => k,
+                (None, None) => continue,
             };
             let by_kin = k.is_some_and(|k| kin_decides(k, full.unwrap_or(0.0), h));
             let c = if by_kin {
@@ -431,7 +434,7 @@ pub fn derive_with(n: &NamesOnly, e: &Embeddings, housekeep: bool) -> Derived {
             } else {
                 full.unwrap_or(raised)
             };
-            let s = sigma_from_cosine(raised, h.max(k.unwrap_or(0.0)));
+            let s = sigma_from_cosine(raised, k.map_or(h, |k| with_kinship(h, k)));
             if s <= 0.0 {
                 continue;
             }
