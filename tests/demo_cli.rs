@@ -505,6 +505,65 @@ fn every_session_of_the_person_has_their_demonstrations() {
     assert!(nobody.demonstrations.is_empty());
 }
 
+/// `chat --demo FILE`: a chat that starts from the plan learned from a demonstration
+/// file, with the demonstration's weights when none are given, and stores nothing.
+#[test]
+fn a_chat_starts_from_what_a_demonstration_file_taught() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    let scene = write(
+        dir.path(),
+        "closet.json",
+        &json!({"id": "closet", "receptacles": ["drawer", "closet"], "objects": [
+            "yellow shirt", "white socks", "dark purple shirt", "black shirt",
+            "cream sweater", "navy jeans"]}),
+    );
+    let demo = write(
+        dir.path(),
+        "shown.json",
+        &json!({"scene": "closet", "placements": [
+            {"object": "yellow shirt", "receptacle": "drawer"},
+            {"object": "white socks", "receptacle": "drawer"},
+            {"object": "dark purple shirt", "receptacle": "closet"},
+            {"object": "black shirt", "receptacle": "closet"}]}),
+    );
+    let out = whereto(&db)
+        .env("WHERETO_EMBED", "lexical")
+        .args(["chat", "--scene", s(&scene), "--demo", s(&demo)])
+        .write_stdin("why are the navy jeans there?\nquit\n")
+        .output()
+        .expect("runs");
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stdout.contains("weights from your demonstration (4 choices)"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("  navy jeans → closet"), "{stdout}");
+    assert!(
+        stdout.contains("Navy jeans → closet, mainly for commonsense appropriateness: like the dark purple shirt, which you put there: you sort by how light or dark things are"),
+        "{stdout}"
+    );
+    assert!(!db.exists(), "a chat nobody is named in stores nothing");
+    // Without a person, weights or a demonstration, it asks who is talking.
+    let err = fails(&db, &["chat", "--scene", s(&scene)]);
+    assert!(err.contains("--weights / --profile / --demo FILE"), "{err}");
+    // A bad file is a clear error naming it.
+    let bad = write(
+        dir.path(),
+        "bad.json",
+        &json!({"placements": [{"object": "sock puppet", "receptacle": "drawer"}]}),
+    );
+    let err = fails(&db, &["chat", "--scene", s(&scene), "--demo", s(&bad)]);
+    assert!(
+        err.contains("bad.json") && err.contains("sock puppet"),
+        "{err}"
+    );
+}
+
 /// TidyBot's light/dark rule through the binary: a names-only closet whose receptacles'
 /// names say nothing of the rule, two light and two dark examples, and the unshown
 /// clothes follow their shade, with explanations that say so. Lexical embeddings, so

@@ -17,20 +17,33 @@ pub struct ChatArgs {
     pub llm: super::llm_args::LlmArgs,
     #[command(flatten)]
     pub embed: super::embed_args::EmbedArgs,
+    /// A demonstration of the room, as `plan --demo` takes it (repeatable): the chat
+    /// starts from the plan learned from it (with no weights given, the demonstration's
+    /// own). The file is read, not stored: `whereto demo add` keeps one for a person.
+    #[arg(long = "demo", value_name = "FILE")]
+    pub demos: Vec<std::path::PathBuf>,
 }
 
 pub fn run(args: &ChatArgs, db: &Path) -> Result<()> {
     if args.target.weights.user.is_none()
         && args.target.weights.weights.is_none()
         && args.target.weights.profile.is_none()
+        && args.demos.is_empty()
     {
         bail!(
-            "say who is talking: --user NAME (changes are remembered), or --weights / --profile for a chat that is not saved"
+            "say who is talking: --user NAME (changes are remembered), or --weights / --profile / --demo FILE for a chat that is not saved"
         );
     }
     let mut session = args.target.session(db)?;
-    let llm: Option<Box<dyn IntentModel>> = super::common::apply_llm(&mut session, &args.llm, db)?
-        .map(|b| Box::new(whereto::llm::LlmIntent::new(b)) as Box<dyn IntentModel>);
+    super::plan::add_demos(&mut session, &args.demos)?;
+    let backend = super::common::apply_llm(&mut session, &args.llm, db)?;
+    // With an LLM the session has learned from the demonstrations already (on its
+    // priors, with the person's rules), as for `plan --demo`.
+    if backend.is_none() && !args.demos.is_empty() {
+        session.learn(None);
+    }
+    let llm: Option<Box<dyn IntentModel>> =
+        backend.map(|b| Box::new(whereto::llm::LlmIntent::new(b)) as Box<dyn IntentModel>);
     let store = match &args.target.weights.user {
         Some(_) => Some(open_store(db)?),
         None => None,
