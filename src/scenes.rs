@@ -7,7 +7,9 @@
 use crate::dialogue::{Embeddings, VectorKind};
 use crate::embed::{EmbedSettings, Embedder, build_embedder};
 use std::path::Path;
-use whereto_core::scene::{self as core_scene, Scene, SceneError, from_scene_file, names_only};
+use whereto_core::scene::{
+    self as core_scene, Scene, SceneError, from_scene_file, names_derived, names_only,
+};
 
 /// Whether `bytes` hold a names-only scene (cheap: JSON shape only).
 pub fn is_names_only(bytes: &[u8]) -> Option<serde_json::Value> {
@@ -51,12 +53,12 @@ pub fn scene_with(
         Ok(x) => x,
         Err(why) => (Embeddings::new(VectorKind::None), format!("none ({why})")),
     };
-    let derived = names_only::derive_with(&parsed, &e, housekeep);
-    let mut file = names_only::to_scene_file(&parsed, &derived, source)?;
+    let derived = names_derived::derive_with(&parsed, &e, housekeep);
+    let mut file = names_derived::to_scene_file(&parsed, &derived, source)?;
     file.provenance
         .insert("vectors".into(), serde_json::json!(model));
     let mut scene = from_scene_file(file, source)?;
-    scene.commonsense_from_names = names_only::scored_by_names(&derived);
+    scene.commonsense_from_names = names_derived::scored_by_names(&derived);
     Ok(scene)
 }
 

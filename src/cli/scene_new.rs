@@ -14,7 +14,7 @@ use serde_json::{Value, json};
 use std::io::{BufRead, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use whereto::dialogue::Embeddings;
-use whereto::scene::names_only;
+use whereto::scene::{names_derived, names_only};
 
 #[derive(Args, Debug)]
 pub struct NewArgs {
@@ -249,8 +249,8 @@ fn validate(v: &Value, source: &str) -> Result<Vec<String>> {
         bail!("{source}: not a names-only scene");
     }
     let parsed = names_only::parse(v, source)?;
-    let derived = names_only::derive(&parsed, &Embeddings::none());
-    let file = names_only::to_scene_file(&parsed, &derived, source)?;
+    let derived = names_derived::derive(&parsed, &Embeddings::none());
+    let file = names_derived::to_scene_file(&parsed, &derived, source)?;
     whereto::scene::from_scene_file(file, source)?;
     let mut notes = Vec::new();
     let mut twice = |names: Vec<(&str, &str)>, what: &str| {

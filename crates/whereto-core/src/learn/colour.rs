@@ -28,7 +28,7 @@
 //! mixed into the learned distribution with weight π₁ + π₂ ([`ColourRule::mix`]).
 
 use crate::learn::similarity::Similarity;
-use crate::scene::names_only::sigma_from_cosine;
+use crate::scene::names_derived::sigma_from_cosine;
 
 /// Named colours (sRGB). From the CSS Color Module Level 4 keywords where it names the
 /// colour; burgundy, charcoal, cream and mustard, which it lacks, from their common web

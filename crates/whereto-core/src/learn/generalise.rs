@@ -46,7 +46,7 @@
 
 use crate::constructs::habitual_term;
 use crate::scene::Scene;
-use crate::scene::names_only::sigma_from_cosine;
+use crate::scene::names_derived::sigma_from_cosine;
 use nalgebra::Vector3;
 
 use super::colour::ColourRule;
@@ -494,12 +494,13 @@ mod tests {
         // 0.5, every object fits everywhere. No similarity and no analogy above chance,
         // so the unshown objects keep their scores, however the person sorted the rest.
         use crate::dialogue::{Embeddings, VectorKind};
-        use crate::scene::names_only;
+        use crate::scene::{names_derived, names_only};
         let v = serde_json::json!({"id": "shed", "receptacles": ["bench", "rack", "bin"],
             "objects": ["saw", "rope", "bucket", "gloves", "hose"]});
         let parsed = names_only::parse(&v, "t").expect("a names-only room");
-        let derived = names_only::derive_with(&parsed, &Embeddings::new(VectorKind::None), false);
-        let file = names_only::to_scene_file(&parsed, &derived, "t").expect("a scene file");
+        let derived =
+            names_derived::derive_with(&parsed, &Embeddings::new(VectorKind::None), false);
+        let file = names_derived::to_scene_file(&parsed, &derived, "t").expect("a scene file");
         let base = crate::scene::from_scene_file(file, "t").expect("a scene");
         let (n, m) = (base.n_objects(), base.n_receptacles());
         let shown: Vec<Option<usize>> = (0..n).map(|o| (o < 2).then_some(o + 1)).collect();

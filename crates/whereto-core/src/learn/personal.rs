@@ -12,7 +12,7 @@
 //!   within 0.6 m: 1, the same receptacle elsewhere: 0.7; apart: no evidence),
 //!   `σ = (m·σ_shown + κ_σ·σ_population) / (m + κ_σ)` with κ_σ = 0.5.
 //! - **σ** of an object not shown and a shown one: from the similarity of their
-//!   descriptions ([`crate::scene::names_only::sigma_from_cosine`]): the larger of that
+//!   descriptions ([`crate::scene::names_derived::sigma_from_cosine`]): the larger of that
 //!   and the population's σ (a population repulsion, σ < 0, is kept).
 //! - **α** of a receptacle: where the person put the things they use most — the mean of
 //!   uᵢ/u_max of the objects shown in it (the α that maximises their f2),
@@ -26,7 +26,7 @@
 use super::demo::Demonstration;
 use super::generalise::receptacle_point;
 use super::similarity::Similarity;
-use crate::scene::names_only::sigma_from_cosine;
+use crate::scene::names_derived::sigma_from_cosine;
 use crate::scene::{Affinity, Scene};
 use nalgebra::Vector3;
 use std::collections::BTreeMap;

@@ -63,7 +63,7 @@ impl Similarity {
                 for t in [&mut self.cos, &mut self.heads] {
                     for (i, j) in [(a, b), (b, a)] {
                         let c = &mut t[i * self.n + j];
-                        *c = crate::scene::names_only::with_kinship(*c, k as f32);
+                        *c = crate::scene::names_derived::with_kinship(*c, k as f32);
                     }
                 }
             }
@@ -74,12 +74,12 @@ impl Similarity {
     }
 
     /// What kind of thing objects i and j both are ("pan"), when their kinship in
-    /// WordNet is what makes them alike ([`crate::scene::names_only::kin_decides`]).
+    /// WordNet is what makes them alike ([`crate::scene::names_derived::kin_decides`]).
     pub fn kind_shared(&self, i: usize, j: usize) -> Option<String> {
         let kin = self.kin.as_ref()?;
         let k = kin.get(i, j)? as f32;
         let (full, heads) = (*self.cos.get(i * self.n + j)?, self.heads[i * self.n + j]);
-        crate::scene::names_only::kin_decides(k, full, heads).then(|| kin.shared(i, j))?
+        crate::scene::names_derived::kin_decides(k, full, heads).then(|| kin.shared(i, j))?
     }
 
     /// Were the receptacles' name cosines given ([`Similarity::with_receptacles`])?

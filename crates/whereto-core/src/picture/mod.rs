@@ -379,12 +379,13 @@ mod tests {
         assert_eq!(p.geometry, Geometry::Abstract);
         // A room given as names: its row of receptacles is not where they stand.
         use crate::dialogue::{Embeddings, VectorKind};
-        use crate::scene::names_only;
+        use crate::scene::{names_derived, names_only};
         let v = serde_json::json!({"id": "shed", "receptacles": ["bench", "rack"],
             "objects": ["saw", "rope"]});
         let parsed = names_only::parse(&v, "t").unwrap();
-        let derived = names_only::derive_with(&parsed, &Embeddings::new(VectorKind::None), false);
-        let file = names_only::to_scene_file(&parsed, &derived, "t").unwrap();
+        let derived =
+            names_derived::derive_with(&parsed, &Embeddings::new(VectorKind::None), false);
+        let file = names_derived::to_scene_file(&parsed, &derived, "t").unwrap();
         let names = crate::scene::from_scene_file(file, "t").unwrap();
         assert!(!has_real_geometry(&names));
     }

@@ -11,11 +11,11 @@
 //! ([`Scene::check_arrangement`] checks exactly that).
 
 mod affinity;
-mod cosines;
 mod error;
 mod geometry;
 pub mod matching;
 pub mod model;
+pub mod names_derived;
 pub mod names_only;
 mod objects;
 mod reference;
