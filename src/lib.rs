@@ -3,8 +3,8 @@
 //! The shells around the pure core ([`whereto_core`], re-exported here under the same
 //! module names): [`input`] (bounded reads of untrusted files), [`store`] (SQLite),
 //! [`llm`] (OpenAI-compatible chat), [`session`] and [`chat`] (what the CLI and the TUI
-//! both drive, built by [`session_build`]), [`report`] (JSON), [`svg`] (the picture of a
-//! plan) and [`safe_write`] (writing files a person named), [`bench`] and [`tui`].
+//! both drive), [`report`] (JSON), [`svg`] (the picture of a plan) and [`output`] (writing
+//! files a person named), [`mod@bench`] and [`tui`].
 
 pub use whereto_core::{
     constructs, dialogue, explain, learn, picture, planner, profile, profiles, questionnaire,

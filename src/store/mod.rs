@@ -4,7 +4,7 @@
 //! in WAL mode with a busy timeout so several whereto processes can share it. Every
 //! answer, weight change, fact and demonstration is an appended [`Event`]; a profile's
 //! current weights, answers, facts and demonstrations are derived from them
-//! ([`derive`]), which is what history and undo stand on. Schema: [`migrations`].
+//! ([`derive()`]), which is what history and undo stand on. Schema: [`migrations`].
 //!
 //! Files: `db` (the [`Store`]), `events` (rows and the checks a new event passes),
 //! `profile_io` (profile files), `demos` (demonstrations), `embed_cache`, `open`

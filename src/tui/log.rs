@@ -1,5 +1,5 @@
 //! The TUI's log, through `tracing` ([`crate::logging`]): the TUI never writes log lines
-//! to the screen. [`init`] once with a file; [`line`] logs one line at info level (a
+//! to the screen. [`init`] once with a file; [`line()`] logs one line at info level (a
 //! no-op until a subscriber is installed).
 
 use std::path::{Path, PathBuf};

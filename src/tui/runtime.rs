@@ -1,5 +1,5 @@
 //! The runtime: carries out the app's [`AppCommand`]s (the store on this thread,
-//! planning and the conversation on the [`worker`](super::worker) thread) and runs the
+//! planning and the conversation on the [`super::worker`] thread) and runs the
 //! loop — draw, wait for an event, update — generic over the ratatui [`Backend`] so tests
 //! draw into a `TestBackend` and feed keys through the same channel the terminal uses.
 

@@ -178,7 +178,7 @@ impl Situation {
         self.questionnaire = questionnaire;
     }
 
-    /// Replace commonsense priors of the room (object, receptacle, score ∈ [0,1]), e.g.
+    /// Replace commonsense priors of the room (object, receptacle, score ∈ [0, 1]), e.g.
     /// with scores an LLM derived; the person's usage stays applied.
     pub fn set_commonsense(&mut self, scores: &[(usize, usize, f64)]) {
         let base = Arc::make_mut(&mut self.base);

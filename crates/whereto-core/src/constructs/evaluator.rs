@@ -6,8 +6,8 @@ use crate::scene::Scene;
 
 /// Precomputed tables for fast, allocation-free evaluation inside the planners.
 ///
-/// R(X) = w₃ + Σᵢ U[i][sᵢ] − (2 w₃ / (N(N−1))) Σ_{i<j} pen(σᵢⱼ, ‖p(sᵢ) − p(sⱼ)‖), where
-/// U[i][s] = (w₁ f1ᵢ(s) + w₂ f2ᵢ(s) + w₄ f4ᵢ(s)) / N. Only pairs with σ ≠ 0 are stored
+/// `R(X) = w₃ + Σᵢ U[i][sᵢ] − (2 w₃ / (N(N−1))) Σ_{i<j} pen(σᵢⱼ, ‖p(sᵢ) − p(sⱼ)‖)`, where
+/// `U[i][s] = (w₁ f1ᵢ(s) + w₂ f2ᵢ(s) + w₄ f4ᵢ(s)) / N`. Only pairs with σ ≠ 0 are stored
 /// (adjacency lists), so a change of one object's slot costs O(its partners + 1).
 #[derive(Debug, Clone)]
 pub struct Evaluator {

@@ -9,7 +9,7 @@ use nalgebra::Vector3;
 /// One slot per object, indexed like `scene.objects`.
 pub type Arrangement = Vec<usize>;
 
-/// f1..f4 of an arrangement, each in [0,1].
+/// f1..f4 of an arrangement, each in [0, 1].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Scores(pub [f64; 4]);
 
@@ -26,7 +26,7 @@ impl Scores {
     }
 }
 
-/// Per-object contributions to each fₖ: `terms[i][k]`, with Σᵢ terms[i][k] = fₖ exactly.
+/// Per-object contributions to each fₖ: `terms[i][k]`, with `Σᵢ terms[i][k] = fₖ` exactly.
 /// For f3 object i carries 1/N − (1/(N(N−1))) Σ_{j≠i} penalty(i, j), so the ordered-pair
 /// sum splits evenly between the two members of each pair. Costs O(N + pairs): only
 /// pairs with σ ≠ 0 have a penalty.

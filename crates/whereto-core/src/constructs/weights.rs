@@ -73,7 +73,7 @@ pub enum WeightsError {
     Unparsable { position: usize, text: String },
 }
 
-/// Normalised weights w ∈ [0,1]⁴, Σ w = 1. Construct only through [`Weights::new`].
+/// Normalised weights w ∈ [0, 1]⁴, Σ w = 1. Construct only through [`Weights::new`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Weights([f64; 4]);
 

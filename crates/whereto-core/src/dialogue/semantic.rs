@@ -2,7 +2,7 @@
 //! more than B", "keep X on Y", "I use X every day"); the words in its slots are matched
 //! against the scene's names and the constructs' descriptions by cosine similarity of
 //! sentence embeddings. The core computes no embeddings: the driver embeds the texts the
-//! parser asks for ([`Embeddings::missing`]) with whatever backend it has (the local
+//! parser asks for (`Embeddings::missing`) with whatever backend it has (the local
 //! MiniLM model, a server, or the lexical fallback) and hands them in, so the parser
 //! stays a pure function of its inputs.
 //!

@@ -4,14 +4,14 @@
 //! best (by R) free slot of a different receptacle that the constraints allow (a pin on
 //! i itself is ignored there, so a pinned object still gets the numbers of its best
 //! unpinned alternative). The margin R(X) − R(X') splits exactly into the weighted
-//! construct differences wₖ·(fₖ(X) − fₖ(X')), computed with [`constructs::scores`] on
+//! construct differences wₖ·(fₖ(X) − fₖ(X')), computed with [`crate::constructs::scores`] on
 //! both arrangements. The *primary* construct is the largest of them; a *secondary* one
 //! is named when it is close ([`SECONDARY_RATIO`]), and the construct that favoured the
 //! alternative most is the trade-off ([`AGAINST_RATIO`]).
 //!
 //! The wording comes from `prompts/explain.md`; which template and which evidence
 //! (usage, accessibility, neighbours, commonsense notes, distances) are computed from
-//! the scene's priors in [`evidence`]. Nothing here does IO.
+//! the scene's priors in `evidence`. Nothing here does IO.
 
 mod alternative;
 mod compare;

@@ -46,7 +46,7 @@ pub struct MctsConfig {
     /// UCB exploration constant (the paper: 1/√2).
     pub c: f64,
     pub rollout: Rollout,
-    /// Rescale Q to [0,1] over the node's children (their mean rewards) before applying UCB.
+    /// Rescale Q to [0, 1] over the node's children (their mean rewards) before applying UCB.
     pub normalise_q: bool,
     /// Hill-climb the best rollouts and the extracted arrangement (see `polish`).
     pub polish: bool,
@@ -378,7 +378,7 @@ impl Search<'_, '_> {
         let nd = self.nodes[node];
         let ln_n = (nd.visits.max(1) as f64).ln();
         let edges = &self.edges[nd.first as usize..(nd.first + nd.len) as usize];
-        // Q is rescaled to [0,1] over this node's children (their mean rewards), so the
+        // Q is rescaled to [0, 1] over this node's children (their mean rewards), so the
         // exploration constant c = 1/√2 acts on the spread that matters at this node.
         let (lo, hi) = if self.cfg.normalise_q {
             edges

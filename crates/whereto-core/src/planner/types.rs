@@ -54,7 +54,7 @@ pub struct Progress {
     pub iterations: u64,
     pub elapsed: Duration,
     pub best_reward: f64,
-    /// Fraction of the budget used, in [0,1].
+    /// Fraction of the budget used, in [0, 1].
     pub fraction: f64,
 }
 

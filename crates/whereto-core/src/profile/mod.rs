@@ -1,7 +1,7 @@
 //! A person's preferences as an event stream: every answer, weight change and fact is
 //! one [`Event`]; the current state ([`ProfileState`]) is derived from them by
-//! [`derive`], which is what history and undo stand on. The profile file format
-//! (`profiles/README.md`) is [`file`]. Pure: the store (`whereto::store`) persists the
+//! [`derive()`], which is what history and undo stand on. The profile file format
+//! (`profiles/README.md`) is [`mod@file`]. Pure: the store (`whereto::store`) persists the
 //! events in SQLite.
 
 mod demo;

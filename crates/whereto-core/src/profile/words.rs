@@ -8,7 +8,7 @@ pub const TIE: f64 = 0.01;
 
 /// "You put habitual convenience first, then spatial practicality, then semantic
 /// coherence; commonsense appropriateness matters least to you." Constructs whose
-/// weights are within [`TIE`] of their neighbour's form one group ("A, B and C first"),
+/// weights are within `TIE` of their neighbour's form one group ("A, B and C first"),
 /// and every construct is named exactly once.
 pub fn plain_words(w: &Weights) -> String {
     let mut cs = Construct::ALL;

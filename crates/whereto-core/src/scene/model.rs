@@ -87,7 +87,7 @@ pub struct ReceptacleFile {
     /// How the contents are reached: open surface, drawer, door (cupboard/fridge), rail/hook.
     #[serde(default)]
     pub access: Option<Access>,
-    /// Accessibility αⱼ ∈ [0,1]; derived from the reach model when absent.
+    /// Accessibility αⱼ ∈ [0, 1]; derived from the reach model when absent.
     #[serde(default)]
     pub accessibility: Option<f64>,
     pub surfaces: Vec<SurfaceFile>,

@@ -1,5 +1,5 @@
 //! A names-only room ([`super::names_only`]) made a full scene: its priors derived from
-//! how alike its names are ([`derive`]) — the documented mappings from the sentence
+//! how alike its names are ([`derive()`]) — the documented mappings from the sentence
 //! embeddings' cosines (and WordNet's kinship) to σ and to the commonsense score,
 //! Housekeep's votes where the names map onto its categories, and the one rule that says
 //! when WordNet, not the embeddings, decided that two names are alike — then the scene
@@ -59,14 +59,14 @@ pub struct Derived {
     pub commonsense: Vec<Vec<(f64, String)>>,
 }
 
-/// Derive σ and commonsense from the vectors in `e` (see [`texts_needed`]) and
+/// Derive σ and commonsense from the vectors in `e` (see [`super::names_only::texts_needed`]) and
 /// Housekeep's votes where the names map onto its categories; without vectors, σ is 0
 /// and commonsense the votes or neutral (0.5), said so in the provenance.
 pub fn derive(n: &NamesOnly, e: &Embeddings) -> Derived {
     derive_with(n, e, true)
 }
 
-/// [`derive`], with Housekeep's votes used or not (`housekeep: false`: the names alone,
+/// [`derive()`], with Housekeep's votes used or not (`housekeep: false`: the names alone,
 /// for measuring what the votes add).
 pub fn derive_with(n: &NamesOnly, e: &Embeddings, housekeep: bool) -> Derived {
     let objects: Vec<&str> = n.objects.iter().map(|o| o.name.as_str()).collect();

@@ -136,7 +136,7 @@ impl Scene {
         self.objects.iter().map(|o| o.usage).fold(0.0, f64::max)
     }
     /// Replace the commonsense table (e.g. with LLM-derived priors). Values are clamped
-    /// to [0,1]; the caller is responsible for having validated ids.
+    /// to [0, 1]; the caller is responsible for having validated ids.
     pub fn set_commonsense(&mut self, object: usize, receptacle: usize, score: f64) {
         let m = self.receptacles.len();
         self.commonsense[object * m + receptacle] = score.clamp(0.0, 1.0);

@@ -13,7 +13,7 @@
 //! The canvas maps the picture's bounds onto the area the way ratatui does (a dot at
 //! `round((x − x0)·(2·cols − 1)/w)`, `round((top − y)·(4·rows − 1)/h)`; a character
 //! cell holds 2 × 4 dots); marks and labels are written on the same cells afterwards.
-//! Scenes without real geometry get a grid of boxes instead ([`super::boxes`]).
+//! Scenes without real geometry get a grid of boxes instead (`super::boxes`).
 
 use crate::picture::labels::{self, Metrics, Prefer, Request};
 use crate::picture::{Bounds, Geometry, Picture};

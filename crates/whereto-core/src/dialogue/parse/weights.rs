@@ -239,7 +239,7 @@ fn spoken_number(w: &[&str]) -> Option<f64> {
     None
 }
 
-/// A number in the clause: Some(Ok(value in [0,1])) or an out-of-range refusal.
+/// A number in the clause: Some(Ok(value in [0, 1])) or an out-of-range refusal.
 fn number(w: &[&str]) -> Option<Result<f64, NotUnderstood>> {
     if let Some(v) = spoken_number(w) {
         return Some(Ok(v));
