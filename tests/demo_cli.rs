@@ -505,21 +505,18 @@ fn every_session_of_the_person_has_their_demonstrations() {
     assert!(nobody.demonstrations.is_empty());
 }
 
-/// `chat --demo FILE`: a chat that starts from the plan learned from a demonstration
-/// file, with the demonstration's weights when none are given, and stores nothing.
-#[test]
-fn a_chat_starts_from_what_a_demonstration_file_taught() {
-    let dir = tempfile::tempdir().unwrap();
-    let db = dir.path().join("w.db");
+/// A names-only closet whose receptacles' names say nothing of the rule, and a
+/// demonstration of two light and two dark examples: (the scene file, the demonstration).
+fn closet_by_shade(dir: &Path) -> (PathBuf, PathBuf) {
     let scene = write(
-        dir.path(),
+        dir,
         "closet.json",
         &json!({"id": "closet", "receptacles": ["drawer", "closet"], "objects": [
             "yellow shirt", "white socks", "dark purple shirt", "black shirt",
-            "cream sweater", "navy jeans"]}),
+            "cream sweater", "light blue blouse", "navy jeans", "charcoal hoodie"]}),
     );
     let demo = write(
-        dir.path(),
+        dir,
         "shown.json",
         &json!({"scene": "closet", "placements": [
             {"object": "yellow shirt", "receptacle": "drawer"},
@@ -527,6 +524,16 @@ fn a_chat_starts_from_what_a_demonstration_file_taught() {
             {"object": "dark purple shirt", "receptacle": "closet"},
             {"object": "black shirt", "receptacle": "closet"}]}),
     );
+    (scene, demo)
+}
+
+/// `chat --demo FILE`: a chat that starts from the plan learned from a demonstration
+/// file, with the demonstration's weights when none are given, and stores nothing.
+#[test]
+fn a_chat_starts_from_what_a_demonstration_file_taught() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    let (scene, demo) = closet_by_shade(dir.path());
     let out = whereto(&db)
         .env("WHERETO_EMBED", "lexical")
         .args(["chat", "--scene", s(&scene), "--demo", s(&demo)])
@@ -572,22 +579,7 @@ fn a_chat_starts_from_what_a_demonstration_file_taught() {
 fn a_rule_by_shade_generalises_and_is_cited() {
     let dir = tempfile::tempdir().unwrap();
     let db = dir.path().join("w.db");
-    let scene = write(
-        dir.path(),
-        "closet.json",
-        &json!({"id": "closet", "receptacles": ["drawer", "closet"], "objects": [
-            "yellow shirt", "white socks", "dark purple shirt", "black shirt",
-            "cream sweater", "light blue blouse", "navy jeans", "charcoal hoodie"]}),
-    );
-    let demo = write(
-        dir.path(),
-        "shown.json",
-        &json!({"scene": "closet", "placements": [
-            {"object": "yellow shirt", "receptacle": "drawer"},
-            {"object": "white socks", "receptacle": "drawer"},
-            {"object": "dark purple shirt", "receptacle": "closet"},
-            {"object": "black shirt", "receptacle": "closet"}]}),
-    );
+    let (scene, demo) = closet_by_shade(dir.path());
     let lexical = |args: &[&str]| common::json_lexical(&db, args);
     let plan = |extra: &[&str]| -> Value {
         let mut args = vec!["plan", "--scene", s(&scene), "--json"];
