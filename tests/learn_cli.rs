@@ -495,3 +495,84 @@ fn profile_show_lists_the_stored_demonstrations() {
     ok(&db, &["demo", "delete", "--user", "ann", "13"]);
     assert!(!ok(&db, &["profile", "show", "ann"]).contains("demonstration #13"));
 }
+
+/// `learn --demo FILE`: what a file alone teaches, with nobody's store opened, the same
+/// weights `plan --demo` infers; and with `--user`, the file on top of the stored ones.
+#[test]
+fn learn_from_a_demonstration_file_alone_or_on_top_of_the_stored_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    let demo = demo_file(dir.path());
+    let v = json_of(
+        &db,
+        &["learn", "--scene", "kitchen", "--demo", s(&demo), "--json"],
+    );
+    assert!(!db.exists(), "learning from a file alone stores nothing");
+    assert_eq!(v["user"], Value::Null);
+    assert_eq!(v["objects_demonstrated"], 5);
+    assert!(
+        v["demonstrations"]
+            .as_str()
+            .is_some_and(|d| d.ends_with("mine.json"))
+    );
+    assert_eq!(v["questionnaire_weights"], Value::Null);
+    assert_eq!(v["stored_weights"], Value::Null);
+    assert_eq!(v["stored_weights_source"], Value::Null);
+    let p = json_of(
+        &db,
+        &[
+            "plan",
+            "--scene",
+            "kitchen",
+            "--iterations",
+            "50",
+            "--json",
+            "--demo",
+            s(&demo),
+        ],
+    );
+    assert!(close(
+        weights(&p["weights"]),
+        weights(&v["learned_weights"])
+    ));
+    assert_eq!(p["weights_confidence"], v["confidence"]);
+    let text = ok(&db, &["learn", "--scene", "kitchen", "--demo", s(&demo)]);
+    assert!(
+        text.starts_with("What whereto learned from the demonstration of kitchen: "),
+        "{text}"
+    );
+    assert!(!text.contains("(stored: from"), "{text}");
+    assert!(
+        text.contains(&format!(
+            "`whereto plan --scene kitchen --demo {}`",
+            s(&demo)
+        )),
+        "{text}"
+    );
+    // Neither a person nor a file: say what is missing.
+    let e = fails(&db, &["learn", "--scene", "kitchen"]);
+    assert!(
+        e.contains("--user NAME") && e.contains("--demo FILE"),
+        "{e}"
+    );
+    // With a person: their stored demonstration, then the file.
+    new_user(&db, "ann");
+    add_demo(&db, "ann", &demo);
+    let both = json_of(
+        &db,
+        &[
+            "learn",
+            "--user",
+            "ann",
+            "--scene",
+            "kitchen",
+            "--demo",
+            s(&demo),
+            "--json",
+        ],
+    );
+    let sources = both["demonstrations"].as_str().expect("sources");
+    assert!(sources.starts_with("stored #13 (mine.json)"), "{sources}");
+    assert!(sources.matches("mine.json").count() == 2, "{sources}");
+    assert_eq!(both["user"], "ann");
+}

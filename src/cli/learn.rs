@@ -1,15 +1,16 @@
-//! `whereto learn --user U --scene S [--json]`: what whereto learned from a person's
-//! stored demonstrations of a room — the weights under which their arrangement is
-//! closest to optimal (with a confidence) beside their questionnaire's and their stored
-//! weights, how many objects they showed, and what the demonstrations taught the priors.
-//! It reads only; "use what you learned" in `whereto chat` (or `profile set-weights`)
-//! adopts the weights.
+//! `whereto learn --user U --scene S [--demo FILE…] [--json]`: what whereto learned from a
+//! person's stored demonstrations of a room (and from demonstration files, or from files
+//! alone without `--user`) — the weights under which their arrangement is closest to
+//! optimal (with a confidence) beside their questionnaire's and their stored weights, how
+//! many objects they showed, and what the demonstrations taught the priors. It reads
+//! only; "use what you learned" in `whereto chat` (or `profile set-weights`) adopts the
+//! weights.
 
 use anyhow::{Result, bail};
 use clap::Args;
 use serde_json::{Value, json};
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use whereto::constructs::{Construct, Weights};
 use whereto::questionnaire::weights_from_answers;
 use whereto::session::{Session, WeightsOrigin, stored_demonstrations};
@@ -20,7 +21,11 @@ use whereto::text::sanitize_line;
 pub struct LearnArgs {
     /// The person whose stored demonstrations to learn from.
     #[arg(long, value_name = "NAME")]
-    pub user: String,
+    pub user: Option<String>,
+    /// A demonstration file, as `plan --demo` takes it (repeatable): learned from after
+    /// the person's stored ones, or alone without `--user`. Read, never stored.
+    #[arg(long = "demo", value_name = "FILE")]
+    pub demos: Vec<std::path::PathBuf>,
     /// A reference scene (kitchen, living_room) or the path of a scene file.
     #[arg(long)]
     pub scene: String,
@@ -31,7 +36,7 @@ pub struct LearnArgs {
 
 /// What was learned, for both outputs.
 struct Report {
-    user: String,
+    user: Option<String>,
     scene: String,
     /// The `--scene` argument, for the commands it suggests.
     scene_hint: String,
@@ -41,7 +46,10 @@ struct Report {
     inferred: Option<whereto::learn::Inferred>,
     questionnaire: Option<Weights>,
     stored: Option<Weights>,
-    stored_source: String,
+    /// Where the stored weights came from (`None` without a person).
+    stored_source: Option<String>,
+    /// The `--demo` files as arguments, for the command it suggests.
+    demo_hint: String,
     provenance: Vec<String>,
     /// `learn --json`'s `colour_rule` (null when the examples could say nothing of it).
     colour_rule: Value,
@@ -49,10 +57,19 @@ struct Report {
 }
 
 pub fn run(args: &LearnArgs, db: &Path) -> Result<()> {
-    let store = super::common::open_store_for_reading(db)?;
-    let report = learn(&store, &args.user, &args.scene);
-    super::common::print_store_warnings(&store);
-    let report = report?;
+    let report = match &args.user {
+        Some(user) => {
+            let store = super::common::open_store_for_reading(db)?;
+            let report = learn(Some((&store, user)), &args.scene, &args.demos);
+            super::common::print_store_warnings(&store);
+            report?
+        }
+        None if args.demos.is_empty() => bail!(
+            "learn from what? --user NAME (their stored demonstrations of the room) and/or --demo FILE"
+        ),
+        // Files alone: nobody's store is opened (or created).
+        None => learn(None, &args.scene, &args.demos)?,
+    };
     let stdout = std::io::stdout();
     let out = &mut stdout.lock();
     if args.json {
@@ -66,12 +83,24 @@ pub fn run(args: &LearnArgs, db: &Path) -> Result<()> {
     Ok(())
 }
 
-fn learn(store: &Store, user: &str, scene_arg: &str) -> Result<Report> {
-    store.require_user(user)?;
+/// Learn from `person`'s stored demonstrations (when given), then from the `files`.
+fn learn(person: Option<(&Store, &str)>, scene_arg: &str, files: &[PathBuf]) -> Result<Report> {
+    if let Some((store, user)) = person {
+        store.require_user(user)?;
+    }
     let scene = whereto::scenes::load_scene(scene_arg)?;
-    let state = store.state(user, Some(&scene.id))?;
-    let (demos, left_out) = stored_demonstrations(&scene, &state.demonstrations);
-    if demos.is_empty() {
+    let state = match person {
+        Some((store, user)) => Some(store.state(user, Some(&scene.id))?),
+        None => None,
+    };
+    let (mut demos, left_out) = match &state {
+        Some(state) => stored_demonstrations(&scene, &state.demonstrations),
+        None => (Vec::new(), Vec::new()),
+    };
+    for path in files {
+        demos.push(super::demo::read_demo_file(path, &scene)?);
+    }
+    if let (true, Some((_, user))) = (demos.is_empty(), person) {
         let user = sanitize_line(user);
         let mut msg = format!(
             "no demonstrations for {user} in {}; add one with `whereto demo add --user {user} --scene {} FILE`",
@@ -89,13 +118,17 @@ fn learn(store: &Store, user: &str, scene_arg: &str) -> Result<Report> {
     }
     let n_objects = scene.n_objects();
     let scene_id = scene.id.clone();
-    let questionnaire = weights_from_answers(state.answers().0).ok();
-    // A session of the person's, planning nothing: it learns exactly as `plan --user`.
-    let mut session = Session::new(scene, state.weights.unwrap_or_else(Weights::uniform));
-    session.user = Some(user.to_string());
+    let questionnaire = state
+        .as_ref()
+        .and_then(|s| weights_from_answers(s.answers().0).ok());
+    let stored = state.as_ref().and_then(|s| s.weights);
+    // A session of the person's (or nobody's), planning nothing: it learns exactly as
+    // `plan --user` (or `plan --demo`) does.
+    let mut session = Session::new(scene, stored.unwrap_or_else(Weights::uniform));
+    session.user = person.map(|(_, user)| user.to_string());
     session.weights_origin = WeightsOrigin::User;
     session.demonstrations = demos;
-    session.learn(Some(store));
+    session.learn(person.map(|(store, _)| store));
     let inferred = session.inferred_weights();
     let colour_rule = session
         .learned
@@ -109,7 +142,7 @@ fn learn(store: &Store, user: &str, scene_arg: &str) -> Result<Report> {
     let mut notices = left_out;
     notices.extend(session.notices);
     Ok(Report {
-        user: user.to_string(),
+        user: person.map(|(_, user)| user.to_string()),
         scene: scene_id,
         scene_hint: super::common::scene_for_hint(scene_arg),
         n_objects,
@@ -117,8 +150,17 @@ fn learn(store: &Store, user: &str, scene_arg: &str) -> Result<Report> {
         shown,
         inferred,
         questionnaire,
-        stored: state.weights,
-        stored_source: state.weights_source.to_string(),
+        stored,
+        stored_source: state.as_ref().map(|s| s.weights_source.to_string()),
+        demo_hint: files
+            .iter()
+            .map(|f| {
+                format!(
+                    " --demo {}",
+                    super::common::scene_for_hint(&f.display().to_string())
+                )
+            })
+            .collect(),
         provenance,
         colour_rule,
         notices,
@@ -149,10 +191,13 @@ fn cell(w: Option<Weights>, c: Construct) -> String {
 }
 
 fn print(r: &Report, out: &mut dyn Write) -> Result<()> {
-    let user = sanitize_line(&r.user);
+    let whose = match &r.user {
+        Some(user) => format!("{}'s demonstrations", sanitize_line(user)),
+        None => "the demonstration".to_string(),
+    };
     writeln!(
         out,
-        "What whereto learned from {user}'s demonstrations of {}: {}",
+        "What whereto learned from {whose} of {}: {}",
         r.scene,
         sanitize_line(&r.sources)
     )?;
@@ -173,7 +218,9 @@ fn print(r: &Report, out: &mut dyn Write) -> Result<()> {
             cell(r.stored, c)
         )?;
     }
-    writeln!(out, "  (stored: from {})", sanitize_line(&r.stored_source))?;
+    if let Some(source) = &r.stored_source {
+        writeln!(out, "  (stored: from {})", sanitize_line(source))?;
+    }
     match &r.inferred {
         Some(i) => writeln!(
             out,
@@ -189,7 +236,15 @@ fn print(r: &Report, out: &mut dyn Write) -> Result<()> {
     for p in &r.provenance {
         writeln!(out, "  {}", sanitize_line(p))?;
     }
-    if let Some(i) = &r.inferred {
+    if let (Some(_), None) = (&r.inferred, &r.user) {
+        writeln!(
+            out,
+            "\nto plan with them: `whereto plan --scene {}{}` (with no weights given, the demonstration's are used)",
+            r.scene_hint, r.demo_hint
+        )?;
+    }
+    if let (Some(i), Some(user)) = (&r.inferred, &r.user) {
+        let user = sanitize_line(user);
         let [s, h, se, c] = i.weights.as_array();
         writeln!(
             out,
