@@ -53,6 +53,29 @@ fn add_demo(db: &Path, user: &str, file: &Path) {
     );
 }
 
+/// `plan --demo FILE` with nobody's weights infers the weights and the confidence that
+/// `learn`'s JSON `v` reports for the same placements.
+fn assert_plan_demo_infers(db: &Path, demo: &Path, v: &Value) {
+    let p = json_of(
+        db,
+        &[
+            "plan",
+            "--scene",
+            "kitchen",
+            "--iterations",
+            "50",
+            "--json",
+            "--demo",
+            s(demo),
+        ],
+    );
+    assert!(close(
+        weights(&p["weights"]),
+        weights(&v["learned_weights"])
+    ));
+    assert_eq!(p["weights_confidence"], v["confidence"]);
+}
+
 fn weights(v: &Value) -> [f64; 4] {
     ["spatial", "habitual", "semantic", "commonsense"]
         .map(|k| v[k].as_f64().unwrap_or_else(|| panic!("weight {k} in {v}")))
@@ -221,21 +244,7 @@ fn learn_shows_the_learned_weights_beside_the_questionnaires() {
     );
     // The same weights `plan --demo` infers from the same placements with nobody's
     // weights given.
-    let p = json_of(
-        &db,
-        &[
-            "plan",
-            "--scene",
-            "kitchen",
-            "--iterations",
-            "50",
-            "--json",
-            "--demo",
-            s(&demo),
-        ],
-    );
-    assert!(close(weights(&p["weights"]), learned));
-    assert_eq!(p["weights_confidence"], v["confidence"]);
+    assert_plan_demo_infers(&db, &demo, &v);
 
     let text = ok(&db, &["learn", "--user", "ann", "--scene", "kitchen"]);
     assert!(
@@ -518,24 +527,7 @@ fn learn_from_a_demonstration_file_alone_or_on_top_of_the_stored_ones() {
     assert_eq!(v["questionnaire_weights"], Value::Null);
     assert_eq!(v["stored_weights"], Value::Null);
     assert_eq!(v["stored_weights_source"], Value::Null);
-    let p = json_of(
-        &db,
-        &[
-            "plan",
-            "--scene",
-            "kitchen",
-            "--iterations",
-            "50",
-            "--json",
-            "--demo",
-            s(&demo),
-        ],
-    );
-    assert!(close(
-        weights(&p["weights"]),
-        weights(&v["learned_weights"])
-    ));
-    assert_eq!(p["weights_confidence"], v["confidence"]);
+    assert_plan_demo_infers(&db, &demo, &v);
     let text = ok(&db, &["learn", "--scene", "kitchen", "--demo", s(&demo)]);
     assert!(
         text.starts_with("What whereto learned from the demonstration of kitchen: "),
