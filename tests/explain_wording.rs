@@ -368,3 +368,25 @@ fn commonsense_read_from_the_names_is_not_called_what_most_people_expect() {
     assert!(s.commonsense_from_names.is_empty());
     assert_eq!(said(&s), curated);
 }
+
+#[test]
+fn a_trade_off_against_a_noted_receptacle_gives_its_reason() {
+    // The cleaner on the countertop by its usual spot; the lower cabinet's commonsense
+    // has a note of its own, and the trade-off says it rather than "most people".
+    let s = tiny();
+    let x = vec![
+        slot_in(&s, "countertop", 1),
+        slot_in(&s, "countertop", 0),
+        slot_in(&s, "bowl_on_kitchen_island", 0),
+        slot_in(&s, "bowl_on_kitchen_island", 1),
+    ];
+    let w = Weights::new([0.8, 0.0, 0.1, 0.1]).unwrap();
+    let e = explain_placement(&s, &w, &x, CLEANER, &Constraints::default()).text;
+    assert!(
+        e.contains(
+            "The lower cabinet would suit commonsense appropriateness better (cleaning products are kept away from food), but"
+        ),
+        "{e}"
+    );
+    assert!(!e.contains("Most people would sooner"), "{e}");
+}

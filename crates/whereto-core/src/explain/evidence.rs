@@ -417,10 +417,24 @@ fn tradeoff(cx: &Ctx<'_>, c: Construct, cmp: &Comparison) -> String {
             }
             None => cx.fill("tradeoff.semantic.general", &against),
         },
-        Construct::Commonsense => cx.fill(
-            &cx.commonsense_key("tradeoff.commonsense", &[cx.here, cx.alt]),
-            &against,
-        ),
+        // The alternative's score has a reason of its own (the person's example, their
+        // rule, a curated note): say that, not what most people would expect.
+        Construct::Commonsense => match cx
+            .scene
+            .commonsense_notes
+            .get(&(cx.object, cx.alt))
+            .filter(|n| !n.is_empty())
+        {
+            Some(note) => {
+                let mut vars = against.to_vec();
+                vars.push(("note", note.clone()));
+                cx.fill("tradeoff.commonsense.note", &vars)
+            }
+            None => cx.fill(
+                &cx.commonsense_key("tradeoff.commonsense", &[cx.here, cx.alt]),
+                &against,
+            ),
+        },
     }
 }
 

@@ -158,6 +158,7 @@ pub const TEMPLATE_KEYS: &[&str] = &[
     "evidence.commonsense.expected.by_names",
     "evidence.commonsense.more_usual.by_names",
     "tradeoff.commonsense.by_names",
+    "tradeoff.commonsense.note",
     "usage.several_daily",
     "usage.daily",
     "usage.several_weekly",
