@@ -237,9 +237,7 @@ impl Session {
         if outcome.source != crate::llm::PriorSource::Curated {
             self.situation.set_commonsense(&outcome.scores);
             if let Some(population) = &mut self.population {
-                for &(o, r, score) in &outcome.scores {
-                    population.replace_commonsense(o, r, score);
-                }
+                outcome.apply(population);
             }
         }
         self.priors_source = outcome.source.as_str().to_string();

@@ -105,11 +105,11 @@ impl Target {
     }
 }
 
-/// The `--scene` argument as the person gave it, for a command line to copy: a
-/// reference scene's name or a file's path (single-quoted when the shell would split or
-/// expand it; control characters removed).
-pub fn scene_for_hint(scene_arg: &str) -> String {
-    let s = whereto::text::sanitize_line(scene_arg);
+/// An argument as the person gave it, for a command line to copy: a reference scene's
+/// name or a file's path (single-quoted when the shell would split or expand it; control
+/// characters removed).
+pub fn arg_for_hint(arg: &str) -> String {
+    let s = whereto::text::sanitize_line(arg);
     if !s.is_empty()
         && s.chars()
             .all(|c| c.is_ascii_alphanumeric() || "_./-".contains(c))

@@ -154,7 +154,7 @@ fn add(store: &Store, user: &str, scene_arg: &str, file: &Path, out: &mut dyn Wr
     writeln!(
         out,
         "`whereto plan --user {user} --scene {}` plans with it; `whereto profile undo {user}` takes it back",
-        super::common::scene_for_hint(scene_arg)
+        super::common::arg_for_hint(scene_arg)
     )?;
     Ok(())
 }

@@ -144,7 +144,7 @@ fn learn(person: Option<(&Store, &str)>, scene_arg: &str, files: &[PathBuf]) -> 
     Ok(Report {
         user: person.map(|(_, user)| user.to_string()),
         scene: scene_id,
-        scene_hint: super::common::scene_for_hint(scene_arg),
+        scene_hint: super::common::arg_for_hint(scene_arg),
         n_objects,
         sources,
         shown,
@@ -157,7 +157,7 @@ fn learn(person: Option<(&Store, &str)>, scene_arg: &str, files: &[PathBuf]) -> 
             .map(|f| {
                 format!(
                     " --demo {}",
-                    super::common::scene_for_hint(&f.display().to_string())
+                    super::common::arg_for_hint(&f.display().to_string())
                 )
             })
             .collect(),

@@ -109,6 +109,14 @@ impl Ctx<'_> {
                 .contains(&(self.object, r))
         })
     }
+    /// The reason the scene gives for the object's commonsense score at `r` (a curated
+    /// note, the person's example or rule), when it gives one.
+    fn commonsense_note(&self, r: usize) -> Option<&String> {
+        self.scene
+            .commonsense_notes
+            .get(&(self.object, r))
+            .filter(|n| !n.is_empty())
+    }
     /// `key`, or `key.by_names` when [`Ctx::by_names`].
     fn commonsense_key(&self, key: &str, receptacles: &[usize]) -> String {
         if self.by_names(receptacles) {
@@ -419,12 +427,7 @@ fn tradeoff(cx: &Ctx<'_>, c: Construct, cmp: &Comparison) -> String {
         },
         // The alternative's score has a reason of its own (the person's example, their
         // rule, a curated note): say that, not what most people would expect.
-        Construct::Commonsense => match cx
-            .scene
-            .commonsense_notes
-            .get(&(cx.object, cx.alt))
-            .filter(|n| !n.is_empty())
-        {
+        Construct::Commonsense => match cx.commonsense_note(cx.alt) {
             Some(note) => {
                 let mut vars = against.to_vec();
                 vars.push(("note", note.clone()));
@@ -552,11 +555,7 @@ fn semantic_evidence(cx: &Ctx<'_>) -> String {
 
 fn commonsense_evidence(cx: &Ctx<'_>) -> String {
     let scene = cx.scene;
-    if let Some(note) = scene
-        .commonsense_notes
-        .get(&(cx.object, cx.here))
-        .filter(|n| !n.is_empty())
-    {
+    if let Some(note) = cx.commonsense_note(cx.here) {
         return cx.fill("evidence.commonsense.note", &[("note", note.clone())]);
     }
     let best = scene.fits[cx.object]

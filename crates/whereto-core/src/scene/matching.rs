@@ -295,7 +295,7 @@ mod tests {
         assert!(fast_matching(&[vec![0], vec![0], vec![1]], 2).is_err());
     }
 
-    /// A 3×1 surface: cells 0, 1, 2; one-cell slots 0–2, blocks [0, 1] = 3, [1,2] = 4.
+    /// A 3×1 surface: cells 0, 1, 2; one-cell slots 0–2, blocks [0, 1] = 3, [1, 2] = 4.
     fn strip() -> Vec<Slot> {
         let cell = |ix: usize, span: usize| Slot {
             receptacle: 0,
