@@ -50,6 +50,10 @@ pub enum SessionError {
     Store(#[from] crate::store::StoreError),
     #[error(transparent)]
     Scene(#[from] crate::scene::SceneError),
+    /// A stored person has no weights, and no demonstration gave any
+    /// ([`Session::require_weights`]).
+    #[error("{0}")]
+    NoWeights(String),
 }
 
 /// Whose preferences a session plans with.
@@ -76,6 +80,12 @@ pub struct Session {
     /// How the person showed they arrange this room (stored demonstrations, then
     /// `--demo` files, later ones winning per object): what whereto learns from.
     pub demonstrations: Vec<crate::learn::Demonstration>,
+    /// How many of [`Session::demonstrations`] are the person's stored ones (the first
+    /// ones): [`Session::refresh_demonstrations`] replaces those and keeps the files'.
+    stored_demonstrations: usize,
+    /// Why a stored person's own weights are missing (the store's words), while no
+    /// demonstration has given any: [`Session::require_weights`] says so.
+    missing_weights: Option<String>,
     /// Where the weights came from.
     pub weights_origin: WeightsOrigin,
     /// What [`Session::learn`] learned from the demonstrations.
@@ -98,6 +108,8 @@ pub struct Session {
 
 /// The notice that shows the person their rules.
 pub const RULES_NOTICE: &str = "your rules, as the LLM read them: ";
+/// How the notice of the weights inferred from a demonstration begins.
+const DEMONSTRATION_WEIGHTS: &str = "weights from your demonstration";
 /// The prefix of every other notice about the rules.
 const RULES_NOTE: &str = "rules: ";
 
@@ -146,6 +158,8 @@ impl Session {
             config: PlannerConfig::default(),
             notices: Vec::new(),
             demonstrations: Vec::new(),
+            stored_demonstrations: 0,
+            missing_weights: None,
             weights_origin: WeightsOrigin::Given,
             learned: None,
             stored_weights_source: None,
@@ -184,10 +198,19 @@ impl Session {
 
     /// The session of a stored person for `scene`: their weights for it, usage facts,
     /// pins and bans, and their demonstrations of it (what `plan --user`, `chat --user`
-    /// and the TUI plan with).
+    /// and the TUI plan with). A person without weights yet (no questionnaire, no
+    /// weights set) starts from balanced ones, for [`Session::learn`] to infer from
+    /// their demonstrations; with none to infer from, [`Session::require_weights`] says
+    /// what to do.
     pub fn for_user(scene: Scene, store: &Store, user: &str) -> Result<Session, SessionError> {
         let state = store.state(user, Some(&scene.id))?;
-        let weights = store.weights_for(user, Some(&scene.id))?;
+        let (weights, missing_weights) = match store.weights_for(user, Some(&scene.id)) {
+            Ok(w) => (w, None),
+            Err(e @ crate::store::StoreError::NoWeights { .. }) => {
+                (Weights::uniform(), Some(e.to_string()))
+            }
+            Err(e) => return Err(e.into()),
+        };
         let questionnaire = weights_from_answers(state.answers().0).ok();
         let preferences = Preferences {
             weights,
@@ -203,8 +226,14 @@ impl Session {
             config: PlannerConfig::default(),
             priors_source,
             notices,
+            stored_demonstrations: demonstrations.len(),
             demonstrations,
-            weights_origin: WeightsOrigin::User,
+            weights_origin: if missing_weights.is_some() {
+                WeightsOrigin::Default
+            } else {
+                WeightsOrigin::User
+            },
+            missing_weights,
             learned: None,
             stored_weights_source: Some(state.weights_source.to_string()),
             rules: None,
@@ -212,6 +241,28 @@ impl Session {
             population: None,
             similarity: None,
         })
+    }
+
+    /// Whether someone's weights are in force: an error for a stored person who has no
+    /// weights of their own while no demonstration gave any (the store's words, which
+    /// say how to give them, and `whereto demo add` when there was nothing to learn from).
+    pub fn require_weights(&self) -> Result<(), SessionError> {
+        match &self.missing_weights {
+            Some(why) if self.weights_origin == WeightsOrigin::Default => {
+                Err(SessionError::NoWeights(if self.demonstrations.is_empty() {
+                    format!(
+                        "{why}; or show whereto how you arrange {} (`whereto demo add`), and it learns them",
+                        self.priors_scene().id
+                    )
+                } else {
+                    format!(
+                        "{why}; the demonstrations of {} give no choice to learn weights from",
+                        self.priors_scene().id
+                    )
+                }))
+            }
+            _ => Ok(()),
+        }
     }
 
     /// The room as the planner sees it (the person's usage applied).
@@ -299,10 +350,15 @@ impl Session {
             self.weights_origin = WeightsOrigin::Demonstration {
                 confidence: inferred.confidence,
             };
-            self.notices.retain(|n| !n.starts_with("no weights given"));
+            self.notices.retain(|n| {
+                !n.starts_with("no weights given") && !n.starts_with(DEMONSTRATION_WEIGHTS)
+            });
             self.notices.push(format!(
-                "weights from your demonstration ({} choices): {} (confidence {:.2})",
-                inferred.choices, inferred.weights, inferred.confidence
+                "{DEMONSTRATION_WEIGHTS} ({} choice{}): {} (confidence {:.2})",
+                inferred.choices,
+                if inferred.choices == 1 { "" } else { "s" },
+                inferred.weights,
+                inferred.confidence
             ));
         }
         if self.similarity.is_none() {
@@ -396,7 +452,7 @@ impl Session {
             self.situation.set_weights(Weights::uniform());
             self.weights_origin = WeightsOrigin::Default;
             self.notices
-                .retain(|n| !n.starts_with("weights from your demonstration"));
+                .retain(|n| !n.starts_with(DEMONSTRATION_WEIGHTS));
         }
     }
 
@@ -414,8 +470,8 @@ impl Session {
     }
 
     /// The person's stored demonstrations of the room again (after an undo or a delete
-    /// changed them), read against the room and learned from anew; returns the notices
-    /// of the ones that no longer fit.
+    /// changed them), read against the room and learned from anew (the `--demo` files'
+    /// stay after them); returns the notices of the ones that no longer fit.
     pub fn refresh_demonstrations(
         &mut self,
         stored: &[crate::profile::StoredDemo],
@@ -426,7 +482,9 @@ impl Session {
             .clone()
             .unwrap_or_else(|| (**self.situation.base()).clone());
         let (demos, notices) = stored_demonstrations(&population, stored);
-        self.demonstrations = demos;
+        let n = self.stored_demonstrations.min(self.demonstrations.len());
+        self.stored_demonstrations = demos.len();
+        self.demonstrations.splice(..n, demos);
         self.learn(store);
         notices
     }

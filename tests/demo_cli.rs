@@ -664,3 +664,103 @@ fn a_rule_by_shade_generalises_and_is_cited() {
         "{learned}"
     );
 }
+
+/// A person who has only shown whereto a room (`demo add` creates them, with no
+/// questionnaire) gets the weights their demonstration implies: the plan `demo add`
+/// suggests works as printed, `chat` and `explain` plan with them, and without any
+/// demonstration the error says how to give weights. In a chat, undoing the stored
+/// demonstration keeps what the `--demo` file showed.
+#[test]
+fn a_person_who_only_demonstrated_plans_with_the_weights_it_implies() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    let (scene, shown) = closet_by_shade(dir.path());
+    let lexical = |args: &[&str]| common::json_lexical(&db, args);
+    let run_lexical = |args: &[&str], stdin: &str| {
+        let out = whereto(&db)
+            .env("WHERETO_EMBED", "lexical")
+            .args(args)
+            .write_stdin(stdin.to_string())
+            .output()
+            .expect("runs");
+        (
+            out.status.success(),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let added = demo_add(&db, "ana", s(&scene), s(&shown));
+    // The hint, as printed: `whereto plan --user ana --scene …` plans with it.
+    let hint = added
+        .split('`')
+        .find(|c| c.starts_with("whereto plan"))
+        .unwrap_or_else(|| panic!("a plan hint in {added}"));
+    let mut args: Vec<&str> = hint.split_whitespace().skip(1).collect();
+    args.push("--json");
+    let p = lexical(&args);
+    assert_eq!(p["weights_source"], "demonstration", "{p}");
+    assert_eq!(p["demonstration"]["objects"], 4, "{p}");
+    let navy = p["placements"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|x| x["object"] == "navy_jeans")
+        .expect("navy jeans placed");
+    assert_eq!(navy["receptacle"], "closet", "{p}");
+    let (success, out, err) = run_lexical(
+        &[
+            "explain",
+            "--user",
+            "ana",
+            "--scene",
+            s(&scene),
+            "--object",
+            "navy jeans",
+        ],
+        "",
+    );
+    assert!(success && out.contains("Navy jeans → closet"), "{out}{err}");
+    // A chat with a file on top: undoing the stored demonstration keeps the file's.
+    let jeans = write(
+        dir.path(),
+        "jeans.json",
+        &json!({"scene": "closet", "placements": [
+            {"object": "navy jeans", "receptacle": "drawer"}]}),
+    );
+    let (success, out, err) = run_lexical(
+        &[
+            "chat",
+            "--user",
+            "ana",
+            "--scene",
+            s(&scene),
+            "--demo",
+            s(&jeans),
+        ],
+        "undo\nwhy are the navy jeans there?\nquit\n",
+    );
+    assert!(success, "{err}");
+    assert_eq!(
+        out.matches("weights from your demonstration").count(),
+        1,
+        "one notice of the inferred weights: {out}"
+    );
+    assert!(
+        out.contains("Undid: the demonstration of the room."),
+        "{out}"
+    );
+    assert!(
+        out.contains("Navy jeans → drawer, mainly for spatial practicality: this is their natural spot, by the spot where you put them"),
+        "the file's placement outlives the undo: {out}"
+    );
+    // Nothing to learn from: the error says how to give weights, a demonstration too.
+    let (success, _, err) = run_lexical(&["plan", "--user", "ana", "--scene", s(&scene)], "");
+    assert!(
+        !success,
+        "with the demonstration undone there are no weights"
+    );
+    assert!(
+        err.contains("has no weights yet") && err.contains("whereto demo add"),
+        "{err}"
+    );
+}

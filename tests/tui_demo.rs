@@ -281,3 +281,102 @@ fn a_stored_demonstration_that_no_longer_fits_is_told_not_fatal() {
         h.app.status()
     );
 }
+
+/// `tui --scene kitchen --demo FILE`: the plan learns from the file (the plan `plan
+/// --user U --scene kitchen --demo FILE` makes), "Show me" starts where the file put
+/// things, and once the person stores what they showed, that stands in for the file (an
+/// undo in the chat then leaves no demonstration at all).
+#[test]
+fn demonstration_files_feed_the_plan_and_show_me_until_the_person_stores_their_own() {
+    let kitchen = whereto::scenes::load_scene("kitchen").unwrap();
+    let file = whereto::learn::Demonstration::parse(
+        &serde_json::json!({"scene": "kitchen", "placements": [
+            {"object": "bag_of_potatoes", "receptacle": "lower_cabinet"},
+            {"object": "bananas", "receptacle": "fridge_interior"},
+            {"object": "reusable_shopping_bags", "receptacle": "drawers"},
+            {"object": "surface_cleaner_bottle", "receptacle": "lower_cabinet"},
+            {"object": "tea_towel", "receptacle": "drawers"}]})
+        .to_string(),
+        &kitchen,
+        "hider.json",
+    )
+    .unwrap();
+    let files = whereto::tui::DemoFiles {
+        scene: "kitchen".into(),
+        demos: vec![file.clone()],
+    };
+    let mut h =
+        tui_common::harness_with_files(Some("hana"), Some("kitchen"), rooms(), false, Some(files));
+    for _ in 0..N_ITEMS {
+        let item = h.app.questionnaire().item().id;
+        h.key(KeyCode::Char(answer_for(item)));
+    }
+    h.key(KeyCode::Enter);
+    h.settle();
+    let shown = h.app.plan().expect("planned").placement.clone();
+    // The same plan as the CLI's session with the file, and not the one without it.
+    let store = h.store();
+    let plan_of = |demos: Vec<whereto::learn::Demonstration>| {
+        let mut s = Session::open("kitchen", Whose::User("hana".into()), Some(&store)).unwrap();
+        s.demonstrations.extend(demos);
+        s.learn(Some(&store));
+        let plan = s.plan(None).unwrap().plan;
+        let slots = &s.scene().slots;
+        plan.arrangement
+            .iter()
+            .map(|&slot| slots[slot].receptacle)
+            .collect::<Vec<_>>()
+    };
+    let without = plan_of(Vec::new());
+    assert_eq!(shown, plan_of(vec![file]), "the plan learns from the file");
+    assert_ne!(shown, without, "the file changes the plan");
+    assert!(
+        store.demos("hana", None).unwrap().is_empty(),
+        "nothing stored"
+    );
+
+    // "Show me" starts where the file put things; storing keeps them as the person's.
+    h.key(KeyCode::Char('d'));
+    assert_eq!(h.app.screen(), Screen::ShowMe);
+    h.key(KeyCode::Char('s'));
+    assert_eq!(
+        h.app.show_me().cursor(),
+        6,
+        "the potatoes start in the lower cabinet"
+    );
+    for k in ['\n', '\n', 's', 's', 's', '\n', 's', '\n', '\n'] {
+        h.key(if k == '\n' {
+            KeyCode::Enter
+        } else {
+            KeyCode::Char(k)
+        });
+    }
+    assert!(h.app.show_me().done());
+    h.key(KeyCode::Enter);
+    h.settle();
+    assert!(h.app.error.is_none(), "{:?}", h.app.error);
+    let demos = h.store().demos("hana", Some("kitchen")).unwrap();
+    assert_eq!(demos.len(), 1);
+    let got: Vec<(&str, &str)> = demos[0]
+        .placements
+        .iter()
+        .map(|p| (p.object.as_str(), p.receptacle.as_str()))
+        .collect();
+    assert_eq!(
+        got,
+        [
+            ("bag_of_potatoes", "lower_cabinet"),
+            ("bananas", "fridge_interior"),
+            ("reusable_shopping_bags", "drawers"),
+            ("surface_cleaner_bottle", "lower_cabinet"),
+            ("tea_towel", "drawers")
+        ]
+    );
+    assert_eq!(h.app.plan().unwrap().placement, shown, "the same evidence");
+    // The stored one stands in for the file: undoing it leaves nothing to learn from.
+    h.key(KeyCode::Tab);
+    h.type_str("undo");
+    h.key(KeyCode::Enter);
+    h.settle();
+    assert_eq!(h.app.plan().unwrap().placement, without);
+}

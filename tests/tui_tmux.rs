@@ -115,3 +115,49 @@ fn tmux_new_user_twelve_keys_to_a_plan_and_q_exits_0() {
     tmux(&["send-keys", "-t", &name, "q"]).unwrap();
     assert_eq!(wait_for_file(&status).trim(), "EXIT=0");
 }
+
+/// `tui --scene S --demo FILE` reads the file before the screen is taken over: a file
+/// naming an object the room lacks is an error that names the file and the object, on
+/// the ordinary terminal, with exit status 1.
+#[test]
+fn tmux_a_bad_demonstration_file_is_an_error_before_the_screen_is_taken() {
+    if tmux(&["-V"]).is_none() {
+        println!("skipped: tmux is not installed");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("whereto.db");
+    let status = dir.path().join("status");
+    let bad = dir.path().join("bad.json");
+    std::fs::write(
+        &bad,
+        r#"{"scene": "kitchen", "placements": [{"object": "sock puppet", "receptacle": "drawers"}]}"#,
+    )
+    .unwrap();
+    let name = format!("whereto-tui-demo-test-{}", std::process::id());
+    let cmd = format!(
+        "cd '{}' && '{}' tui --user NEW --scene kitchen --demo '{}' --db '{}'; echo EXIT=$? > '{}'; sleep 30",
+        dir.path().display(),
+        env!("CARGO_BIN_EXE_whereto"),
+        bad.display(),
+        db.display(),
+        status.display()
+    );
+    tmux(&[
+        "new-session",
+        "-d",
+        "-s",
+        &name,
+        "-x",
+        "100",
+        "-y",
+        "24",
+        &cmd,
+    ])
+    .expect("tmux starts a session");
+    let _guard = Session(name.clone());
+    assert_eq!(wait_for_file(&status).trim(), "EXIT=1");
+    let screen = wait_for(&name, "the error", |s| s.contains("sock puppet"));
+    assert!(screen.contains("bad.json"), "{screen}");
+    assert!(!db.exists(), "nothing was opened");
+}

@@ -34,14 +34,7 @@ pub fn run(args: &ChatArgs, db: &Path) -> Result<()> {
             "say who is talking: --user NAME (changes are remembered), or --weights / --profile / --demo FILE for a chat that is not saved"
         );
     }
-    let mut session = args.target.session(db)?;
-    super::plan::add_demos(&mut session, &args.demos)?;
-    let backend = super::common::apply_llm(&mut session, &args.llm, db)?;
-    // With an LLM the session has learned from the demonstrations already (on its
-    // priors, with the person's rules), as for `plan --demo`.
-    if backend.is_none() && !args.demos.is_empty() {
-        session.learn(None);
-    }
+    let (mut session, backend) = args.target.session_with(db, &args.demos, Some(&args.llm))?;
     let llm: Option<Box<dyn IntentModel>> =
         backend.map(|b| Box::new(whereto::llm::LlmIntent::new(b)) as Box<dyn IntentModel>);
     let store = match &args.target.weights.user {

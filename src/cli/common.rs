@@ -2,7 +2,7 @@
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use whereto::constructs::Weights;
 use whereto::planner::{Budget, PlannerKind};
 use whereto::session::{PlannerConfig, Session, Whose};
@@ -97,11 +97,36 @@ pub struct Target {
 }
 
 impl Target {
-    /// The session to plan with (see [`session_for`]).
+    /// The session to plan with (see [`session_for`]), with someone's weights in force.
     pub fn session(&self, db: &Path) -> Result<Session> {
+        Ok(self.session_with(db, &[], None)?.0)
+    }
+
+    /// The session to plan with, having learned from the person's stored demonstrations
+    /// and the `demos` files (read after them), with `llm`'s priors and the person's
+    /// rules when one is configured (`--llm`; its backend is returned, for intents), and
+    /// someone's weights in force: a stored person without weights of their own gets
+    /// the ones their demonstrations imply, else an error saying how to give them.
+    pub fn session_with(
+        &self,
+        db: &Path,
+        demos: &[PathBuf],
+        llm: Option<&super::llm_args::LlmArgs>,
+    ) -> Result<(Session, Option<Box<dyn whereto::llm::ChatBackend>>)> {
         let mut session = session_for(&self.scene, &self.weights, db)?;
         session.config = self.planner.config()?;
-        Ok(session)
+        super::demo_file::add_demos(&mut session, demos)?;
+        // With an LLM, the session learns from the demonstrations on the LLM's priors
+        // and with the person's rules (`apply_llm`); without one, here.
+        let backend = match llm {
+            Some(llm) => apply_llm(&mut session, llm, db)?,
+            None => None,
+        };
+        if backend.is_none() && !demos.is_empty() {
+            session.learn(None);
+        }
+        session.require_weights()?;
+        Ok((session, backend))
     }
 }
 

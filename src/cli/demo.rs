@@ -4,17 +4,12 @@
 //! reverts them and profile files carry them; `plan --user` (and `chat`, `explain`, the
 //! TUI) plans with the person's stored demonstrations, `plan --demo FILE` with a file's.
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use serde_json::{Value, json};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use whereto::learn::Demonstration;
-use whereto::scene::Scene;
 use whereto::store::{DemoEntry, EventId, Source, Store, StoredDemo};
 use whereto::text::{sanitize_line, sanitize_snippet};
-
-/// Largest demonstration file read.
-pub const MAX_DEMO_BYTES: u64 = 4 * 1024 * 1024;
 
 /// Arguments of `whereto demo`.
 #[derive(clap::Args, Debug, Clone)]
@@ -113,26 +108,9 @@ pub fn run(args: &DemoArgs, db: &Path) -> Result<()> {
     result
 }
 
-/// Read the demonstration file at `path` against `scene`: a regular file of at most
-/// [`MAX_DEMO_BYTES`], every name in the scene, at least one placement. Errors name the
-/// file and the field.
-pub fn read_demo_file(path: &Path, scene: &Scene) -> Result<Demonstration> {
-    let shown = path.display().to_string();
-    let text = whereto::input::read_text(path, MAX_DEMO_BYTES)
-        .with_context(|| format!("cannot read the demonstration file {shown}"))?;
-    let demo = Demonstration::parse(&text, scene, &shown)?;
-    if demo.placements.is_empty() {
-        anyhow::bail!(
-            "{shown}: placements: empty; a demonstration puts at least one object of {} somewhere",
-            scene.id
-        );
-    }
-    Ok(demo)
-}
-
 fn add(store: &Store, user: &str, scene_arg: &str, file: &Path, out: &mut dyn Write) -> Result<()> {
     let scene = whereto::scenes::load_scene(scene_arg)?;
-    let demo = read_demo_file(file, &scene)?;
+    let demo = super::demo_file::read_demo_file(file, &scene)?;
     let existed = store.has_user(user)?;
     store.ensure_user(user)?;
     let words = file.file_name().map_or_else(

@@ -28,11 +28,7 @@ pub struct ExplainArgs {
 }
 
 pub fn run(args: &ExplainArgs, db: &Path) -> Result<()> {
-    let mut session = args.target.session(db)?;
-    super::plan::add_demos(&mut session, &args.demos)?;
-    if !args.demos.is_empty() {
-        session.learn(None);
-    }
+    let (session, _) = args.target.session_with(db, &args.demos, None)?;
     for n in &session.notices {
         eprintln!("note: {}", whereto::text::sanitize(n));
     }

@@ -98,7 +98,7 @@ fn learn(person: Option<(&Store, &str)>, scene_arg: &str, files: &[PathBuf]) -> 
         None => (Vec::new(), Vec::new()),
     };
     for path in files {
-        demos.push(super::demo::read_demo_file(path, &scene)?);
+        demos.push(super::demo_file::read_demo_file(path, &scene)?);
     }
     if let (true, Some((_, user))) = (demos.is_empty(), person) {
         let user = sanitize_line(user);

@@ -4,6 +4,7 @@ pub mod bench;
 pub mod chat;
 pub mod common;
 pub mod demo;
+pub mod demo_file;
 pub mod embed_args;
 pub mod eval;
 pub mod explain;

@@ -34,14 +34,7 @@ pub fn run(args: &PlanArgs, db: &Path) -> Result<()> {
     if svg_to_stdout && args.json {
         bail!("--svg - and --json both write to stdout: give --svg a file name");
     }
-    let mut session = args.target.session(db)?;
-    add_demos(&mut session, &args.demos)?;
-    // With an LLM, the session has learned from the demonstrations already, on the
-    // LLM's priors and with the person's rules (`apply_llm`); without one, learn here.
-    let llm_on = super::common::apply_llm(&mut session, &args.llm, db)?.is_some();
-    if !llm_on && !args.demos.is_empty() {
-        session.learn(None);
-    }
+    let (session, _) = args.target.session_with(db, &args.demos, Some(&args.llm))?;
     for n in &session.notices {
         eprintln!("note: {}", whereto::text::sanitize(n));
     }
@@ -62,16 +55,6 @@ pub fn run(args: &PlanArgs, db: &Path) -> Result<()> {
         );
     } else {
         print_plan(&session, &outcome, &describe_source(&args.target.weights));
-    }
-    Ok(())
-}
-
-/// Read the `--demo` files and add them to the session's demonstrations (after the
-/// person's stored ones); the caller learns.
-pub fn add_demos(session: &mut Session, paths: &[PathBuf]) -> Result<()> {
-    for path in paths {
-        let demo = super::demo::read_demo_file(path, session.priors_scene())?;
-        session.demonstrations.push(demo);
     }
     Ok(())
 }

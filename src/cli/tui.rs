@@ -5,7 +5,9 @@ use anyhow::{Context, Result, bail};
 use std::io::IsTerminal;
 use std::path::Path;
 use whereto::scene::REFERENCE_SCENES;
-use whereto::tui::{self, App, AppOptions, LoopEvent, Runtime, RuntimeOptions, SceneChoice};
+use whereto::tui::{
+    self, App, AppOptions, DemoFiles, LoopEvent, Runtime, RuntimeOptions, SceneChoice,
+};
 
 /// Arguments of `whereto tui`.
 #[derive(clap::Args, Debug, Clone, Default)]
@@ -16,6 +18,12 @@ pub struct TuiArgs {
     /// A reference scene (kitchen, living_room) or a scene file; skips the room screen.
     #[arg(long, value_name = "ID|FILE")]
     pub scene: Option<String>,
+    /// A demonstration of the `--scene` room, as `plan --demo` takes it (repeatable):
+    /// its plans learn from it, after the person's stored ones, and "Show me" starts
+    /// from where it put things. The file is read, not stored: storing what you show in
+    /// "Show me" keeps it, and from then on stands in for the file.
+    #[arg(long = "demo", value_name = "FILE", requires = "scene")]
+    pub demos: Vec<std::path::PathBuf>,
     /// Scene files to offer on the room screen, besides the reference scenes.
     #[arg(value_name = "SCENE_FILE")]
     pub scene_files: Vec<String>,
@@ -75,9 +83,21 @@ pub fn run(args: &TuiArgs, db: &Path) -> Result<()> {
         bail!("whereto tui needs a terminal (use `whereto plan` or `whereto chat` in scripts)");
     }
     let config = args.planner.config()?;
+    // Fail before the screen is taken over.
+    let mut demo_files = None;
     if let Some(s) = &args.scene {
-        // Fail before the screen is taken over.
-        whereto::scenes::load_scene(s).with_context(|| format!("--scene {s}"))?;
+        let scene = whereto::scenes::load_scene(s).with_context(|| format!("--scene {s}"))?;
+        if !args.demos.is_empty() {
+            let demos = args
+                .demos
+                .iter()
+                .map(|path| super::demo_file::read_demo_file(path, &scene))
+                .collect::<Result<Vec<_>>>()?;
+            demo_files = Some(DemoFiles {
+                scene: s.clone(),
+                demos,
+            });
+        }
     }
     let log_path = tui::log::path_for_db(db);
     if let Err(e) = tui::log::init(&log_path) {
@@ -87,6 +107,7 @@ pub fn run(args: &TuiArgs, db: &Path) -> Result<()> {
     let (tx, rx) = std::sync::mpsc::channel::<LoopEvent>();
     let mut opts = RuntimeOptions::new(db.to_path_buf());
     opts.config = config;
+    opts.demo_files = demo_files;
     let resolved = args.llm.resolve()?;
     for w in &resolved.warnings {
         tui::log::line(&format!("llm: {w}"));

@@ -46,6 +46,18 @@ pub enum LoopEvent {
     Worker(WorkerMsg),
 }
 
+/// `tui --scene S --demo FILE…`: demonstrations read from files for one room. Every
+/// plan of that room learns from them, after the person's stored demonstrations (as
+/// `plan --user U --scene S --demo FILE` does), and "Show me" starts each object's choice
+/// where they put it; nothing is stored until the person stores what they showed, which
+/// then stands in for the files.
+#[derive(Debug, Clone)]
+pub struct DemoFiles {
+    /// The scene as given (`--scene`).
+    pub scene: String,
+    pub demos: Vec<crate::learn::Demonstration>,
+}
+
 /// Settings of a [`Runtime`].
 pub struct RuntimeOptions {
     /// The database file.
@@ -56,6 +68,8 @@ pub struct RuntimeOptions {
     pub save_dir: PathBuf,
     /// Makes the conversation for a session ([`worker::default_conversation`]).
     pub conversation: ConversationFactory,
+    /// `--demo` files for the `--scene` room.
+    pub demo_files: Option<DemoFiles>,
 }
 
 impl RuntimeOptions {
@@ -65,6 +79,7 @@ impl RuntimeOptions {
             config: PlannerConfig::default(),
             save_dir: PathBuf::from("."),
             conversation: Box::new(worker::default_conversation),
+            demo_files: None,
         }
     }
 }
@@ -75,6 +90,8 @@ pub struct Runtime {
     db: PathBuf,
     config: PlannerConfig,
     worker: worker::Worker,
+    /// The `--demo` files, until the person stores a demonstration of their room.
+    demo_files: Option<DemoFiles>,
 }
 
 impl Runtime {
@@ -90,6 +107,7 @@ impl Runtime {
             db: opts.db,
             config: opts.config,
             worker,
+            demo_files: opts.demo_files,
         })
     }
 
@@ -169,21 +187,30 @@ impl Runtime {
             } => {
                 let (id, n) = self.store_demo(&user, &scene, &placements)?;
                 log::line(&format!("stored demonstration #{id} of {scene} for {user}"));
+                if self.files_for(&scene).is_some() {
+                    // "Show me" started from the files: what the person stored is theirs.
+                    self.demo_files = None;
+                    log::line("the --demo files are set aside for the stored demonstration");
+                }
                 Ok(app.on_demo_stored(id, scene, n))
             }
         }
     }
 
     /// The room for "Show me": its objects and receptacles, and where the person's
-    /// stored demonstrations of it put things (a stored one that no longer fits is left
-    /// out, and the person told).
+    /// stored demonstrations of it (then the `--demo` files) put things (a stored one
+    /// that no longer fits is left out, and the person told).
     fn demo_room(&self, user: &str, scene_arg: &str) -> Result<DemoRoom, String> {
         let scene = crate::scenes::load_scene(scene_arg).map_err(|e| e.to_string())?;
         let state = self
             .store
             .state(user, Some(&scene.id))
             .map_err(|e| e.to_string())?;
-        let (demos, notices) = crate::session::stored_demonstrations(&scene, &state.demonstrations);
+        let (mut demos, notices) =
+            crate::session::stored_demonstrations(&scene, &state.demonstrations);
+        if let Some(files) = self.files_for(scene_arg) {
+            demos.extend(files.iter().cloned());
+        }
         let before = crate::learn::Demonstration::merge(&demos).receptacle_of(scene.n_objects());
         let mut room = DemoRoom::new(scene_arg, &scene, before);
         room.notices = notices.iter().map(|n| sanitize_line(n)).collect();
@@ -219,16 +246,32 @@ impl Runtime {
         Ok((id, demo.placements.len()))
     }
 
+    /// The `--demo` files' demonstrations when `scene_arg` is their room.
+    fn files_for(&self, scene_arg: &str) -> Option<&[crate::learn::Demonstration]> {
+        self.demo_files
+            .as_ref()
+            .filter(|f| f.scene == scene_arg)
+            .map(|f| f.demos.as_slice())
+    }
+
     /// The session for a stored person (their weights for the scene, usage, pins and
-    /// bans), built as `whereto plan --user` builds it ([`Session::open`]); balanced
-    /// weights for nobody in particular.
+    /// bans), built as `whereto plan --user` builds it ([`Session::open`]), learning from
+    /// the `--demo` files too when it is their room; balanced weights for nobody in
+    /// particular (or, with the files, the weights they imply).
     fn session_for(&self, user: Option<&str>, scene_arg: &str) -> Result<Session, String> {
-        let whose = match user {
-            Some(user) => Whose::User(user.to_string()),
-            None => Whose::Weights(crate::constructs::Weights::uniform()),
+        let files = self.files_for(scene_arg);
+        let whose = match (user, files) {
+            (Some(user), _) => Whose::User(user.to_string()),
+            (None, Some(_)) => Whose::Default,
+            (None, None) => Whose::Weights(crate::constructs::Weights::uniform()),
         };
         let mut session =
             Session::open(scene_arg, whose, Some(&self.store)).map_err(|e| format!("{e:#}"))?;
+        if let Some(files) = files {
+            session.demonstrations.extend(files.iter().cloned());
+            session.learn(Some(&self.store));
+        }
+        session.require_weights().map_err(|e| e.to_string())?;
         session.config = self.config;
         Ok(session)
     }

@@ -10,7 +10,9 @@ use std::sync::mpsc::{Receiver, channel};
 use std::time::Duration;
 use whereto::questionnaire::N_ITEMS;
 use whereto::store::Store;
-use whereto::tui::{App, AppOptions, LoopEvent, Runtime, RuntimeOptions, SceneChoice, ui};
+use whereto::tui::{
+    App, AppOptions, DemoFiles, LoopEvent, Runtime, RuntimeOptions, SceneChoice, ui,
+};
 
 pub struct Harness {
     pub dir: tempfile::TempDir,
@@ -30,10 +32,22 @@ pub fn harness_in_color(
     scenes: Vec<SceneChoice>,
     color: bool,
 ) -> Harness {
+    harness_with_files(user, scene, scenes, color, None)
+}
+
+/// [`harness_in_color`], with `tui --scene S --demo FILE…`'s demonstrations.
+pub fn harness_with_files(
+    user: Option<&str>,
+    scene: Option<&str>,
+    scenes: Vec<SceneChoice>,
+    color: bool,
+    demo_files: Option<DemoFiles>,
+) -> Harness {
     let dir = tempfile::tempdir().unwrap();
     let (tx, rx) = channel();
     let mut opts = RuntimeOptions::new(dir.path().join("whereto.db"));
     opts.save_dir = dir.path().to_path_buf();
+    opts.demo_files = demo_files;
     let rt = Runtime::new(opts, tx).unwrap();
     let app = App::new(AppOptions {
         users: rt.users().unwrap(),
