@@ -390,3 +390,70 @@ fn a_trade_off_against_a_noted_receptacle_gives_its_reason() {
     );
     assert!(!e.contains("Most people would sooner"), "{e}");
 }
+
+#[test]
+fn commonsense_blended_with_the_persons_examples_says_so() {
+    let w = Weights::new([0.05, 0.05, 0.05, 0.85]).unwrap();
+    let c = Constraints::default();
+    let mut s = tiny();
+    let x = arrangement(&s);
+    let said = |s: &Scene| explain_placement(s, &w, &x, BANANAS, &c).text;
+    s.commonsense_learned.insert(BANANAS);
+    let learned = said(&s);
+    assert!(
+        learned.contains(
+            "going by your examples and what most people expect, this is the likeliest place for them"
+        ),
+        "{learned}"
+    );
+    let m = s.n_receptacles();
+    s.commonsense_from_names = (0..m).map(|r| (BANANAS, r)).collect();
+    let by_names = said(&s);
+    assert!(
+        by_names.contains("going by your examples and the names, this is the likeliest place"),
+        "{by_names}"
+    );
+
+    // Through the learning itself: half the kitchen shown, the objects not shown whose
+    // scores were blended are marked, and none of their explanations calls the blend
+    // what most people expect. An analogy says how many people would keep the two
+    // together: the cracker box and the cleaner share a receptacle with a chance of 0.38
+    // under the population's profiles, so "many", not "most".
+    let kitchen = whereto::scenes::load_scene("kitchen").expect("kitchen");
+    let demo = whereto::learn::Demonstration::parse(
+        r#"{"placements": [
+            {"object": "bag_of_potatoes", "receptacle": "lower_cabinet"},
+            {"object": "bananas", "receptacle": "fridge_interior"},
+            {"object": "reusable_shopping_bags", "receptacle": "drawers"},
+            {"object": "surface_cleaner_bottle", "receptacle": "lower_cabinet"},
+            {"object": "tea_towel", "receptacle": "drawers"}]}"#,
+        &kitchen,
+        "hider",
+    )
+    .expect("parses");
+    let (learned, _) = whereto::learn::personalize(&kitchen, &[demo], None);
+    assert!(!learned.commonsense_learned.is_empty());
+    let w = Weights::new([0.1, 0.1, 0.1, 0.7]).unwrap();
+    let outcome = whereto::session::Session::new(learned.clone(), w)
+        .plan(None)
+        .expect("plans");
+    let mut blended = 0;
+    for &o in &learned.commonsense_learned {
+        let text = &outcome.explanations[o].text;
+        blended += usize::from(text.contains("going by your examples and what most people expect"));
+        assert!(
+            !text.contains("most people would sooner expect")
+                && !text.contains("where most people would expect"),
+            "{text}"
+        );
+    }
+    assert!(blended > 0, "some explanation cites the blend");
+    let cracker = learned.object_index("cracker_box").expect("cracker box");
+    let text = &outcome.explanations[cracker].text;
+    assert!(
+        text.contains(
+            "where you put the surface cleaner bottle; many people keep the two together"
+        ),
+        "{text}"
+    );
+}

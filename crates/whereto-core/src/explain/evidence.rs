@@ -117,12 +117,30 @@ impl Ctx<'_> {
             .get(&(self.object, r))
             .filter(|n| !n.is_empty())
     }
-    /// `key`, or `key.by_names` when [`Ctx::by_names`].
-    fn commonsense_key(&self, key: &str, receptacles: &[usize]) -> String {
-        if self.by_names(receptacles) {
-            format!("{key}.by_names")
+    /// The template `key` filled with `extra`, in the words of whose commonsense it is:
+    /// `key.learned` when the object's scores blend the room's with the person's examples
+    /// ([`Scene::commonsense_learned`]; the room's part is "what most people expect" or
+    /// "the names"), `key.by_names` when [`Ctx::by_names`], else `key`.
+    fn fill_commonsense(
+        &self,
+        key: &str,
+        receptacles: &[usize],
+        extra: &[(&'static str, String)],
+    ) -> String {
+        let by_names = self.by_names(receptacles);
+        if self.scene.commonsense_learned.contains(&self.object) {
+            let whose = if by_names {
+                "commonsense.whose.names"
+            } else {
+                "commonsense.whose.people"
+            };
+            let mut vars = extra.to_vec();
+            vars.push(("whose", templates().get(whose).to_string()));
+            self.fill(&format!("{key}.learned"), &vars)
+        } else if by_names {
+            self.fill(&format!("{key}.by_names"), extra)
         } else {
-            key.to_string()
+            self.fill(key, extra)
         }
     }
     fn pos(&self, arrangement: &[usize], i: usize) -> nalgebra::Vector3<f64> {
@@ -433,10 +451,7 @@ fn tradeoff(cx: &Ctx<'_>, c: Construct, cmp: &Comparison) -> String {
                 vars.push(("note", note.clone()));
                 cx.fill("tradeoff.commonsense.note", &vars)
             }
-            None => cx.fill(
-                &cx.commonsense_key("tradeoff.commonsense", &[cx.here, cx.alt]),
-                &against,
-            ),
+            None => cx.fill_commonsense("tradeoff.commonsense", &[cx.here, cx.alt], &against),
         },
     }
 }
@@ -563,14 +578,8 @@ fn commonsense_evidence(cx: &Ctx<'_>) -> String {
         .map(|&s| scene.commonsense_score(cx.object, scene.slots[s].receptacle))
         .fold(0.0, f64::max);
     if scene.commonsense_score(cx.object, cx.here) >= best - 1e-12 {
-        cx.fill(
-            &cx.commonsense_key("evidence.commonsense.expected", &[cx.here]),
-            &[],
-        )
+        cx.fill_commonsense("evidence.commonsense.expected", &[cx.here], &[])
     } else {
-        cx.fill(
-            &cx.commonsense_key("evidence.commonsense.more_usual", &[cx.here, cx.alt]),
-            &[],
-        )
+        cx.fill_commonsense("evidence.commonsense.more_usual", &[cx.here, cx.alt], &[])
     }
 }

@@ -201,6 +201,21 @@ pub fn like(base: &Scene, similarity: Option<&Similarity>, o: usize, j: usize) -
     }
 }
 
+/// How an analogy's reason puts `a`, the chance that the population would keep the two
+/// objects in one receptacle (their choice profiles' overlap): "most people" from one
+/// half, "many" from a quarter, else "some". When those profiles rest on the names alone
+/// (a names-only room without votes), that is what it says: "go together" from one half,
+/// else "may go together".
+pub fn analogy_reason(a: f64, by_names: bool) -> &'static str {
+    match (by_names, a) {
+        (true, a) if a >= 0.5 => "going by the names, the two go together",
+        (true, _) => "going by the names, the two may go together",
+        (false, a) if a >= 0.5 => "most people keep the two together",
+        (false, a) if a >= 0.25 => "many people keep the two together",
+        (false, _) => "some people keep the two together",
+    }
+}
+
 /// Condition the f1 and f4 priors of the objects not shown (`shown[o] == None`) on the
 /// shown ones; `points[j]`: where shown object j was put. Returns how many objects
 /// changed, and the colour rule when the examples had one to weigh.
@@ -309,6 +324,7 @@ pub fn condition_unshown(
             scene.set_commonsense(o, r, c);
             scene.commonsense_notes.remove(&(o, r));
         }
+        scene.commonsense_learned.insert(o);
         // The shown object that speaks for r̂: the one nearest in colour when the person
         // sorts by colour and the colour points to r̂, else the most similar one, else the
         // best analogy.
@@ -328,16 +344,16 @@ pub fn condition_unshown(
             )),
             (None, Some(j)) => Some((j, like(base, similarity, o, j))),
             (None, None) => analog[r_hat].1.map(|j| {
-                // The population's profiles rest on the names alone in a names-only
-                // room without votes: then that is what the reason says.
-                let whose = if base.commonsense_from_names.contains(&(o, r_hat)) {
-                    "going by the names, the two go together"
-                } else {
-                    "most people keep the two together"
-                };
+                let chance = 1.0 / m_r as f64;
+                let a = chance + analog[r_hat].2 * (1.0 - chance);
+                let by_names = base.commonsense_from_names.contains(&(o, r_hat));
                 (
                     j,
-                    format!("where you put the {}; {whose}", base.objects[j].name),
+                    format!(
+                        "where you put the {}; {}",
+                        base.objects[j].name,
+                        analogy_reason(a, by_names)
+                    ),
                 )
             }),
         };
@@ -357,6 +373,30 @@ pub fn condition_unshown(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_analogy_says_how_many_people_keep_the_two_together() {
+        assert_eq!(
+            analogy_reason(0.5, false),
+            "most people keep the two together"
+        );
+        assert_eq!(
+            analogy_reason(0.38, false),
+            "many people keep the two together"
+        );
+        assert_eq!(
+            analogy_reason(0.13, false),
+            "some people keep the two together"
+        );
+        assert_eq!(
+            analogy_reason(0.9, true),
+            "going by the names, the two go together"
+        );
+        assert_eq!(
+            analogy_reason(0.3, true),
+            "going by the names, the two may go together"
+        );
+    }
     use crate::learn::{Demonstration, personalize};
 
     fn kitchen() -> Scene {

@@ -28,6 +28,10 @@ pub struct Scene {
     /// similarity alone (a names-only room, where neither Housekeep's votes nor an LLM
     /// gave it): explanations then say "going by the names", not "most people".
     pub commonsense_from_names: BTreeSet<(usize, usize)>,
+    /// The objects whose commonsense scores blend the room's with what the person
+    /// showed (objects not shown, after a demonstration: `learn::generalise`):
+    /// explanations then say "going by your examples and …", not the room's alone.
+    pub commonsense_learned: BTreeSet<usize>,
     /// All cells of all surfaces (surface by surface, row by row).
     pub cells: Vec<Cell>,
     /// All placement slots: first one slot per cell (in the order of `cells`), then the

@@ -597,6 +597,7 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
         commonsense,
         commonsense_notes,
         commonsense_from_names: Default::default(),
+        commonsense_learned: Default::default(),
         cells,
         slots,
         fits,
