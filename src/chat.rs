@@ -68,6 +68,8 @@ pub struct ChatDriver {
     log: Vec<String>,
     /// Sentence embeddings for understanding what the person says (none: grammar only).
     embedder: Option<SharedVectors>,
+    /// What the person must be told after the change being processed.
+    told: Vec<String>,
 }
 
 /// An embedding backend shared by the conversations of one process.
@@ -113,6 +115,7 @@ impl ChatDriver {
             progress: None,
             log: Vec::new(),
             embedder: None,
+            told: Vec::new(),
         })
     }
 
@@ -259,6 +262,9 @@ impl ChatDriver {
             };
             queue.extend(self.conversation.handle(&mut self.session.situation, event));
         }
+        for note in std::mem::take(&mut self.told) {
+            out.push(ChatOutput::Text(format!("Note: {}", sanitize(&note))));
+        }
         out
     }
 
@@ -290,11 +296,24 @@ impl ChatDriver {
                 Change::DemoAdd { .. } | Change::DemoDelete { .. }
             )
         {
+            let shown = self.session.weights();
             let notices = self
                 .session
                 .refresh_demonstrations(&state.demonstrations, Some(&k.store));
             self.log.extend(notices);
+            // The weights the remaining demonstrations imply (balanced without any) are
+            // now the person's when their stored events give none; the conversation
+            // applies them below, from the weights the person saw, and says what changed.
+            self.keeper.base_weights = self.session.weights();
+            self.session.situation.set_weights(shown);
+            if state.weights.is_none()
+                && let Err(e) = self.session.require_weights()
+            {
+                self.told
+                    .push(format!("{e}; meanwhile the plan uses balanced weights"));
+            }
         }
+        let k = &self.keeper;
         self.session
             .situation
             .set_questionnaire(weights_from_answers(state.answers().0).ok());

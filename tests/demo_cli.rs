@@ -753,6 +753,24 @@ fn a_person_who_only_demonstrated_plans_with_the_weights_it_implies() {
         out.contains("Navy jeans → drawer, mainly for spatial practicality: this is their natural spot, by the spot where you put them"),
         "the file's placement outlives the undo: {out}"
     );
+    // Undoing the only demonstration in a chat: the weights it implied go with it, and
+    // the person is told they have none.
+    demo_add(&db, "ana", s(&scene), s(&shown));
+    let (success, out, err) = run_lexical(
+        &["chat", "--user", "ana", "--scene", s(&scene)],
+        "undo\nquit\n",
+    );
+    assert!(success, "{err}");
+    let undone = out.split("Undid:").nth(1).expect("undid");
+    assert!(
+        undone.contains("Weights: spatial") && undone.contains("commonsense 0.26 → 0.25"),
+        "back to balanced: {out}"
+    );
+    assert!(
+        undone.contains("has no weights yet")
+            && undone.contains("meanwhile the plan uses balanced weights"),
+        "{out}"
+    );
     // Nothing to learn from: the error says how to give weights, a demonstration too.
     let (success, _, err) = run_lexical(&["plan", "--user", "ana", "--scene", s(&scene)], "");
     assert!(
