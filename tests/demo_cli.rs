@@ -676,19 +676,7 @@ fn a_person_who_only_demonstrated_plans_with_the_weights_it_implies() {
     let db = dir.path().join("w.db");
     let (scene, shown) = closet_by_shade(dir.path());
     let lexical = |args: &[&str]| common::json_lexical(&db, args);
-    let run_lexical = |args: &[&str], stdin: &str| {
-        let out = whereto(&db)
-            .env("WHERETO_EMBED", "lexical")
-            .args(args)
-            .write_stdin(stdin.to_string())
-            .output()
-            .expect("runs");
-        (
-            out.status.success(),
-            String::from_utf8_lossy(&out.stdout).into_owned(),
-            String::from_utf8_lossy(&out.stderr).into_owned(),
-        )
-    };
+    let run_lexical = |args: &[&str], stdin: &str| common::run_lexical(&db, args, stdin);
     let added = demo_add(&db, "ana", s(&scene), s(&shown));
     // The hint, as printed: `whereto plan --user ana --scene …` plans with it.
     let hint = added

@@ -34,6 +34,25 @@ fn wait_for(session: &str, what: &str, ok: impl Fn(&str) -> bool) -> String {
 
 struct Session(String);
 
+impl Session {
+    /// A detached tmux session `name`, `width` × 24, running `cmd`; killed when dropped.
+    fn start(name: &str, width: u16, cmd: &str) -> Session {
+        tmux(&[
+            "new-session",
+            "-d",
+            "-s",
+            name,
+            "-x",
+            &width.to_string(),
+            "-y",
+            "24",
+            cmd,
+        ])
+        .expect("tmux starts a session");
+        Session(name.to_string())
+    }
+}
+
 impl Drop for Session {
     fn drop(&mut self) {
         let _ = tmux(&["kill-session", "-t", &self.0]);
@@ -70,19 +89,7 @@ fn tmux_new_user_twelve_keys_to_a_plan_and_q_exits_0() {
         db.display(),
         status.display()
     );
-    tmux(&[
-        "new-session",
-        "-d",
-        "-s",
-        &name,
-        "-x",
-        "80",
-        "-y",
-        "24",
-        &cmd,
-    ])
-    .expect("tmux starts a session");
-    let _guard = Session(name.clone());
+    let _guard = Session::start(&name, 80, &cmd);
 
     let first = wait_for(&name, "a questionnaire item", |s| {
         s.contains("Statement 1 / 12")
@@ -143,19 +150,7 @@ fn tmux_a_bad_demonstration_file_is_an_error_before_the_screen_is_taken() {
         db.display(),
         status.display()
     );
-    tmux(&[
-        "new-session",
-        "-d",
-        "-s",
-        &name,
-        "-x",
-        "100",
-        "-y",
-        "24",
-        &cmd,
-    ])
-    .expect("tmux starts a session");
-    let _guard = Session(name.clone());
+    let _guard = Session::start(&name, 100, &cmd);
     assert_eq!(wait_for_file(&status).trim(), "EXIT=1");
     let screen = wait_for(&name, "the error", |s| s.contains("sock puppet"));
     assert!(screen.contains("bad.json"), "{screen}");

@@ -134,7 +134,19 @@ pub fn json_lexical(db: &Path, args: &[&str]) -> serde_json::Value {
 
 /// Run `whereto --db DB ARGS` with `stdin`: (success, stdout, stderr).
 pub fn run(db: &Path, args: &[&str], stdin: &str) -> (bool, String, String) {
-    let out = whereto(db)
+    run_cmd(whereto(db), args, stdin)
+}
+
+/// [`run`] with the lexical embeddings, so that what it prints does not depend on the
+/// model installed.
+pub fn run_lexical(db: &Path, args: &[&str], stdin: &str) -> (bool, String, String) {
+    let mut cmd = whereto(db);
+    cmd.env("WHERETO_EMBED", "lexical");
+    run_cmd(cmd, args, stdin)
+}
+
+fn run_cmd(mut cmd: assert_cmd::Command, args: &[&str], stdin: &str) -> (bool, String, String) {
+    let out = cmd
         .args(args)
         .write_stdin(stdin.to_string())
         .output()
