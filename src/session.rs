@@ -251,7 +251,7 @@ impl Session {
             Some(why) if self.weights_origin == WeightsOrigin::Default => {
                 Err(SessionError::NoWeights(if self.demonstrations.is_empty() {
                     format!(
-                        "{why}; or show whereto how you arrange {} (`whereto demo add`), and it learns them",
+                        "{why}; or show whereto how you arrange {} (`whereto demo add`, or \"Show me\" in the TUI), and it learns them",
                         self.priors_scene().id
                     )
                 } else {

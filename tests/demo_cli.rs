@@ -695,6 +695,14 @@ fn a_person_who_only_demonstrated_plans_with_the_weights_it_implies() {
         .find(|x| x["object"] == "navy_jeans")
         .expect("navy jeans placed");
     assert_eq!(navy["receptacle"], "closet", "{p}");
+    // The profile says where the plans' weights come from.
+    let shown_profile = ok(&db, &["profile", "show", "ana"]);
+    assert!(
+        shown_profile.contains("use the weights its demonstrations imply"),
+        "{shown_profile}"
+    );
+    let listed = ok(&db, &["profile", "list"]);
+    assert!(listed.contains("no weights yet (demonstrated)"), "{listed}");
     let (success, out, err) = run_lexical(
         &[
             "explain",

@@ -380,3 +380,40 @@ fn demonstration_files_feed_the_plan_and_show_me_until_the_person_stores_their_o
     h.settle();
     assert_eq!(h.app.plan().unwrap().placement, without);
 }
+
+/// A new person may skip the questionnaire (Tab) and show whereto the room instead: the
+/// plan then uses the weights their demonstration implies. Without a room given, Tab
+/// leads to the room screen, where planning a room not yet shown says how to give weights.
+#[test]
+fn tab_skips_the_questionnaire_for_show_me_whose_demonstration_gives_the_weights() {
+    let mut h = harness_in_color(Some("ivy"), Some("kitchen"), rooms(), false);
+    assert_eq!(h.app.screen(), Screen::Questionnaire);
+    assert!(h.screen(80, 24).contains("Tab"), "the key is offered");
+    h.key(KeyCode::Tab);
+    assert_eq!(h.app.screen(), Screen::ShowMe);
+    show_the_kitchen(&mut h);
+    h.key(KeyCode::Enter);
+    h.settle();
+    assert!(h.app.error.is_none(), "{:?}", h.app.error);
+    let plan = h.app.plan().expect("planned");
+    assert!(
+        plan.notices
+            .iter()
+            .any(|n| n.starts_with("weights from your demonstration (8 choices)")),
+        "{:?}",
+        plan.notices
+    );
+    assert_eq!(h.store().demos("ivy", Some("kitchen")).unwrap().len(), 1);
+
+    let mut h = harness_in_color(Some("jo"), None, rooms(), false);
+    h.key(KeyCode::Char('3'));
+    h.key(KeyCode::Tab);
+    assert_eq!(h.app.screen(), Screen::Scenes);
+    h.key(KeyCode::Enter);
+    h.settle();
+    let error = h.app.error.clone().unwrap_or_default();
+    assert!(
+        error.contains("has no weights yet") && error.contains("Show me"),
+        "{error}"
+    );
+}

@@ -149,9 +149,11 @@ fn list(store: &Store, out: &mut dyn Write) -> anyhow::Result<()> {
     }
     for u in users {
         let st = store.state(&u, None)?;
-        let w = st
-            .weights
-            .map_or_else(|| "no weights yet".to_string(), |w| w.to_string());
+        let w = match st.weights {
+            Some(w) => w.to_string(),
+            None if store.demos(&u, None)?.is_empty() => "no weights yet".to_string(),
+            None => "no weights yet (demonstrated)".to_string(),
+        };
         let (a, _) = st.answers();
         let u = sanitize_line(&u);
         writeln!(out, "{u:<24} {w:<40} ({}/{N_ITEMS} answered)", a.answered())?;
@@ -211,9 +213,15 @@ fn show(
             super::questionnaire::write_weight_bars(out, w)?;
             writeln!(out, "{}", whereto::profile::plain_words(w))?;
         }
-        None => writeln!(
+        None if demos.is_empty() => writeln!(
             out,
             "no weights yet: finish the questionnaire or use profile set-weights"
+        )?,
+        // Plans of a demonstrated room use the weights the demonstrations imply.
+        None => writeln!(
+            out,
+            "no weights yet: plans of a room shown below use the weights its demonstrations imply (`whereto learn --user {} --scene ROOM` shows them); the questionnaire or profile set-weights gives weights for every room",
+            sanitize_line(name)
         )?,
     }
     show_answers(&st, out)?;

@@ -274,6 +274,15 @@ impl App {
                     Vec::new()
                 }
             },
+            // Without weights the plans learn them from the person's demonstrations:
+            // the room given is shown at once, else the room screen offers "Show me".
+            Action::SkipQuestionnaire => match self.fixed_scene.clone() {
+                Some(scene) => self.apply(Action::ShowMe(scene)),
+                None => {
+                    self.screen = Screen::Scenes;
+                    Vec::new()
+                }
+            },
             Action::ReviewAnswers => {
                 self.questionnaire.review();
                 self.screen = Screen::Questionnaire;

@@ -48,6 +48,9 @@ pub enum Action {
     ChooseRoom,
     /// Back from the profile to the last statement.
     ReviewAnswers,
+    /// Leave the questionnaire unfinished: show whereto how the room is arranged instead
+    /// ("Show me"), whose demonstration gives the weights.
+    SkipQuestionnaire,
     /// Show another screen.
     Goto(Screen),
     /// Plan this scene (a reference id or a path).

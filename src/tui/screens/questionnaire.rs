@@ -102,6 +102,7 @@ impl Component for QuestionnaireScreen {
                     self.pos += 1;
                 }
             }
+            KeyCode::Tab if !self.answers.complete() => return Action::SkipQuestionnaire,
             KeyCode::Char('q') => return Action::Quit,
             _ => {}
         }
@@ -169,10 +170,12 @@ impl Component for QuestionnaireScreen {
             Paragraph::new(lines),
             choices.inner(ratatui::layout::Margin::new(1, 1)),
         );
-        let note = if self.pos > 0 || current.is_some() {
-            "Press 1–5 to answer; ← goes back to change an answer."
-        } else {
-            "Press 1–5 to answer."
+        let note = match (self.pos > 0 || current.is_some(), self.answers.complete()) {
+            (true, true) => "Press 1–5 to answer; ← goes back to change an answer.",
+            (true, false) => "Press 1–5 to answer; ← goes back. Tab: show me your room instead.",
+            (false, _) => {
+                "Press 1–5 to answer, or Tab to show me how you arrange your room instead."
+            }
         };
         f.render_widget(Paragraph::new(Span::styled(note, theme.dim())), foot);
     }
@@ -182,6 +185,7 @@ impl Component for QuestionnaireScreen {
             ("1–5", "answer"),
             ("←/Bksp", "back"),
             ("→", "next"),
+            ("Tab", "show me"),
             ("q", "quit (answers kept)"),
         ]
     }
