@@ -404,6 +404,22 @@ fn tab_skips_the_questionnaire_for_show_me_whose_demonstration_gives_the_weights
         plan.notices
     );
     assert_eq!(h.store().demos("ivy", Some("kitchen")).unwrap().len(), 1);
+    // Next time, Tab plans the room at once: it has been shown.
+    h.app = whereto::tui::App::new(whereto::tui::AppOptions {
+        users: h.rt.users().unwrap(),
+        user: Some("ivy".into()),
+        scene: Some("kitchen".into()),
+        scenes: rooms(),
+        color: false,
+    });
+    let cmds = h.app.start();
+    h.rt.execute(&mut h.app, cmds);
+    assert_eq!(h.app.screen(), Screen::Questionnaire);
+    h.key(KeyCode::Tab);
+    assert_eq!(h.app.screen(), Screen::Plan);
+    h.settle();
+    assert!(h.app.error.is_none(), "{:?}", h.app.error);
+    assert!(h.app.plan().is_some());
 
     let mut h = harness_in_color(Some("jo"), None, rooms(), false);
     h.key(KeyCode::Char('3'));

@@ -60,6 +60,9 @@ pub enum AppCommand {
     /// Load the room (and where the person's stored demonstrations put things) for
     /// "Show me"; the answer comes back through [`App::on_show_me`].
     OpenShowMe { user: String, scene: String },
+    /// The questionnaire was skipped with `--scene` given: plan the room when the
+    /// person has shown it before ([`App::on_skipped`]), else open "Show me" for it.
+    SkipToRoom { user: String, scene: String },
     /// Store what the person showed as a demonstration of the scene (object id,
     /// receptacle id pairs); then [`App::on_demo_stored`].
     StoreDemo {
@@ -83,6 +86,9 @@ impl AppCommand {
             AppCommand::Chat(l) => format!("chat: {l}"),
             AppCommand::Save(p) => format!("save to {p:?}"),
             AppCommand::OpenShowMe { user, scene } => format!("show me {scene} for {user}"),
+            AppCommand::SkipToRoom { user, scene } => {
+                format!("skip the questionnaire to {scene} for {user}")
+            }
             AppCommand::StoreDemo {
                 user,
                 scene,
@@ -276,9 +282,9 @@ impl App {
             },
             // Without weights the plans learn them from the person's demonstrations:
             // the room given is shown at once, else the room screen offers "Show me".
-            Action::SkipQuestionnaire => match self.fixed_scene.clone() {
-                Some(scene) => self.apply(Action::ShowMe(scene)),
-                None => {
+            Action::SkipQuestionnaire => match (self.fixed_scene.clone(), self.user.clone()) {
+                (Some(scene), Some(user)) => vec![AppCommand::SkipToRoom { user, scene }],
+                _ => {
                     self.screen = Screen::Scenes;
                     Vec::new()
                 }
@@ -313,6 +319,16 @@ impl App {
                 }],
                 None => Vec::new(),
             },
+        }
+    }
+
+    /// The questionnaire was skipped for the `--scene` room: plan it when the person has
+    /// shown it before (their demonstrations give the weights), else show it.
+    pub fn on_skipped(&mut self, scene: String, shown_before: bool) -> Vec<AppCommand> {
+        if shown_before {
+            self.start_plan(scene)
+        } else {
+            self.apply(Action::ShowMe(scene))
         }
     }
 

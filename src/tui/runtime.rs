@@ -180,6 +180,17 @@ impl Runtime {
                 app.on_show_me(self.demo_room(&user, &scene)?);
                 Ok(Vec::new())
             }
+            AppCommand::SkipToRoom { user, scene } => {
+                let id = crate::scenes::load_scene(&scene)
+                    .map_err(|e| e.to_string())?
+                    .id;
+                let stored = self
+                    .store
+                    .demos(&user, Some(&id))
+                    .map_err(|e| e.to_string())?;
+                let shown = !stored.is_empty() || self.files_for(&scene).is_some();
+                Ok(app.on_skipped(scene, shown))
+            }
             AppCommand::StoreDemo {
                 user,
                 scene,
