@@ -152,8 +152,10 @@ pub fn plan_json(session: &Session, outcome: &PlanOutcome) -> Value {
 }
 
 /// What the coloured examples said: `{"by": "lightness"|"colour", "posterior",
-/// "lightness", "colour", "coloured_examples"}` (`posterior`: that the person sorts by
-/// colour at all; `by`: the likelier of the two).
+/// "lightness", "colour", "coloured_examples", "named_receptacles"}` (`posterior`: that
+/// the person sorts by colour at all; `by`: the likelier of the two;
+/// `named_receptacles`: receptacles named for a shade, "whites basket", which count as
+/// examples too).
 pub fn colour_rule_json(rule: &crate::learn::colour::ColourRule) -> Value {
     json!({
         "by": if rule.by_lightness() { "lightness" } else { "colour" },
@@ -161,6 +163,7 @@ pub fn colour_rule_json(rule: &crate::learn::colour::ColourRule) -> Value {
         "lightness": rule.posterior[0],
         "colour": rule.posterior[1],
         "coloured_examples": rule.coloured_examples(),
+        "named_receptacles": rule.named_receptacles(),
     })
 }
 

@@ -778,3 +778,55 @@ fn a_person_who_only_demonstrated_plans_with_the_weights_it_implies() {
         "{err}"
     );
 }
+
+/// Receptacles named for a shade ("whites basket", "darks basket") count as examples of
+/// it: the laundry's one dark example, alone in the darks basket, can then be predicted,
+/// the rule by shade is surer than with the same room's plain names, and the navy hoodie
+/// joins the black jeans. Lexical embeddings, so the figures do not depend on the model.
+#[test]
+fn receptacles_named_for_a_shade_count_as_examples() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    let room = |name: &str, receptacles: [&str; 3]| {
+        let scene = write(
+            dir.path(),
+            &format!("{name}.json"),
+            &json!({"id": name, "receptacles": receptacles, "objects": [
+                "white t-shirt", "black jeans", "silk scarf", "white socks", "navy hoodie",
+                "white pillowcase", "black leggings", "silk blouse"]}),
+        );
+        let shown = write(
+            dir.path(),
+            &format!("{name}_shown.json"),
+            &json!({"scene": name, "placements": [
+                {"object": "white t-shirt", "receptacle": receptacles[0]},
+                {"object": "black jeans", "receptacle": receptacles[1]},
+                {"object": "silk scarf", "receptacle": receptacles[2]},
+                {"object": "white socks", "receptacle": receptacles[0]}]}),
+        );
+        common::json_lexical(
+            &db,
+            &["plan", "--scene", s(&scene), "--demo", s(&shown), "--json"],
+        )
+    };
+    let named = room(
+        "laundry",
+        ["whites basket", "darks basket", "delicates bag"],
+    );
+    let plain = room("plain", ["basket", "hamper", "bag"]);
+    let rule = |p: &Value| p["demonstration"]["colour_rule"].clone();
+    assert_eq!(rule(&named)["named_receptacles"], 2, "{named}");
+    assert_eq!(rule(&plain)["named_receptacles"], 0, "{plain}");
+    assert_eq!(rule(&named)["coloured_examples"], 3, "{named}");
+    let posterior = |p: &Value| rule(p)["posterior"].as_f64().expect("a posterior");
+    assert!(posterior(&named) > posterior(&plain), "{named}\n{plain}");
+    let hoodie = named["placements"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|x| x["object"] == "navy_hoodie")
+        .expect("placed");
+    assert_eq!(hoodie["receptacle"], "darks_basket", "{hoodie}");
+    let why = hoodie["explanation"].as_str().unwrap_or_default();
+    assert!(why.contains("the black jeans"), "{why}");
+}

@@ -24,6 +24,14 @@
 //! The posterior is π_h ∝ prior_h · Π P_h(r_j | j), with the priors [`PRIOR_NAMES`]
 //! against the two colour hypotheses: colour has to earn its place.
 //!
+//! **Receptacles named for a shade** ("whites basket", "darks bag": a plural shade noun
+//! before the head, naming what the receptacle holds, not its own colour as "black bin"
+//! does) count as examples of that shade put there ([`receptacle_shade`]): they take
+//! part in every hypothesis's leave-one-out prediction of the person's examples (under
+//! H₀ they are like nothing, since a name says nothing of kinds; having no hue, they are
+//! compared by lightness under H₂ too), and in the predictions for the objects not
+//! shown, but are never predicted themselves and never speak for an object.
+//!
 //! An unshown object with a colour then gets P_colour(r) = (π₁P₁ + π₂P₂)/(π₁ + π₂),
 //! mixed into the learned distribution with weight π₁ + π₂ ([`ColourRule::mix`]).
 
@@ -91,6 +99,30 @@ pub const SHADES: &[(&str, [u8; 3])] = &[
     ("darkcyan", [0, 139, 139]),
     ("darkmagenta", [139, 0, 139]),
 ];
+
+/// The plural shade nouns that name what a receptacle holds ("whites basket"), with the
+/// lightness they stand for: white's and black's, and for "lights" and "darks" a middle
+/// grey's moved halfway toward white or black, as "light" and "dark" move a colour.
+pub const RECEPTACLE_SHADES: &[&str] = &["whites", "lights", "darks", "blacks"];
+
+/// The shade a receptacle's name says its contents have ("whites basket", "darks bag"),
+/// as a lightness without hue; `None` when no word before the head is one of
+/// [`RECEPTACLE_SHADES`].
+pub fn receptacle_shade(name: &str) -> Option<Lab> {
+    let words = crate::text::words(name);
+    let head = words.len().checked_sub(1)?;
+    let word = words[..head]
+        .iter()
+        .find(|w| RECEPTACLE_SHADES.contains(&w.as_str()))?;
+    let grey = colour_of("grey x")?.l;
+    let l = match word.as_str() {
+        "whites" => lab([255.0, 255.0, 255.0]).l,
+        "blacks" => lab([0.0, 0.0, 0.0]).l,
+        "lights" => (grey + 100.0) / 2.0,
+        _ => grey / 2.0,
+    };
+    Some(Lab { l, a: 0.0, b: 0.0 })
+}
 
 /// Kernel widths: ΔL* for the lightness hypothesis, ΔE for the colour one.
 pub const TAU_LIGHTNESS: f64 = 15.0;
@@ -169,9 +201,11 @@ pub fn colour_of(name: &str) -> Option<Lab> {
     })
 }
 
-/// The kernel of hypothesis h (1: lightness, 2: colour) between two colours.
-fn kernel(h: usize, x: &Lab, y: &Lab) -> f64 {
-    if h == 1 {
+/// The kernel of hypothesis h (1: lightness, 2: colour) between two colours (by
+/// lightness alone when one of them has no hue: a receptacle's shade).
+fn kernel(h: usize, x: &Lab, y: &Example) -> f64 {
+    let (hue, y) = (y.object.is_some(), &y.colour);
+    if h == 1 || !hue {
         let d = x.l - y.l;
         (-(d * d) / (2.0 * TAU_LIGHTNESS * TAU_LIGHTNESS)).exp()
     } else {
@@ -180,40 +214,67 @@ fn kernel(h: usize, x: &Lab, y: &Lab) -> f64 {
     }
 }
 
+/// A coloured example: a shown object (or a receptacle's name, [`receptacle_shade`]),
+/// its colour and its receptacle.
+#[derive(Debug, Clone, PartialEq)]
+struct Example {
+    /// The shown object; `None` for a receptacle named for a shade.
+    object: Option<usize>,
+    /// Its colour; a receptacle's shade is a lightness alone (no hue).
+    colour: Lab,
+    receptacle: usize,
+}
+
 /// What the person's coloured examples say: the posterior of the two colour hypotheses
 /// and the examples themselves.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ColourRule {
     /// π₁ (lightness) and π₂ (colour).
     pub posterior: [f64; 2],
-    /// (example, its colour, its receptacle).
-    examples: Vec<(usize, Lab, usize)>,
+    examples: Vec<Example>,
     m: usize,
 }
 
 impl ColourRule {
     /// Weigh the hypotheses on the shown objects (`shown[j]`: the receptacle of j) of a
-    /// room with `names`; `None` when colour cannot be told from the examples.
+    /// room with object `names` and the `receptacles`' names (those named for a shade
+    /// count as examples too); `None` when colour cannot be told from the examples.
     pub fn learn(
         names: &[&str],
+        receptacles: &[&str],
         shown: &[Option<usize>],
         m: usize,
         similarity: Option<&Similarity>,
     ) -> Option<ColourRule> {
-        let examples: Vec<(usize, Lab, usize)> = shown
-            .iter()
-            .enumerate()
-            .filter_map(|(j, r)| Some((j, colour_of(names.get(j)?)?, (*r)?)))
-            .filter(|&(_, _, r)| r < m)
-            .collect();
-        let first = examples.first()?.2;
-        if examples.iter().all(|e| e.2 == first) {
+        let objects = shown.iter().enumerate().filter_map(|(j, r)| {
+            Some(Example {
+                object: Some(j),
+                colour: colour_of(names.get(j)?)?,
+                receptacle: (*r)?,
+            })
+        });
+        let named = receptacles.iter().enumerate().filter_map(|(r, name)| {
+            let shade = receptacle_shade(name)?;
+            Some(Example {
+                object: None,
+                colour: shade,
+                receptacle: r,
+            })
+        });
+        let examples: Vec<Example> = objects.chain(named).filter(|e| e.receptacle < m).collect();
+        let first = examples.first()?.receptacle;
+        if examples.iter().all(|e| e.receptacle == first) {
             return None;
         }
+        // The shown objects whose receptacle holds another example: what is predicted.
         let informative: Vec<usize> = (0..examples.len())
             .filter(|&i| {
-                let r = examples[i].2;
-                examples.iter().enumerate().any(|(k, e)| k != i && e.2 == r)
+                let r = examples[i].receptacle;
+                examples[i].object.is_some()
+                    && examples
+                        .iter()
+                        .enumerate()
+                        .any(|(k, e)| k != i && e.receptacle == r)
             })
             .collect();
         if informative.len() < 2 {
@@ -227,19 +288,27 @@ impl ColourRule {
         };
         let mut log_l = [0.0f64; 3];
         for &i in &informative {
-            let (o, col, truth) = examples[i];
+            let Example {
+                object: Some(o),
+                colour: col,
+                receptacle: truth,
+            } = examples[i]
+            else {
+                continue;
+            };
             for (h, l) in log_l.iter_mut().enumerate() {
                 let mut best = vec![0.0f64; m];
-                for (k, &(j, cj, r)) in examples.iter().enumerate() {
+                for (k, e) in examples.iter().enumerate() {
                     if k == i {
                         continue;
                     }
-                    let kv = if h == 0 {
-                        names_kernel(o, j)
-                    } else {
-                        kernel(h, &col, &cj)
+                    let kv = match (h, e.object) {
+                        (0, Some(j)) => names_kernel(o, j),
+                        // A receptacle's name says nothing of what things are.
+                        (0, None) => 0.0,
+                        _ => kernel(h, &col, e),
                     };
-                    best[r] = best[r].max(kv);
+                    best[e.receptacle] = best[e.receptacle].max(kv);
                 }
                 let z: f64 = best.iter().map(|b| EPSILON + b).sum();
                 *l += ((EPSILON + best[truth]) / z).ln();
@@ -266,7 +335,12 @@ impl ColourRule {
 
     /// How many shown objects had a colour.
     pub fn coloured_examples(&self) -> usize {
-        self.examples.len()
+        self.examples.iter().filter(|e| e.object.is_some()).count()
+    }
+
+    /// How many receptacles are named for a shade ([`receptacle_shade`]).
+    pub fn named_receptacles(&self) -> usize {
+        self.examples.len() - self.coloured_examples()
     }
 
     /// π₁ + π₂: how sure it is that the person sorts by colour.
@@ -281,11 +355,15 @@ impl ColourRule {
 
     /// One line for the person: what the examples say about sorting by colour.
     pub fn describe(&self) -> String {
+        let named = match self.named_receptacles() {
+            0 => String::new(),
+            n => format!(" and {n} receptacle(s) named for a shade"),
+        };
         format!(
-            "sorting by {}: posterior {:.2} from {} coloured example(s) (lightness {:.2}, colour {:.2}, what things are {:.2})",
+            "sorting by {}: posterior {:.2} from {} coloured example(s){named} (lightness {:.2}, colour {:.2}, what things are {:.2})",
             self.sorted_by(),
             self.strength(),
-            self.examples.len(),
+            self.coloured_examples(),
             self.posterior[0],
             self.posterior[1],
             1.0 - self.strength()
@@ -314,11 +392,12 @@ impl ColourRule {
         for h in 1..=2 {
             let pi = self.posterior[h - 1] / s;
             let mut best = vec![0.0f64; self.m];
-            for &(j, cj, r) in &self.examples {
-                let k = kernel(h, &col, &cj);
+            for e in &self.examples {
+                let (k, r) = (kernel(h, &col, e), e.receptacle);
                 best[r] = best[r].max(k);
-                if k > nearest[r].0 {
-                    nearest[r] = (k, Some(j));
+                // Only a shown object speaks for its receptacle.
+                if e.object.is_some() && k > nearest[r].0 {
+                    nearest[r] = (k, e.object);
                 }
             }
             let z: f64 = best.iter().map(|b| EPSILON + b).sum();
@@ -393,7 +472,8 @@ mod tests {
         ];
         let shown = [Some(0), Some(0), Some(1), Some(1), None, None];
         let sim = names_sim(names.len());
-        let rule = ColourRule::learn(&names, &shown, 2, Some(&sim)).expect("a colour rule");
+        let rule = ColourRule::learn(&names, &["drawer", "closet"], &shown, 2, Some(&sim))
+            .expect("a colour rule");
         assert!(rule.strength() > 0.5, "{:?}", rule.posterior);
         assert!(
             rule.describe()
@@ -413,6 +493,53 @@ mod tests {
     }
 
     #[test]
+    fn receptacles_named_for_a_shade_are_examples_of_it() {
+        let l = |name: &str| receptacle_shade(name).map(|c| c.l);
+        assert!((l("whites basket").expect("whites") - 100.0).abs() < 0.1);
+        assert!(l("blacks bin").expect("blacks").abs() < 0.1);
+        let grey = colour_of("grey mug").expect("grey").l;
+        assert!((l("darks basket").expect("darks") - grey / 2.0).abs() < 1e-9);
+        assert!((l("Lights bag").expect("lights") - (grey + 100.0) / 2.0).abs() < 1e-9);
+        // A receptacle's own colour, or the shade as its head noun: no example.
+        assert_eq!(l("black bin"), None);
+        assert_eq!(l("whites"), None);
+        assert_eq!(l("delicates bag"), None);
+
+        // One dark example alone in its receptacle says nothing by itself; beside the
+        // darks basket's name it does, and the navy hoodie follows it there, the black
+        // jeans speaking for it.
+        let names = [
+            "white t-shirt",
+            "black jeans",
+            "silk scarf",
+            "white socks",
+            "navy hoodie",
+        ];
+        let shown = [Some(0), Some(1), Some(2), Some(0), None];
+        let sim = names_sim(names.len());
+        let plain = ["basket", "hamper", "bag"];
+        let weak = ColourRule::learn(&names, &plain, &shown, 3, Some(&sim)).expect("coloured");
+        let named = ["whites basket", "darks basket", "delicates bag"];
+        let rule = ColourRule::learn(&names, &named, &shown, 3, Some(&sim)).expect("coloured");
+        assert!(rule.strength() > 0.5, "{:?}", rule.posterior);
+        assert!(weak.strength() < rule.strength(), "{:?}", weak.posterior);
+        assert_eq!((rule.coloured_examples(), rule.named_receptacles()), (3, 2));
+        assert!(
+            rule.describe()
+                .contains("from 3 coloured example(s) and 2 receptacle(s) named for a shade"),
+            "{}",
+            rule.describe()
+        );
+        let (p, nearest) = rule.predict("navy hoodie").expect("navy");
+        assert!(p[1] > 0.5, "{p:?}");
+        assert_eq!(
+            nearest[1],
+            Some(1),
+            "the black jeans, not the basket's name"
+        );
+    }
+
+    #[test]
     fn colour_that_does_not_explain_the_examples_stays_out() {
         // Sorted by what things are: a red and a green apple in the bowl, a red and a
         // green shirt in the drawer.
@@ -425,13 +552,14 @@ mod tests {
             vec![0.2, 0.3, 0.8, 1.0],
         ];
         let sim = Similarity::new(full.clone(), full).expect("square");
-        let rule = ColourRule::learn(&names, &shown, 2, Some(&sim)).expect("coloured examples");
+        let rule = ColourRule::learn(&names, &["drawer", "closet"], &shown, 2, Some(&sim))
+            .expect("coloured examples");
         assert!(rule.strength() < 0.05, "{:?}", rule.posterior);
         // One example per receptacle: nothing to tell the hypotheses apart.
         let shown = [Some(0), None, Some(1), None];
-        assert!(ColourRule::learn(&names, &shown, 2, Some(&sim)).is_none());
+        assert!(ColourRule::learn(&names, &["drawer", "closet"], &shown, 2, Some(&sim)).is_none());
         // All in one receptacle: nothing either.
         let shown = [Some(0), Some(0), Some(0), Some(0)];
-        assert!(ColourRule::learn(&names, &shown, 2, Some(&sim)).is_none());
+        assert!(ColourRule::learn(&names, &["drawer", "closet"], &shown, 2, Some(&sim)).is_none());
     }
 }

@@ -231,7 +231,8 @@ pub fn condition_unshown(
     let profiles = choice_profiles(base);
     let prototypes = similarity.and_then(|sim| Prototypes::new(sim, shown, m_r));
     let names: Vec<&str> = base.objects.iter().map(|x| x.name.as_str()).collect();
-    let by_colour = ColourRule::learn(&names, shown, m_r, similarity);
+    let receptacles: Vec<&str> = base.receptacles.iter().map(|r| r.name.as_str()).collect();
+    let by_colour = ColourRule::learn(&names, &receptacles, shown, m_r, similarity);
     let mut changed = 0;
     for o in (0..n).filter(|&o| shown[o].is_none()) {
         // Per receptacle: the most similar shown object put there (S_r), and the analogy
