@@ -1,7 +1,7 @@
 //! Smoke test in a real terminal: `whereto tui` inside a detached 80×24 tmux session,
 //! driven with `send-keys` and read with `capture-pane`. Skipped when tmux is missing.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
@@ -59,6 +59,19 @@ impl Drop for Session {
     }
 }
 
+/// A temporary directory with the database's and the exit status's paths in it; `None`
+/// (saying so) when tmux is not installed.
+fn workspace() -> Option<(tempfile::TempDir, PathBuf, PathBuf)> {
+    if tmux(&["-V"]).is_none() {
+        println!("skipped: tmux is not installed");
+        return None;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("whereto.db");
+    let status = dir.path().join("status");
+    Some((dir, db, status))
+}
+
 fn wait_for_file(path: &Path) -> String {
     let start = Instant::now();
     while start.elapsed() < Duration::from_secs(20) {
@@ -74,13 +87,9 @@ fn wait_for_file(path: &Path) -> String {
 
 #[test]
 fn tmux_new_user_twelve_keys_to_a_plan_and_q_exits_0() {
-    if tmux(&["-V"]).is_none() {
-        println!("skipped: tmux is not installed");
+    let Some((dir, db, status)) = workspace() else {
         return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    let db = dir.path().join("whereto.db");
-    let status = dir.path().join("status");
+    };
     let name = format!("whereto-tui-test-{}", std::process::id());
     let cmd = format!(
         "cd '{}' && '{}' tui --user NEW --scene kitchen --db '{}'; echo EXIT=$? > '{}'",
@@ -128,13 +137,9 @@ fn tmux_new_user_twelve_keys_to_a_plan_and_q_exits_0() {
 /// the ordinary terminal, with exit status 1.
 #[test]
 fn tmux_a_bad_demonstration_file_is_an_error_before_the_screen_is_taken() {
-    if tmux(&["-V"]).is_none() {
-        println!("skipped: tmux is not installed");
+    let Some((dir, db, status)) = workspace() else {
         return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    let db = dir.path().join("whereto.db");
-    let status = dir.path().join("status");
+    };
     let bad = dir.path().join("bad.json");
     std::fs::write(
         &bad,
