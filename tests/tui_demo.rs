@@ -429,7 +429,12 @@ fn tab_skips_the_questionnaire_for_show_me_whose_demonstration_gives_the_weights
     h.settle();
     let error = h.app.error.clone().unwrap_or_default();
     assert!(
-        error.contains("has no weights yet") && error.contains("Show me"),
+        error.contains("jo has no weights yet") && error.contains("(d on the room screen)"),
         "{error}"
     );
+    // Dismissed, it is back on the room screen, where d shows me the room.
+    h.key(KeyCode::Enter);
+    assert_eq!(h.app.screen(), Screen::Scenes);
+    h.key(KeyCode::Char('d'));
+    assert_eq!(h.app.screen(), Screen::ShowMe);
 }

@@ -282,7 +282,14 @@ impl Runtime {
             session.demonstrations.extend(files.iter().cloned());
             session.learn(Some(&self.store));
         }
-        session.require_weights().map_err(|e| e.to_string())?;
+        if session.require_weights().is_err() {
+            // The store's words name CLI commands: say what to do here instead.
+            return Err(format!(
+                "{} has no weights yet: answer the questionnaire, or show me how you arrange the {} (d on the room screen) and I will learn them from that",
+                user.unwrap_or("this person"),
+                session.priors_scene().name
+            ));
+        }
         session.config = self.config;
         Ok(session)
     }
