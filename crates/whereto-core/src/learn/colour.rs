@@ -114,12 +114,12 @@ pub fn receptacle_shade(name: &str) -> Option<Lab> {
     let word = words[..head]
         .iter()
         .find(|w| RECEPTACLE_SHADES.contains(&w.as_str()))?;
-    let grey = colour_of("grey x")?.l;
+    let l = |colour: &str| named_colour(colour).map(|rgb| lab(rgb).l);
     let l = match word.as_str() {
-        "whites" => lab([255.0, 255.0, 255.0]).l,
-        "blacks" => lab([0.0, 0.0, 0.0]).l,
-        "lights" => (grey + 100.0) / 2.0,
-        _ => grey / 2.0,
+        "whites" => l("white")?,
+        "blacks" => l("black")?,
+        "lights" => (l("grey")? + 100.0) / 2.0,
+        _ => l("grey")? / 2.0,
     };
     Some(Lab { l, a: 0.0, b: 0.0 })
 }
@@ -171,17 +171,23 @@ pub fn lab([r, g, b]: [f64; 3]) -> Lab {
     }
 }
 
+/// The sRGB of a colour word in [`COLOURS`].
+fn named_colour(word: &str) -> Option<[f64; 3]> {
+    COLOURS
+        .iter()
+        .find(|(c, _)| *c == word)
+        .map(|(_, rgb)| rgb.map(f64::from))
+}
+
 /// The colour a name gives its object, if a colour word modifies it ("dark purple
 /// shirt", "white socks"); `None` for "orange" alone or "teddy bear".
 pub fn colour_of(name: &str) -> Option<Lab> {
     let words = crate::text::words(name);
     let head = words.len().checked_sub(1)?;
-    let (i, rgb) = words[..head].iter().enumerate().find_map(|(i, w)| {
-        COLOURS
-            .iter()
-            .find(|(c, _)| c == w)
-            .map(|(_, rgb)| (i, rgb.map(f64::from)))
-    })?;
+    let (i, rgb) = words[..head]
+        .iter()
+        .enumerate()
+        .find_map(|(i, w)| Some((i, named_colour(w)?)))?;
     let shade = words[..i].iter().rev().find_map(|w| match w.as_str() {
         "dark" | "deep" => Some(("dark", 0.0)),
         "light" | "pale" | "pastel" | "baby" => Some(("light", 100.0)),

@@ -237,7 +237,7 @@ pub fn condition_unshown(
     for o in (0..n).filter(|&o| shown[o].is_none()) {
         // Per receptacle: the most similar shown object put there (S_r), and the analogy
         // mass of the shown objects put there (A_r: how much each would share o's place
-        // in the population's eyes).
+        // in the population's eyes), with the best analogy there and its chance a.
         let mut best: Vec<(f64, Option<usize>)> = vec![(0.0, None); m_r];
         let mut analog: Vec<(f64, Option<usize>, f64)> = vec![(0.0, None, 0.0); m_r];
         for (j, r) in shown.iter().enumerate() {
@@ -262,9 +262,10 @@ pub fn condition_unshown(
                 0.0
             };
             analog[r].0 += excess;
-            if excess > analog[r].2 {
+            // Above chance, the larger a is the larger excess.
+            if excess > 0.0 && a > analog[r].2 {
                 analog[r].1 = Some(j);
-                analog[r].2 = excess;
+                analog[r].2 = a;
             }
         }
         let m = best.iter().map(|b| b.0).fold(0.0, f64::max);
@@ -345,8 +346,7 @@ pub fn condition_unshown(
             )),
             (None, Some(j)) => Some((j, like(base, similarity, o, j))),
             (None, None) => analog[r_hat].1.map(|j| {
-                let chance = 1.0 / m_r as f64;
-                let a = chance + analog[r_hat].2 * (1.0 - chance);
+                let a = analog[r_hat].2;
                 let by_names = base.commonsense_from_names.contains(&(o, r_hat));
                 (
                     j,
