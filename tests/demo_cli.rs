@@ -830,3 +830,68 @@ fn receptacles_named_for_a_shade_count_as_examples() {
     let why = hoodie["explanation"].as_str().unwrap_or_default();
     assert!(why.contains("the black jeans"), "{why}");
 }
+
+#[test]
+fn a_room_of_names_takes_its_id_from_its_name_or_file_and_a_demonstration_may_name_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    let lists = json!({
+        "receptacles": ["basket", "drawer"],
+        "objects": ["yellow shirt", "black shirt", "white socks"]
+    });
+    // No id: from the name, else from the file's name; scene show says which.
+    let mut named = lists.clone();
+    named["name"] = json!("Laundry Corner");
+    let named = write(dir.path(), "room.json", &named);
+    let unnamed = write(dir.path(), "Wash day.json", &lists);
+    for (file, id, from) in [
+        (&named, "laundry_corner", "derived from the name"),
+        (&unnamed, "wash_day", "derived from the file name"),
+    ] {
+        let shown: Value =
+            serde_json::from_str(&ok(&db, &["scene", "show", s(file), "--json"])).unwrap();
+        assert_eq!(shown["id"], id, "{shown}");
+        assert_eq!(shown["provenance"]["scene_id"], from, "{shown}");
+    }
+    // A demonstration names the room by its id or its name, in any case.
+    for scene in ["laundry_corner", "Laundry corner", "LAUNDRY CORNER"] {
+        let demo = write(
+            dir.path(),
+            "shown.json",
+            &json!({"scene": scene, "placements": [{"object": "Yellow Shirt", "receptacle": "drawer"}]}),
+        );
+        let plan: Value = serde_json::from_str(&ok(
+            &db,
+            &["plan", "--scene", s(&named), "--demo", s(&demo), "--json"],
+        ))
+        .unwrap();
+        assert_eq!(plan["demonstration"]["objects"], 1, "{scene}: {plan}");
+    }
+    let other = write(
+        dir.path(),
+        "other.json",
+        &json!({"scene": "laundry", "placements": [{"object": "yellow shirt", "receptacle": "drawer"}]}),
+    );
+    let e = fails(&db, &["plan", "--scene", s(&named), "--demo", s(&other)]);
+    assert!(
+        e.contains("other.json: scene: this demonstration is of the scene 'laundry', not 'laundry_corner' (\"Laundry Corner\")"),
+        "{e}"
+    );
+    // A room with neither id nor name nor a usable file name is an error naming the field.
+    let nameless = write(dir.path(), "___.json", &lists);
+    let e = fails(&db, &["scene", "show", s(&nameless)]);
+    assert!(
+        e.contains("___.json: id: expected the scene's id or name (a string)"),
+        "{e}"
+    );
+    let bad = write(
+        dir.path(),
+        "bad.json",
+        &json!({"id": 7, "receptacles": ["basket"], "objects": ["sock"]}),
+    );
+    let e = fails(&db, &["scene", "show", s(&bad)]);
+    assert!(
+        e.contains("bad.json: id: expected the scene's id (a non-empty string)"),
+        "{e}"
+    );
+}

@@ -5,7 +5,9 @@
 //! the scene is a clear error suggesting the nearest names.
 
 use crate::dialogue::names::{Kind, nearest};
+use crate::dialogue::semantic::key;
 use crate::scene::Scene;
+use crate::scene::names_only::id_from_name;
 use nalgebra::Vector3;
 use serde_json::Value;
 
@@ -53,6 +55,13 @@ fn lookup(scene: &Scene, kind: Kind, text: &str) -> Option<usize> {
     }
 }
 
+/// Whether a demonstration's `scene` names `scene`: its id or its name, case-insensitive,
+/// or the name's snake_case id ("Laundry corner" for `laundry_corner`).
+fn names_scene(text: &str, scene: &Scene) -> bool {
+    let k = key(text);
+    k == key(&scene.id) || k == key(&scene.name) || id_from_name(text) == scene.id
+}
+
 impl Demonstration {
     /// Read a demonstration of `scene` from JSON text; `source` names it in errors.
     pub fn parse(text: &str, scene: &Scene, source: &str) -> Result<Demonstration, DemoError> {
@@ -82,16 +91,24 @@ impl Demonstration {
             }
         }
         if let Some(s) = obj.get("scene") {
-            let s = s
-                .as_str()
-                .ok_or_else(|| err("scene", "expected the scene id as a string".into()))?;
-            if s != scene.id {
+            let s = s.as_str().ok_or_else(|| {
+                err(
+                    "scene",
+                    "expected the scene's id or name as a string".into(),
+                )
+            })?;
+            if !names_scene(s, scene) {
                 return Err(err(
                     "scene",
                     format!(
-                        "this demonstration is of the scene '{}', not '{}'",
+                        "this demonstration is of the scene '{}', not '{}'{}",
                         crate::text::sanitize_snippet(s, 80),
-                        scene.id
+                        scene.id,
+                        if key(&scene.name) == key(&scene.id) {
+                            String::new()
+                        } else {
+                            format!(" (\"{}\")", crate::text::sanitize_snippet(&scene.name, 80))
+                        }
                     ),
                 ));
             }

@@ -404,7 +404,7 @@ impl Kinship {
         let (a, b) = self.pair(i, j)?;
         let shared = wordnet().shared(a, b)?.replace('_', " ");
         Some(if a.lemma == b.lemma {
-            format!("the same kind of thing in WordNet ({shared})")
+            format!("the same kind of thing in WordNet: {shared}")
         } else {
             format!("both kinds of {shared} in WordNet")
         })

@@ -97,8 +97,8 @@ pub fn derive_with(n: &NamesOnly, e: &Embeddings, housekeep: bool) -> Derived {
                 continue;
             }
             let why = match kin.reason(i, j).filter(|_| by_kin) {
-                Some(r) => format!("{r} ({c:.2})"),
-                None => format!("similar names (cosine {c:.2})"),
+                Some(r) => format!("{r}, kinship {c:.2}"),
+                None => format!("similar names, cosine {c:.2}"),
             };
             affinities.push((i, j, (s * 1000.0).round() / 1000.0, why));
         }
@@ -317,6 +317,7 @@ pub fn to_scene_file(n: &NamesOnly, d: &Derived, source: &str) -> Result<SceneFi
             "format": "names-only",
             "geometry": format!("abstract: receptacles {SPACING} m apart in a row, each a {side}×{side} grid of {PITCH} m cells (room for every object)"),
             "ids": "derived from the names (snake_case, made unique)",
+            "scene_id": n.id_from,
             "accessibility": format!("from height_m with the default reach model where given, else neutral ({NEUTRAL_ACCESSIBILITY})"),
             "usage": format!("usage_per_week where given, else {DEFAULT_USAGE} a week"),
             "spatial_prior": "none: f1 is neutral until a demonstration gives one",

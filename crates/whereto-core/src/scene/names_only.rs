@@ -60,6 +60,8 @@ pub struct NamedReceptacle {
 #[derive(Debug, Clone, PartialEq)]
 pub struct NamesOnly {
     pub id: String,
+    /// Where the scene's id came from: given, or derived from its name or file name.
+    pub id_from: &'static str,
     pub name: Option<String>,
     pub description: Option<String>,
     pub objects: Vec<NamedObject>,
@@ -208,6 +210,30 @@ impl Reader<'_> {
     }
 }
 
+/// The scene's id: the given `id`, else derived from its `name`, else from the file name
+/// in `source` (`rooms/Laundry corner.json` → `laundry_corner`), with where it came from.
+fn scene_id(r: &Reader, v: &Value) -> Result<(String, &'static str), SceneError> {
+    let text = |k: &str| match v.get(k) {
+        None | Some(Value::Null) => Ok(None),
+        Some(Value::String(s)) if !super::validate::clean_name(s).is_empty() => {
+            Ok(Some(super::validate::clean_name(s)))
+        }
+        Some(_) => Err(r.err(k, format!("expected the scene's {k} (a non-empty string)"))),
+    };
+    if let Some(id) = text("id")? {
+        return Ok((id, "given"));
+    }
+    if let Some(name) = text("name")? {
+        return Ok((id_from_name(&name), "derived from the name"));
+    }
+    let file = r.source.rsplit(['/', '\\']).next().unwrap_or(r.source);
+    let stem = file.rsplit_once('.').map_or(file, |(stem, _)| stem);
+    if stem.chars().any(|c| c.is_ascii_alphanumeric()) {
+        return Ok((id_from_name(stem), "derived from the file name"));
+    }
+    Err(r.err("id", "expected the scene's id or name (a string)"))
+}
+
 /// Read a names-only scene (already known to be one, see [`is_names_only`]).
 pub fn parse(v: &Value, source: &str) -> Result<NamesOnly, SceneError> {
     let r = Reader { source };
@@ -223,11 +249,7 @@ pub fn parse(v: &Value, source: &str) -> Result<NamesOnly, SceneError> {
             "provenance",
         ],
     )?;
-    let id = v
-        .get("id")
-        .and_then(Value::as_str)
-        .map(str::to_string)
-        .ok_or_else(|| r.err("id", "expected the scene's id (a string)"))?;
+    let (id, id_from) = scene_id(&r, v)?;
     let objects = v
         .get("objects")
         .and_then(Value::as_array)
@@ -311,6 +333,7 @@ pub fn parse(v: &Value, source: &str) -> Result<NamesOnly, SceneError> {
     }
     Ok(NamesOnly {
         id,
+        id_from,
         name: v.get("name").and_then(Value::as_str).map(str::to_string),
         description: v
             .get("description")
