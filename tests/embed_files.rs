@@ -176,3 +176,33 @@ fn config_and_tokenizer_that_do_not_fit_are_errors() {
     let msg = load_err(dir.path());
     assert!(msg.contains("config.json") && msg.contains("gpt2"), "{msg}");
 }
+
+#[test]
+fn a_shared_model_is_loaded_once_until_its_files_change() {
+    let dir = tempfile::tempdir().unwrap();
+    write_tiny_model(dir.path());
+    let a = LocalEmbedder::shared(dir.path()).unwrap();
+    let b = LocalEmbedder::shared(dir.path()).unwrap();
+    assert!(std::sync::Arc::ptr_eq(&a, &b), "the same files load once");
+    let before = a.embed(&["apple sofa"]).unwrap();
+    // Other weights of another length: the next call reads them, not the copy it holds.
+    let bytes = safetensors_bytes(&|n, s| Some((format!("bert.{n}"), s, Dtype::F32)));
+    write_model(dir.path(), &bytes);
+    let c = LocalEmbedder::shared(dir.path()).unwrap();
+    assert!(!std::sync::Arc::ptr_eq(&a, &c), "changed files load afresh");
+    assert_eq!(
+        c.embed(&["apple sofa"]).unwrap(),
+        before,
+        "same values, renamed tensors"
+    );
+    assert_ne!(c.model_id(), "", "{}", c.model_id());
+    // A damaged file is an error every time, never the copy loaded before.
+    std::fs::write(dir.path().join("model.safetensors"), b"not weights").unwrap();
+    assert!(LocalEmbedder::shared(dir.path()).is_err());
+    assert!(LocalEmbedder::shared(dir.path()).is_err());
+    // Another directory is its own model.
+    let other = tempfile::tempdir().unwrap();
+    write_tiny_model(other.path());
+    let d = LocalEmbedder::shared(other.path()).unwrap();
+    assert_eq!(d.dir(), other.path());
+}

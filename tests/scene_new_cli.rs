@@ -230,10 +230,23 @@ fn scene_new_is_as_strict_as_a_scene_file() {
     );
     let e = fails(&[], "Attic\nbox\n\n\n");
     assert!(
-        e.contains("the new scene: objects: expected at least one object"),
+        e.contains("no objects were typed: type the room's name, then its receptacles and a blank line, then its objects"),
         "{e}"
     );
+    // Three lines without the blank one: the objects' line is read as receptacles, and
+    // the error says how the lists end.
+    let e = fails(&[], "Hall\ncoat hook, shoe rack\numbrella, keys\n");
+    assert!(e.contains("no objects were typed"), "{e}");
+    assert!(e.contains("or give --objects"), "{e}");
     let e = fails(&["--objects", "a"], "Attic\n\n");
+    assert!(
+        e.contains("no receptacles were typed") && e.contains("or give --receptacles"),
+        "{e}"
+    );
+    let e = fails(
+        &["--name", "x", "--objects", "a", "--receptacles", " , "],
+        "",
+    );
     assert!(
         e.contains("the new scene: receptacles: expected at least one receptacle"),
         "{e}"

@@ -229,6 +229,20 @@ fn build(args: &NewArgs, input: &mut dyn BufRead, prompt: bool) -> Result<Value>
         };
         lists.push(list);
     }
+    for (k, kind, given) in [
+        (0, Kind::Receptacle, &args.receptacles),
+        (1, Kind::Object, &args.objects),
+    ] {
+        if given.is_none() && lists[k].is_empty() {
+            bail!(
+                "no {} were typed: type the room's name, then its receptacles and a blank line, \
+                 then its objects (e.g. `printf 'Hall\\nhook, shoe rack\\n\\numbrella, keys\\n' \
+                 | whereto scene new`), or give --{}",
+                kind.plural(),
+                kind.plural()
+            );
+        }
+    }
     let id = match &args.id {
         Some(id) => id.trim().to_string(),
         None => names_only::id_from_name(&name),

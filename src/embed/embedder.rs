@@ -37,6 +37,18 @@ impl<E: Embedder + ?Sized> Embedder for Box<E> {
     }
 }
 
+impl<E: Embedder + ?Sized> Embedder for std::sync::Arc<E> {
+    fn embed(&self, texts: &[&str]) -> Result<Vec<Vec<f32>>, EmbedError> {
+        (**self).embed(texts)
+    }
+    fn model_id(&self) -> &str {
+        (**self).model_id()
+    }
+    fn dimension(&self) -> Option<usize> {
+        (**self).dimension()
+    }
+}
+
 impl<E: Embedder + ?Sized> Embedder for &E {
     fn embed(&self, texts: &[&str]) -> Result<Vec<Vec<f32>>, EmbedError> {
         (**self).embed(texts)

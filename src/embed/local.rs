@@ -10,6 +10,7 @@ use super::vector::l2_normalize;
 use sha2::{Digest, Sha256};
 use std::io::Read;
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
 
 /// The model whereto embeds with by default.
 pub const MODEL_NAME: &str = "all-MiniLM-L6-v2";
@@ -109,6 +110,30 @@ impl LocalEmbedder {
         })
     }
 
+    /// [`LocalEmbedder::load`], once per process for a directory whose files have not
+    /// changed: the parts of one command that embed (a names-only room, what a
+    /// demonstration teaches, the conversation) share one copy of the weights instead of
+    /// reading and converting 87 MiB each. Only the latest model is kept; a changed file
+    /// (length or modification time) or another directory loads afresh, and a failed
+    /// load is not remembered.
+    pub fn shared(dir: &Path) -> Result<Arc<LocalEmbedder>, EmbedError> {
+        static LATEST: Mutex<Option<Loaded>> = Mutex::new(None);
+        let stamps = stamps(dir);
+        let mut latest = LATEST
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        if let Some((d, s, model)) = latest.as_ref()
+            && d == dir
+            && *s == stamps
+            && stamps[..MODEL_FILES.len()].iter().all(Option::is_some)
+        {
+            return Ok(Arc::clone(model));
+        }
+        let model = Arc::new(LocalEmbedder::load(dir)?);
+        *latest = Some((dir.to_path_buf(), stamps, Arc::clone(&model)));
+        Ok(model)
+    }
+
     /// Where the model was loaded from.
     pub fn dir(&self) -> &Path {
         &self.dir
@@ -150,6 +175,26 @@ impl Embedder for LocalEmbedder {
     fn dimension(&self) -> Option<usize> {
         Some(self.bert.config().hidden_size)
     }
+}
+
+/// The model [`LocalEmbedder::shared`] holds: its directory, its files' stamps, itself.
+type Loaded = (PathBuf, Vec<FileStamp>, Arc<LocalEmbedder>);
+
+/// A model file's length and modification time (`None`: missing or unreadable).
+type FileStamp = Option<(u64, std::time::SystemTime)>;
+
+/// The stamps of the files a load reads, in a fixed order: [`MODEL_FILES`], then the
+/// optional `sentence_bert_config.json`.
+fn stamps(dir: &Path) -> Vec<FileStamp> {
+    MODEL_FILES
+        .iter()
+        .copied()
+        .chain(["sentence_bert_config.json"])
+        .map(|f| {
+            let m = std::fs::metadata(dir.join(f)).ok()?;
+            Some((m.len(), m.modified().ok()?))
+        })
+        .collect()
 }
 
 fn read_text(path: &Path) -> Result<String, EmbedError> {

@@ -218,7 +218,7 @@ pub fn build_embedder(
         }
         EmbedChoice::Local => {
             let loaded = match &resolved.model_dir {
-                Some(dir) => LocalEmbedder::load(dir),
+                Some(dir) => LocalEmbedder::shared(dir),
                 None => Err(EmbedError::Config(
                     "this platform has no data directory; set WHERETO_EMBED_MODEL".into(),
                 )),
