@@ -40,19 +40,41 @@ pub struct DemoError {
 /// Largest number of placements a demonstration may hold.
 pub const MAX_PLACEMENTS: usize = 5000;
 
+/// The object or receptacle `text` names: its id or its name (case and spacing do not
+/// matter), else the name's snake_case id ("Fridge-interior" for `fridge_interior`), else
+/// the same without a leading article ("the drawer"). Ids are unique, so each step finds
+/// at most one.
 fn lookup(scene: &Scene, kind: Kind, text: &str) -> Option<usize> {
-    let t = text.trim();
-    let lower = t.to_lowercase();
-    match kind {
+    let items: Vec<(&str, &str)> = match kind {
         Kind::Object => scene
             .objects
             .iter()
-            .position(|o| o.id == t || o.name.to_lowercase() == lower),
+            .map(|o| (o.id.as_str(), o.name.as_str()))
+            .collect(),
         Kind::Receptacle => scene
             .receptacles
             .iter()
-            .position(|r| r.id == t || r.name.to_lowercase() == lower),
-    }
+            .map(|r| (r.id.as_str(), r.name.as_str()))
+            .collect(),
+    };
+    let find = |t: &str| {
+        let k = key(t);
+        items
+            .iter()
+            .position(|(id, name)| *id == t || key(name) == k)
+            .or_else(|| {
+                let id = id_from_name(t);
+                items.iter().position(|(i, _)| *i == id)
+            })
+    };
+    let t = text.trim();
+    find(t).or_else(|| {
+        let lower = t.to_lowercase();
+        ["the ", "a ", "an ", "my "]
+            .iter()
+            .find_map(|a| lower.strip_prefix(a))
+            .and_then(|rest| find(rest.trim()))
+    })
 }
 
 /// Whether a demonstration's `scene` names `scene`: its id or its name, case-insensitive,
@@ -252,5 +274,34 @@ impl Demonstration {
             }
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_found_by_id_name_spelling_and_without_an_article() {
+        let scene = crate::scene::reference("kitchen").unwrap().unwrap();
+        let fridge = lookup(&scene, Kind::Receptacle, "fridge_interior").unwrap();
+        for text in [
+            "fridge interior",
+            "Fridge  Interior",
+            "fridge-interior",
+            "the fridge interior",
+            "The Fridge_Interior",
+        ] {
+            assert_eq!(
+                lookup(&scene, Kind::Receptacle, text),
+                Some(fridge),
+                "{text}"
+            );
+        }
+        let apples = lookup(&scene, Kind::Object, "apples").unwrap();
+        assert_eq!(lookup(&scene, Kind::Object, "my Apples"), Some(apples));
+        for text in ["fridge", "the", "", "theapples", "apple"] {
+            assert_eq!(lookup(&scene, Kind::Object, text), None, "{text}");
+        }
     }
 }
