@@ -173,13 +173,24 @@ impl Session {
     /// The session for `scene_arg` (a reference scene or a scene file) and `whose`
     /// preferences: what `plan`, `explain`, `chat` and the TUI all build.
     pub fn open(scene_arg: &str, whose: Whose, store: Option<&Store>) -> anyhow::Result<Session> {
+        let mut session = Session::open_unlearned(scene_arg, whose, store)?;
+        if session.user.is_some() {
+            session.learn(store);
+        }
+        Ok(session)
+    }
+
+    /// [`Session::open`] before it learns from the person's stored demonstrations: for a
+    /// caller that adds demonstrations of its own (`--demo` files) and then learns from
+    /// all of them once, with [`Session::learn`] (or [`Session::derive_llm_priors`]).
+    pub fn open_unlearned(
+        scene_arg: &str,
+        whose: Whose,
+        store: Option<&Store>,
+    ) -> anyhow::Result<Session> {
         let scene = crate::scenes::load_scene(scene_arg)?;
         Ok(match (whose, store) {
-            (Whose::User(user), Some(store)) => {
-                let mut s = Session::for_user(scene, store, &user)?;
-                s.learn(Some(store));
-                s
-            }
+            (Whose::User(user), Some(store)) => Session::for_user(scene, store, &user)?,
             (Whose::User(user), None) => {
                 anyhow::bail!("cannot use the preferences of '{user}' without a database")
             }

@@ -113,17 +113,20 @@ impl Target {
         demos: &[PathBuf],
         llm: Option<&super::llm_args::LlmArgs>,
     ) -> Result<(Session, Option<Box<dyn whereto::llm::ChatBackend>>)> {
-        let mut session = session_for(&self.scene, &self.weights, db)?;
+        let (mut session, store) = session_for(&self.scene, &self.weights, db)?;
         session.config = self.planner.config()?;
         super::demo_file::add_demos(&mut session, demos)?;
-        // With an LLM, the session learns from the demonstrations on the LLM's priors
-        // and with the person's rules (`apply_llm`); without one, here.
+        // The session learns once, from the stored demonstrations and the files: with an
+        // LLM on its priors and with the person's rules (`apply_llm`), without one here.
         let backend = match llm {
             Some(llm) => apply_llm(&mut session, llm, db)?,
             None => None,
         };
-        if backend.is_none() && !demos.is_empty() {
-            session.learn(None);
+        if backend.is_none() && !session.demonstrations.is_empty() {
+            session.learn(store.as_ref());
+        }
+        if let Some(store) = &store {
+            session.notices.extend(store.take_warnings());
         }
         session.require_weights()?;
         Ok((session, backend))
@@ -177,8 +180,10 @@ pub fn print_store_warnings(store: &Store) {
 }
 
 /// Build a session for `scene` with the weights chosen on the command line (balanced,
-/// with a notice, when none were chosen).
-pub fn session_for(scene_arg: &str, w: &WeightArgs, db: &Path) -> Result<Session> {
+/// with a notice, when none were chosen), and the store a person's preferences were read
+/// from. The session has not learned from the person's demonstrations yet:
+/// [`Target::session_with`] learns once, from them and the `--demo` files together.
+pub fn session_for(scene_arg: &str, w: &WeightArgs, db: &Path) -> Result<(Session, Option<Store>)> {
     let whose = if let Some(user) = &w.user {
         Whose::User(user.clone())
     } else if let Some(text) = &w.weights {
@@ -192,11 +197,11 @@ pub fn session_for(scene_arg: &str, w: &WeightArgs, db: &Path) -> Result<Session
         Whose::User(_) => Some(open_store_for_reading(db)?),
         _ => None,
     };
-    let mut session = Session::open(scene_arg, whose, store.as_ref())?;
+    let mut session = Session::open_unlearned(scene_arg, whose, store.as_ref())?;
     if let Some(store) = &store {
         session.notices.extend(store.take_warnings());
     }
-    Ok(session)
+    Ok((session, store))
 }
 
 /// Resolve `--llm`: with a model configured, derive the scene's commonsense priors

@@ -266,9 +266,10 @@ impl Runtime {
     }
 
     /// The session for a stored person (their weights for the scene, usage, pins and
-    /// bans), built as `whereto plan --user` builds it ([`Session::open`]), learning from
-    /// the `--demo` files too when it is their room; balanced weights for nobody in
-    /// particular (or, with the files, the weights they imply).
+    /// bans), built as `whereto plan --user` builds it ([`Session::open_unlearned`]),
+    /// then learning once from their stored demonstrations and the room's `--demo` files;
+    /// balanced weights for nobody in particular (or, with the files, the weights they
+    /// imply).
     fn session_for(&self, user: Option<&str>, scene_arg: &str) -> Result<Session, String> {
         let files = self.files_for(scene_arg);
         let whose = match (user, files) {
@@ -276,10 +277,12 @@ impl Runtime {
             (None, Some(_)) => Whose::Default,
             (None, None) => Whose::Weights(crate::constructs::Weights::uniform()),
         };
-        let mut session =
-            Session::open(scene_arg, whose, Some(&self.store)).map_err(|e| format!("{e:#}"))?;
+        let mut session = Session::open_unlearned(scene_arg, whose, Some(&self.store))
+            .map_err(|e| format!("{e:#}"))?;
         if let Some(files) = files {
             session.demonstrations.extend(files.iter().cloned());
+        }
+        if !session.demonstrations.is_empty() {
             session.learn(Some(&self.store));
         }
         if session.require_weights().is_err() {
