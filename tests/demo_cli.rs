@@ -703,6 +703,11 @@ fn a_person_who_only_demonstrated_plans_with_the_weights_it_implies() {
     );
     let listed = ok(&db, &["profile", "list"]);
     assert!(listed.contains("no weights yet (demonstrated)"), "{listed}");
+    let (success, learned, err) =
+        run_lexical(&["learn", "--user", "ana", "--scene", s(&scene)], "");
+    assert!(success, "{err}");
+    assert!(learned.contains("(stored: none yet)"), "{learned}");
+    assert!(!learned.contains("(stored: from"), "{learned}");
     let (success, out, err) = run_lexical(
         &[
             "explain",

@@ -218,8 +218,10 @@ fn print(r: &Report, out: &mut dyn Write) -> Result<()> {
             cell(r.stored, c)
         )?;
     }
-    if let Some(source) = &r.stored_source {
-        writeln!(out, "  (stored: from {})", sanitize_line(source))?;
+    match (&r.stored_source, r.stored) {
+        (Some(source), Some(_)) => writeln!(out, "  (stored: from {})", sanitize_line(source))?,
+        (Some(_), None) => writeln!(out, "  (stored: none yet)")?,
+        (None, _) => {}
     }
     match &r.inferred {
         Some(i) => writeln!(

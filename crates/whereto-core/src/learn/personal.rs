@@ -181,7 +181,7 @@ pub fn personalize(
     scene.affinity = Affinity::from_pairs(n, &pairs);
     scene.affinity_reasons = reasons;
     provenance.push(format!(
-        "sigma: co-location of the shown objects (together 1, same receptacle 0.7), kappa {KAPPA_AFFINITY}; {similar} pair(s) of an unshown object and a similar shown one (similarity of their descriptions; the {MAX_SIMILAR_PARTNERS} most similar per object at most)"
+        "sigma: co-location of the shown objects (together 1, same receptacle 0.7), kappa {KAPPA_AFFINITY}; {similar} pair(s) of an unshown object and a similar shown one raised above the room's own sigma (similarity of their descriptions; the {MAX_SIMILAR_PARTNERS} most similar per object at most)"
     ));
 
     // f1 and f4 of the objects not shown, conditioned on the similar shown ones.
