@@ -900,3 +900,171 @@ fn a_room_of_names_takes_its_id_from_its_name_or_file_and_a_demonstration_may_na
         "{e}"
     );
 }
+
+/// `whereto eval` with demonstrations: the objects a demonstration showed are scored apart
+/// from the rest, and `--show F --splits K` shows a seeded part of the ground truth and
+/// scores the plan on the others, each split planned exactly as `--demo` would plan it.
+#[test]
+fn eval_scores_what_the_demonstration_did_not_show() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    // A whole arrangement, as a demonstration file by names (the "cold keeper").
+    let arrangement = [
+        ("apples", "fridge interior"),
+        ("bananas", "fridge interior"),
+        ("bag of potatoes", "fridge interior"),
+        ("cracker box", "upper cupboards"),
+        ("spice jar", "upper cupboards"),
+        ("cutlery", "drawers"),
+        ("electric kettle", "countertop"),
+        ("reusable shopping bags", "lower cabinet"),
+        ("surface cleaner bottle", "lower cabinet"),
+        ("tea towel", "oven handle bar"),
+    ];
+    let placements = |pairs: &[(&str, &str)]| -> Value {
+        json!({"scene": "kitchen", "placements": pairs.iter()
+            .map(|(o, r)| json!({"object": o, "receptacle": r})).collect::<Vec<_>>()})
+    };
+    let truth = write(dir.path(), "truth.json", &placements(&arrangement));
+    let half = write(dir.path(), "half.json", &placements(&arrangement[..5]));
+    let eval = |extra: &[&str]| -> Value {
+        let mut args = vec!["eval", "--scene", "kitchen", "--truth", s(&truth), "--json"];
+        args.extend_from_slice(extra);
+        common::json_lexical(&db, &args)
+    };
+    let v = eval(&["--demo", s(&half)]);
+    assert_eq!(v["objects"], 10, "{v}");
+    assert_eq!(v["demonstrated"], 5, "{v}");
+    let per = v["per_object"].as_array().unwrap();
+    let hidden: Vec<&Value> = per.iter().filter(|p| p["demonstrated"] == false).collect();
+    assert_eq!(hidden.len(), 5);
+    let right = hidden.iter().filter(|p| p["match"] == true).count();
+    assert_eq!(v["not_demonstrated"]["objects"], 5, "{v}");
+    assert!(
+        (v["not_demonstrated"]["accuracy"].as_f64().unwrap() - right as f64 / 5.0).abs() < 1e-12
+    );
+    // Without a demonstration there is nothing held out to report.
+    assert_eq!(eval(&[])["not_demonstrated"], Value::Null);
+    // The same truth as a map of ids and names scores the same.
+    let map: serde_json::Map<String, Value> = arrangement
+        .iter()
+        .map(|(o, r)| (o.to_string(), json!(r.replace(' ', "_"))))
+        .collect();
+    let as_map = write(dir.path(), "map.json", &Value::Object(map));
+    let m = common::json_lexical(
+        &db,
+        &[
+            "eval",
+            "--scene",
+            "kitchen",
+            "--truth",
+            s(&as_map),
+            "--demo",
+            s(&half),
+            "--json",
+        ],
+    );
+    assert_eq!(m["per_object"], v["per_object"]);
+
+    // Seeded splits: deterministic, each a part shown and the rest scored.
+    let splits = eval(&["--show", "0.5", "--splits", "3", "--split-seed", "11"]);
+    assert_eq!(
+        splits,
+        eval(&["--show", "0.5", "--splits", "3", "--split-seed", "11"])
+    );
+    let rows = splits["splits"].as_array().unwrap();
+    assert_eq!(rows.len(), 3);
+    let mut right = 0;
+    for (k, row) in rows.iter().enumerate() {
+        assert_eq!(row["seed"], 11 + k as u64);
+        assert_eq!(row["shown"].as_array().unwrap().len(), 5, "{row}");
+        assert_eq!(row["held_out"], 5, "{row}");
+        assert_eq!(row["weights_source"], "demonstration", "{row}");
+        right += row["right"].as_u64().unwrap();
+    }
+    assert_eq!(splits["right"], right);
+    assert_eq!(splits["held_out"], 15);
+    assert_ne!(
+        rows[0]["shown"], rows[1]["shown"],
+        "another seed, another split"
+    );
+    // A split plans as `--demo` with its shown part would.
+    let shown: Vec<(&str, &str)> = rows[0]["shown"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|id| {
+            let id = id.as_str().unwrap();
+            *arrangement
+                .iter()
+                .find(|(o, _)| o.replace(' ', "_") == id)
+                .expect("a shown object of the arrangement")
+        })
+        .collect();
+    let part = write(dir.path(), "part.json", &placements(&shown));
+    let with_file = eval(&["--demo", s(&part)]);
+    let held: Vec<&Value> = with_file["per_object"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["demonstrated"] == false)
+        .collect();
+    let as_split: Vec<&Value> = rows[0]["per_object"].as_array().unwrap().iter().collect();
+    assert_eq!(held.len(), as_split.len());
+    for (a, b) in held.iter().zip(&as_split) {
+        assert_eq!(
+            (&a["object"], &a["plan"]),
+            (&b["object"], &b["plan"]),
+            "{a} {b}"
+        );
+    }
+
+    // Usage errors and bad truths are clear.
+    for bad in [
+        vec!["--show", "1"],
+        vec!["--show", "0"],
+        vec!["--show", "half"],
+        vec!["--splits", "3"],
+        vec!["--show", "0.5", "--splits", "0"],
+    ] {
+        let mut args = vec!["eval", "--scene", "kitchen", "--truth", s(&truth)];
+        args.extend_from_slice(&bad);
+        let out = whereto(&db).args(&args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+    }
+    let twice = write(
+        dir.path(),
+        "twice.json",
+        &json!({"apples": "drawers", "Apples": "countertop"}),
+    );
+    let e = fails(&db, &["eval", "--scene", "kitchen", "--truth", s(&twice)]);
+    assert!(
+        e.contains(
+            "twice.json: apples is named twice ('apples' and 'Apples'); give each object once"
+        ),
+        "{e}"
+    );
+    let one = write(dir.path(), "one.json", &json!({"apples": "drawers"}));
+    let e = fails(
+        &db,
+        &[
+            "eval",
+            "--scene",
+            "kitchen",
+            "--truth",
+            s(&one),
+            "--show",
+            "0.5",
+        ],
+    );
+    assert!(
+        e.contains("one.json: --show needs a ground truth of two objects or more"),
+        "{e}"
+    );
+    let typo = write(dir.path(), "typo.json", &json!({"aples": "drawers"}));
+    let e = fails(&db, &["eval", "--scene", "kitchen", "--truth", s(&typo)]);
+    assert!(
+        e.contains("typo.json: no object 'aples' in kitchen; the nearest are: apples"),
+        "{e}"
+    );
+}

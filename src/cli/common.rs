@@ -97,11 +97,6 @@ pub struct Target {
 }
 
 impl Target {
-    /// The session to plan with (see [`session_for`]), with someone's weights in force.
-    pub fn session(&self, db: &Path) -> Result<Session> {
-        Ok(self.session_with(db, &[], None)?.0)
-    }
-
     /// The session to plan with, having learned from the person's stored demonstrations
     /// and the `demos` files (read after them), with `llm`'s priors and the person's
     /// rules when one is configured (`--llm`; its backend is returned, for intents), and
@@ -113,9 +108,24 @@ impl Target {
         demos: &[PathBuf],
         llm: Option<&super::llm_args::LlmArgs>,
     ) -> Result<(Session, Option<Box<dyn whereto::llm::ChatBackend>>)> {
+        self.session_with_extra(db, demos, llm, |_| Ok(None))
+    }
+
+    /// [`Target::session_with`], with one more demonstration after the files, made from
+    /// the room (`eval --show` shows part of the ground truth this way).
+    pub fn session_with_extra(
+        &self,
+        db: &Path,
+        demos: &[PathBuf],
+        llm: Option<&super::llm_args::LlmArgs>,
+        extra: impl FnOnce(&whereto::scene::Scene) -> Result<Option<whereto::learn::Demonstration>>,
+    ) -> Result<(Session, Option<Box<dyn whereto::llm::ChatBackend>>)> {
         let (mut session, store) = session_for(&self.scene, &self.weights, db)?;
         session.config = self.planner.config()?;
         super::demo_file::add_demos(&mut session, demos)?;
+        if let Some(demo) = extra(session.priors_scene())? {
+            session.demonstrations.push(demo);
+        }
         // The session learns once, from the stored demonstrations and the files: with an
         // LLM on its priors and with the person's rules (`apply_llm`), without one here.
         let backend = match llm {

@@ -1,57 +1,231 @@
-//! `whereto eval`: object accuracy and Jaccard similarity against a ground truth.
+//! `whereto eval`: object accuracy and Jaccard similarity against a ground truth, and —
+//! with demonstrations in force (`--demo`, or a `--user`'s stored ones) — on the objects
+//! the demonstrations did not show, the held-out measure of issue 11.
 
 use super::common::Target;
 use anyhow::{Context, Result, bail};
 use clap::Args;
+use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
+use whereto::dialogue::names::Kind;
+use whereto::learn::Demonstration;
+use whereto::learn::demo::resolve;
+use whereto::scene::Scene;
 
 #[derive(Args, Debug)]
 pub struct EvalArgs {
     #[command(flatten)]
     pub target: Target,
-    /// Ground truth: a JSON object {"object_id": "receptacle_id", ...}.
+    #[command(flatten)]
+    pub llm: super::llm_args::LlmArgs,
+    /// Ground truth: a JSON object {"object": "receptacle", ...} (ids or names, as a
+    /// demonstration names them), or a demonstration file of the whole arrangement
+    /// ({"placements": [...]}).
     #[arg(long)]
     pub truth: PathBuf,
+    /// A demonstration of the room to plan with, as for `whereto plan --demo`
+    /// (repeatable). The objects it shows are scored apart from the rest.
+    #[arg(long = "demo", value_name = "FILE")]
+    pub demos: Vec<PathBuf>,
+    /// Show this fraction of the ground truth as a demonstration (chosen at random,
+    /// seeded) and score the plan on the rest: the study's measure, e.g. `--show 0.5`.
+    #[arg(long, value_name = "FRACTION", value_parser = fraction)]
+    pub show: Option<f64>,
+    /// With --show: how many random splits (seeds --split-seed, +1, …), scored together.
+    #[arg(long, default_value_t = 1, requires = "show", value_parser = clap::value_parser!(u32).range(1..=100))]
+    pub splits: u32,
+    /// With --show: the seed of the first split.
+    #[arg(long, default_value_t = 0, requires = "show")]
+    pub split_seed: u64,
     #[arg(long)]
     pub json: bool,
 }
 
-pub fn run(args: &EvalArgs, db: &Path) -> Result<()> {
-    let session = args.target.session(db)?;
-    for n in &session.notices {
-        eprintln!("note: {}", whereto::text::sanitize(n));
+/// `--show`: a fraction strictly between 0 and 1.
+fn fraction(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(f) if f > 0.0 && f < 1.0 => Ok(f),
+        _ => Err(format!(
+            "expected a fraction between 0 and 1 (exclusive), e.g. 0.5; got '{}'",
+            whereto::text::sanitize_snippet(text, 40)
+        )),
     }
-    let shown = args.truth.display().to_string();
-    let text = whereto::input::read_text(&args.truth, whereto::input::MAX_PROFILE_BYTES)
+}
+
+/// The ground truth in `path`: (object, receptacle) pairs of `scene`.
+fn read_truth(path: &Path, scene: &Scene) -> Result<Vec<(usize, usize)>> {
+    let shown = path.display().to_string();
+    let text = whereto::input::read_text(path, super::demo_file::MAX_DEMO_BYTES)
         .with_context(|| format!("{shown}: cannot read the ground truth"))?;
-    let value: serde_json::Value =
-        serde_json::from_str(&text).with_context(|| format!("{shown}: not JSON"))?;
+    let value: Value = serde_json::from_str(text.strip_prefix('\u{feff}').unwrap_or(&text))
+        .with_context(|| format!("{shown}: not JSON"))?;
     let Some(map) = value.as_object() else {
-        bail!("{shown}: expected a JSON object {{\"object_id\": \"receptacle_id\", ...}}");
+        bail!(
+            "{shown}: expected a JSON object {{\"object\": \"receptacle\", ...}} or a demonstration {{\"placements\": [...]}}"
+        );
     };
-    let scene = session.scene();
     let mut truth = Vec::new();
-    for (oid, rid) in map {
-        let o = scene
-            .object_index(oid)
-            .with_context(|| format!("{shown}: '{oid}' is not an object of {}", scene.id))?;
-        let Some(rid) = rid.as_str() else {
-            bail!("{shown}: {oid}: expected a receptacle id string, got {rid}")
-        };
-        let r = scene.receptacle_index(rid).with_context(|| {
-            format!(
-                "{shown}: {oid}: '{rid}' is not a receptacle of {}",
-                scene.id
-            )
-        })?;
-        truth.push((o, r));
+    if map.contains_key("placements") {
+        let demo = Demonstration::parse(&text, scene, &shown)?;
+        truth.extend(demo.placements.iter().map(|p| (p.object, p.receptacle)));
+    } else {
+        let mut texts: Vec<String> = Vec::new();
+        for (o_text, r_text) in map {
+            let o = resolve(scene, Kind::Object, o_text)
+                .map_err(|e| anyhow::anyhow!("{shown}: {e}"))?;
+            let Some(r_text) = r_text.as_str() else {
+                bail!(
+                    "{shown}: {}: expected a receptacle (a string), got {r_text}",
+                    whereto::text::sanitize_snippet(o_text, 80)
+                )
+            };
+            let r = resolve(scene, Kind::Receptacle, r_text).map_err(|e| {
+                anyhow::anyhow!(
+                    "{shown}: {}: {e}",
+                    whereto::text::sanitize_snippet(o_text, 80)
+                )
+            })?;
+            if let Some(k) = truth.iter().position(|&(x, _)| x == o) {
+                bail!(
+                    "{shown}: {} is named twice ('{}' and '{}'); give each object once",
+                    scene.objects[o].id,
+                    whereto::text::sanitize_snippet(&texts[k], 80),
+                    whereto::text::sanitize_snippet(o_text, 80)
+                );
+            }
+            truth.push((o, r));
+            texts.push(o_text.clone());
+        }
     }
     if truth.is_empty() {
         bail!("{shown}: the ground truth names no objects");
     }
+    Ok(truth)
+}
+
+pub fn run(args: &EvalArgs, db: &Path) -> Result<()> {
+    match args.show {
+        Some(fraction) => run_splits(args, db, fraction),
+        None => run_once(args, db),
+    }
+}
+
+/// `--show F --splits K`: K plans, each shown a seeded part of the truth, scored on the
+/// objects that no demonstration showed.
+fn run_splits(args: &EvalArgs, db: &Path, fraction: f64) -> Result<()> {
+    let truth_file = args.truth.display().to_string();
+    let (mut rows, mut right, mut total) = (Vec::new(), 0usize, 0usize);
+    for k in 0..args.splits {
+        let seed = args.split_seed + u64::from(k);
+        let mut held = Vec::new();
+        let (session, _) =
+            args.target
+                .session_with_extra(db, &args.demos, Some(&args.llm), |scene| {
+                    let truth = read_truth(&args.truth, scene)?;
+                    let source = format!("{truth_file} (shown part, split seed {seed})");
+                    let (demo, rest) = Demonstration::split(&truth, fraction, seed, &source)
+                        .with_context(|| {
+                            format!(
+                                "{truth_file}: --show needs a ground truth of two objects or more"
+                            )
+                        })?;
+                    held = rest;
+                    Ok(Some(demo))
+                })?;
+        if args.splits == 1 {
+            for n in &session.notices {
+                eprintln!("note: {}", whereto::text::sanitize(n));
+            }
+        }
+        let scene = session.scene();
+        let merged = Demonstration::merge(&session.demonstrations);
+        let shown = |o: usize| merged.placements.iter().any(|p| p.object == o);
+        held.retain(|&(o, _)| !shown(o));
+        let outcome = session.plan(None)?;
+        let recs = outcome.plan.receptacles(scene);
+        let hits = held.iter().filter(|&&(o, r)| recs[o] == r).count();
+        right += hits;
+        total += held.len();
+        let shown_ids: Vec<&str> = merged
+            .placements
+            .iter()
+            .map(|p| scene.objects[p.object].id.as_str())
+            .collect();
+        let per: Vec<Value> = held
+            .iter()
+            .map(|&(o, r)| json!({"object": scene.objects[o].id, "truth": scene.receptacles[r].id, "plan": scene.receptacles[recs[o]].id, "match": recs[o] == r}))
+            .collect();
+        if !args.json {
+            println!(
+                "split seed {seed}: shown {}; weights {} ({}); {hits} of {} not shown right",
+                shown_ids.join(", "),
+                session.weights(),
+                session.weights_origin.key(),
+                held.len()
+            );
+            for &(o, r) in held.iter().filter(|&&(o, r)| recs[o] != r) {
+                println!(
+                    "  ✗ {:<24} plan {:<24} truth {}",
+                    scene.objects[o].id, scene.receptacles[recs[o]].id, scene.receptacles[r].id
+                );
+            }
+        }
+        rows.push(json!({
+            "seed": seed, "shown": shown_ids, "weights": session.weights().to_json(),
+            "weights_source": session.weights_origin.key(), "held_out": held.len(), "right": hits,
+            "accuracy": (!held.is_empty()).then(|| hits as f64 / held.len() as f64),
+            "per_object": per,
+        }));
+    }
+    let accuracy = (total > 0).then(|| right as f64 / total as f64);
+    if args.json {
+        println!(
+            "{}",
+            whereto::output::json_pretty(&json!({
+                "truth": truth_file, "show": fraction, "splits": rows,
+                "held_out": total, "right": right, "accuracy": accuracy,
+            }))
+        );
+    } else {
+        match accuracy {
+            Some(a) => println!(
+                "over {} split{}: {right} of {total} not shown right (object accuracy {a:.3})",
+                args.splits,
+                if args.splits == 1 { "" } else { "s" }
+            ),
+            None => println!(
+                "nothing was held out: the demonstrations showed every object of the ground truth"
+            ),
+        }
+    }
+    Ok(())
+}
+
+/// One plan against the whole ground truth (and, with demonstrations, on the objects
+/// they did not show).
+fn run_once(args: &EvalArgs, db: &Path) -> Result<()> {
+    let (session, _) = args.target.session_with(db, &args.demos, Some(&args.llm))?;
+    for n in &session.notices {
+        eprintln!("note: {}", whereto::text::sanitize(n));
+    }
+    let scene = session.scene();
+    let truth = read_truth(&args.truth, scene)?;
     let outcome = session.plan(None)?;
     let recs = outcome.plan.receptacles(scene);
     let (accuracy, jaccard) = whereto::report::agreement(&recs, &truth);
+    let shown: Vec<bool> = {
+        let merged = Demonstration::merge(&session.demonstrations);
+        let mut v = vec![false; scene.n_objects()];
+        for p in &merged.placements {
+            v[p.object] = true;
+        }
+        v
+    };
+    let held_out: Vec<(usize, usize)> = truth.iter().copied().filter(|&(o, _)| !shown[o]).collect();
+    let held = (!session.demonstrations.is_empty()).then(|| {
+        let (a, j) = whereto::report::agreement(&recs, &held_out);
+        (held_out.len(), a, j)
+    });
     let missing: Vec<&str> = (0..scene.n_objects())
         .filter(|i| !truth.iter().any(|(o, _)| o == i))
         .map(|i| scene.objects[i].id.as_str())
@@ -59,33 +233,48 @@ pub fn run(args: &EvalArgs, db: &Path) -> Result<()> {
     if args.json {
         let per: Vec<_> = truth
             .iter()
-            .map(|&(o, r)| serde_json::json!({"object": scene.objects[o].id, "truth": scene.receptacles[r].id, "plan": scene.receptacles[recs[o]].id, "match": recs[o] == r}))
+            .map(|&(o, r)| json!({"object": scene.objects[o].id, "truth": scene.receptacles[r].id, "plan": scene.receptacles[recs[o]].id, "match": recs[o] == r, "demonstrated": shown[o]}))
             .collect();
+        let not_demonstrated = match held {
+            Some((k, a, j)) if k > 0 => json!({"objects": k, "accuracy": a, "jaccard": j}),
+            Some(_) => json!({"objects": 0, "accuracy": null, "jaccard": null}),
+            None => Value::Null,
+        };
         println!(
             "{}",
-            whereto::output::json_pretty(&serde_json::json!({
+            whereto::output::json_pretty(&json!({
                 "scene": scene.id, "weights": session.weights().to_json(), "accuracy": accuracy, "jaccard": jaccard,
                 "objects": truth.len(), "not_in_truth": missing, "per_object": per, "reward": outcome.plan.reward,
+                "demonstrated": truth.len() - held_out.len(), "not_demonstrated": not_demonstrated,
             }))
         );
-    } else {
-        for &(o, r) in &truth {
-            let ok = recs[o] == r;
-            println!(
-                "  {} {:<24} plan {:<24} truth {}",
-                if ok { "✓" } else { "✗" },
-                scene.objects[o].id,
-                scene.receptacles[recs[o]].id,
-                scene.receptacles[r].id
-            );
-        }
+        return Ok(());
+    }
+    for &(o, r) in &truth {
         println!(
-            "object accuracy {accuracy:.3}  Jaccard {jaccard:.3}  over {} objects",
-            truth.len()
+            "  {} {:<24} plan {:<24} truth {}{}",
+            if recs[o] == r { "✓" } else { "✗" },
+            scene.objects[o].id,
+            scene.receptacles[recs[o]].id,
+            scene.receptacles[r].id,
+            if shown[o] { "  (demonstrated)" } else { "" }
         );
-        if !missing.is_empty() {
-            println!("note: not in the ground truth: {}", missing.join(", "));
+    }
+    println!(
+        "object accuracy {accuracy:.3}  Jaccard {jaccard:.3}  over {} objects",
+        truth.len()
+    );
+    match held {
+        Some((0, _, _)) => {
+            println!("note: every object of the ground truth was demonstrated: nothing held out")
         }
+        Some((k, a, j)) => {
+            println!("on the {k} not demonstrated: object accuracy {a:.3}  Jaccard {j:.3}")
+        }
+        None => {}
+    }
+    if !missing.is_empty() {
+        println!("note: not in the ground truth: {}", missing.join(", "));
     }
     Ok(())
 }

@@ -26,5 +26,6 @@ pub mod profile;
 pub mod profiles;
 pub mod questionnaire;
 pub mod scene;
+pub mod seeded;
 pub mod situation;
 pub mod text;

@@ -7,7 +7,7 @@
 
 use crate::constructs::{Construct, Weights};
 use rand_chacha::ChaCha8Rng;
-use rand_chacha::rand_core::{Rng, SeedableRng};
+use rand_chacha::rand_core::SeedableRng;
 use sha2::{Digest, Sha256};
 use std::fmt;
 
@@ -169,22 +169,8 @@ pub fn order_for(user: &str, scope: Option<&str>) -> [usize; N_ITEMS] {
     let seed: [u8; 32] = hasher.finalize().into();
     let mut rng = ChaCha8Rng::from_seed(seed);
     let mut order: [usize; N_ITEMS] = std::array::from_fn(|i| i);
-    for i in (1..N_ITEMS).rev() {
-        let j = uniform_below(&mut rng, i as u32 + 1) as usize;
-        order.swap(i, j);
-    }
+    crate::seeded::shuffle(&mut order, &mut rng);
     order
-}
-
-/// Unbiased integer in `0..n` by rejection sampling on 32-bit draws.
-fn uniform_below(rng: &mut ChaCha8Rng, n: u32) -> u32 {
-    let limit = u32::MAX - u32::MAX % n;
-    loop {
-        let x = rng.next_u32();
-        if x < limit {
-            return x % n;
-        }
-    }
 }
 
 /// A (possibly partial) set of answers: item id → 1..=5.

@@ -77,6 +77,24 @@ fn lookup(scene: &Scene, kind: Kind, text: &str) -> Option<usize> {
     })
 }
 
+/// The object or receptacle `text` names in `scene`, as a demonstration names it (its id
+/// or name; see [`lookup`]), else what to say: "no object 'aples' in kitchen; the nearest
+/// are: apples, …".
+pub fn resolve(scene: &Scene, kind: Kind, text: &str) -> Result<usize, String> {
+    lookup(scene, kind, text).ok_or_else(|| {
+        format!(
+            "no {} '{}' in {}; the nearest are: {}",
+            match kind {
+                Kind::Object => "object",
+                Kind::Receptacle => "receptacle",
+            },
+            crate::text::sanitize_snippet(text, 80),
+            scene.id,
+            nearest(scene, kind, text, 3).join(", ")
+        )
+    })
+}
+
 /// Whether a demonstration's `scene` names `scene`: its id or its name, case-insensitive,
 /// or the name's snake_case id ("Laundry corner" for `laundry_corner`).
 fn names_scene(text: &str, scene: &Scene) -> bool {
@@ -154,29 +172,11 @@ impl Demonstration {
                     .ok_or_else(|| err(&field(f), "expected a name or id (a string)".into()))
             };
             let o_text = name("object")?;
-            let object = lookup(scene, Kind::Object, o_text).ok_or_else(|| {
-                err(
-                    &field("object"),
-                    format!(
-                        "no object '{}' in {}; the nearest are: {}",
-                        crate::text::sanitize_snippet(o_text, 80),
-                        scene.id,
-                        nearest(scene, Kind::Object, o_text, 3).join(", ")
-                    ),
-                )
-            })?;
+            let object =
+                resolve(scene, Kind::Object, o_text).map_err(|p| err(&field("object"), p))?;
             let r_text = name("receptacle")?;
-            let receptacle = lookup(scene, Kind::Receptacle, r_text).ok_or_else(|| {
-                err(
-                    &field("receptacle"),
-                    format!(
-                        "no receptacle '{}' in {}; the nearest are: {}",
-                        crate::text::sanitize_snippet(r_text, 80),
-                        scene.id,
-                        nearest(scene, Kind::Receptacle, r_text, 3).join(", ")
-                    ),
-                )
-            })?;
+            let receptacle = resolve(scene, Kind::Receptacle, r_text)
+                .map_err(|p| err(&field("receptacle"), p))?;
             let position = match p.get("position") {
                 None | Some(Value::Null) => None,
                 Some(v) => {
@@ -244,6 +244,49 @@ impl Demonstration {
         serde_json::json!({"scene": scene.id, "placements": placements})
     }
 
+    /// A random part of `arrangement` shown, the rest held out (the study's measure:
+    /// show part of a person's placements, predict the rest): `round(fraction · n)`
+    /// placements, at least one and leaving at least one, chosen by a seeded shuffle that
+    /// is the same on every machine ([`crate::seeded`]). The shown part keeps the
+    /// arrangement's order; `None` for fewer than two placements or a fraction outside
+    /// (0, 1).
+    pub fn split(
+        arrangement: &[(usize, usize)],
+        fraction: f64,
+        seed: u64,
+        source: &str,
+    ) -> Option<(Demonstration, Vec<(usize, usize)>)> {
+        let n = arrangement.len();
+        if n < 2 || !(fraction > 0.0 && fraction < 1.0) {
+            return None;
+        }
+        let k = ((fraction * n as f64).round() as usize).clamp(1, n - 1);
+        let mut order: Vec<usize> = (0..n).collect();
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(seed);
+        crate::seeded::shuffle(&mut order, &mut rng);
+        let mut shown = order[..k].to_vec();
+        shown.sort_unstable();
+        let placements = shown
+            .iter()
+            .map(|&i| Placement {
+                object: arrangement[i].0,
+                receptacle: arrangement[i].1,
+                position: None,
+            })
+            .collect();
+        let held = (0..n)
+            .filter(|i| !shown.contains(i))
+            .map(|i| arrangement[i])
+            .collect();
+        Some((
+            Demonstration {
+                placements,
+                source: source.to_string(),
+            },
+            held,
+        ))
+    }
+
     /// Several demonstrations as one: a later one's placement of an object replaces an
     /// earlier one's.
     pub fn merge(demos: &[Demonstration]) -> Demonstration {
@@ -280,6 +323,48 @@ impl Demonstration {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_split_shows_part_and_holds_out_the_rest_the_same_way_every_time() {
+        let arrangement: Vec<(usize, usize)> = (0..10).map(|o| (o, o % 3)).collect();
+        let (shown, held) = Demonstration::split(&arrangement, 0.5, 3, "t").unwrap();
+        assert_eq!(shown.placements.len(), 5);
+        assert_eq!(held.len(), 5);
+        let mut all: Vec<usize> = shown.placements.iter().map(|p| p.object).collect();
+        all.extend(held.iter().map(|h| h.0));
+        all.sort_unstable();
+        assert_eq!(all, (0..10).collect::<Vec<_>>());
+        for p in &shown.placements {
+            assert_eq!(p.receptacle, p.object % 3);
+        }
+        let again = Demonstration::split(&arrangement, 0.5, 3, "t").unwrap();
+        assert_eq!(again.0, shown);
+        let other = Demonstration::split(&arrangement, 0.5, 4, "t").unwrap();
+        assert_ne!(other.1, held, "another seed, another split");
+        // At least one shown and one held out; nothing to split below two.
+        assert_eq!(
+            Demonstration::split(&arrangement, 0.01, 0, "t")
+                .unwrap()
+                .0
+                .placements
+                .len(),
+            1
+        );
+        assert_eq!(
+            Demonstration::split(&arrangement, 0.99, 0, "t")
+                .unwrap()
+                .1
+                .len(),
+            1
+        );
+        assert!(Demonstration::split(&arrangement[..1], 0.5, 0, "t").is_none());
+        for f in [0.0, 1.0, f64::NAN, -0.5] {
+            assert!(
+                Demonstration::split(&arrangement, f, 0, "t").is_none(),
+                "{f}"
+            );
+        }
+    }
 
     #[test]
     fn names_are_found_by_id_name_spelling_and_without_an_article() {
