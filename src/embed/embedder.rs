@@ -25,41 +25,24 @@ pub trait Embedder {
     }
 }
 
-impl<E: Embedder + ?Sized> Embedder for Box<E> {
-    fn embed(&self, texts: &[&str]) -> Result<Vec<Vec<f32>>, EmbedError> {
-        (**self).embed(texts)
-    }
-    fn model_id(&self) -> &str {
-        (**self).model_id()
-    }
-    fn dimension(&self) -> Option<usize> {
-        (**self).dimension()
-    }
+/// A box, a shared pointer or a reference to a backend is that backend.
+macro_rules! forward_embedder {
+    ($($ptr:ty),*) => {$(
+        impl<E: Embedder + ?Sized> Embedder for $ptr {
+            fn embed(&self, texts: &[&str]) -> Result<Vec<Vec<f32>>, EmbedError> {
+                (**self).embed(texts)
+            }
+            fn model_id(&self) -> &str {
+                (**self).model_id()
+            }
+            fn dimension(&self) -> Option<usize> {
+                (**self).dimension()
+            }
+        }
+    )*};
 }
 
-impl<E: Embedder + ?Sized> Embedder for std::sync::Arc<E> {
-    fn embed(&self, texts: &[&str]) -> Result<Vec<Vec<f32>>, EmbedError> {
-        (**self).embed(texts)
-    }
-    fn model_id(&self) -> &str {
-        (**self).model_id()
-    }
-    fn dimension(&self) -> Option<usize> {
-        (**self).dimension()
-    }
-}
-
-impl<E: Embedder + ?Sized> Embedder for &E {
-    fn embed(&self, texts: &[&str]) -> Result<Vec<Vec<f32>>, EmbedError> {
-        (**self).embed(texts)
-    }
-    fn model_id(&self) -> &str {
-        (**self).model_id()
-    }
-    fn dimension(&self) -> Option<usize> {
-        (**self).dimension()
-    }
-}
+forward_embedder!(Box<E>, std::sync::Arc<E>, &E);
 
 /// How far vectors from this backend can be trusted (see `dialogue::semantic`).
 pub fn vector_kind(e: &dyn Embedder) -> whereto_core::dialogue::VectorKind {

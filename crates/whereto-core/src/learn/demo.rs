@@ -78,8 +78,8 @@ fn lookup(scene: &Scene, kind: Kind, text: &str) -> Option<usize> {
 }
 
 /// The object or receptacle `text` names in `scene`, as a demonstration names it (its id
-/// or name; see [`lookup`]), else what to say: "no object 'aples' in kitchen; the nearest
-/// are: apples, …".
+/// or name, case, spacing, `-` or `_` and a leading article aside), else what to say: "no
+/// object 'aples' in kitchen; the nearest are: apples, …".
 pub fn resolve(scene: &Scene, kind: Kind, text: &str) -> Result<usize, String> {
     lookup(scene, kind, text).ok_or_else(|| {
         format!(
