@@ -14,6 +14,7 @@ pub struct BenchArgs {
     /// Only the synthetic row of N objects (M = N/5; no reference rows).
     #[arg(long, value_name = "N")]
     pub only: Option<usize>,
+    /// Print the table as JSON.
     #[arg(long)]
     pub json: bool,
 }

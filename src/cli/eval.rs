@@ -37,6 +37,7 @@ pub struct EvalArgs {
     /// With --show: the seed of the first split.
     #[arg(long, default_value_t = 0, requires = "show")]
     pub split_seed: u64,
+    /// Print the scores as JSON (every object, the held-out part, each split).
     #[arg(long)]
     pub json: bool,
 }

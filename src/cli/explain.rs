@@ -19,6 +19,7 @@ pub struct ExplainArgs {
     /// Why not this receptacle instead? (id or name)
     #[arg(long)]
     pub versus: Option<String>,
+    /// Print the explanation as JSON (with the weighted differences and the margin).
     #[arg(long)]
     pub json: bool,
     /// A demonstration of the room, as `plan --demo` takes it (repeatable), so that the
