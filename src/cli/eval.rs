@@ -11,6 +11,7 @@ use whereto::dialogue::names::Kind;
 use whereto::learn::Demonstration;
 use whereto::learn::demo::resolve;
 use whereto::scene::Scene;
+use whereto::session::Session;
 
 #[derive(Args, Debug)]
 pub struct EvalArgs {
@@ -104,6 +105,26 @@ fn read_truth(path: &Path, scene: &Scene) -> Result<Vec<(usize, usize)>> {
     Ok(truth)
 }
 
+/// The objects the session's demonstrations show, in their order, and whether each
+/// object of the room is one of them.
+fn demonstrated(session: &Session) -> (Vec<usize>, Vec<bool>) {
+    let order: Vec<usize> = Demonstration::merge(&session.demonstrations)
+        .placements
+        .iter()
+        .map(|p| p.object)
+        .collect();
+    let mut shown = vec![false; session.scene().n_objects()];
+    for &o in &order {
+        shown[o] = true;
+    }
+    (order, shown)
+}
+
+/// One object's row of `--json`: where the truth and the plan (`recs`) put it.
+fn row(scene: &Scene, recs: &[usize], (o, r): (usize, usize)) -> Value {
+    json!({"object": scene.objects[o].id, "truth": scene.receptacles[r].id, "plan": scene.receptacles[recs[o]].id, "match": recs[o] == r})
+}
+
 pub fn run(args: &EvalArgs, db: &Path) -> Result<()> {
     match args.show {
         Some(fraction) => run_splits(args, db, fraction),
@@ -139,23 +160,18 @@ fn run_splits(args: &EvalArgs, db: &Path, fraction: f64) -> Result<()> {
             }
         }
         let scene = session.scene();
-        let merged = Demonstration::merge(&session.demonstrations);
-        let shown = |o: usize| merged.placements.iter().any(|p| p.object == o);
-        held.retain(|&(o, _)| !shown(o));
+        let (order, shown) = demonstrated(&session);
+        held.retain(|&(o, _)| !shown[o]);
         let outcome = session.plan(None)?;
         let recs = outcome.plan.receptacles(scene);
         let hits = held.iter().filter(|&&(o, r)| recs[o] == r).count();
         right += hits;
         total += held.len();
-        let shown_ids: Vec<&str> = merged
-            .placements
+        let shown_ids: Vec<&str> = order
             .iter()
-            .map(|p| scene.objects[p.object].id.as_str())
+            .map(|&o| scene.objects[o].id.as_str())
             .collect();
-        let per: Vec<Value> = held
-            .iter()
-            .map(|&(o, r)| json!({"object": scene.objects[o].id, "truth": scene.receptacles[r].id, "plan": scene.receptacles[recs[o]].id, "match": recs[o] == r}))
-            .collect();
+        let per: Vec<Value> = held.iter().map(|&h| row(scene, &recs, h)).collect();
         if !args.json {
             println!(
                 "split seed {seed}: shown {}; weights {} ({}); {hits} of {} not shown right",
@@ -214,14 +230,7 @@ fn run_once(args: &EvalArgs, db: &Path) -> Result<()> {
     let outcome = session.plan(None)?;
     let recs = outcome.plan.receptacles(scene);
     let (accuracy, jaccard) = whereto::report::agreement(&recs, &truth);
-    let shown: Vec<bool> = {
-        let merged = Demonstration::merge(&session.demonstrations);
-        let mut v = vec![false; scene.n_objects()];
-        for p in &merged.placements {
-            v[p.object] = true;
-        }
-        v
-    };
+    let (_, shown) = demonstrated(&session);
     let held_out: Vec<(usize, usize)> = truth.iter().copied().filter(|&(o, _)| !shown[o]).collect();
     let held = (!session.demonstrations.is_empty()).then(|| {
         let (a, j) = whereto::report::agreement(&recs, &held_out);
@@ -234,7 +243,11 @@ fn run_once(args: &EvalArgs, db: &Path) -> Result<()> {
     if args.json {
         let per: Vec<_> = truth
             .iter()
-            .map(|&(o, r)| json!({"object": scene.objects[o].id, "truth": scene.receptacles[r].id, "plan": scene.receptacles[recs[o]].id, "match": recs[o] == r, "demonstrated": shown[o]}))
+            .map(|&(o, r)| {
+                let mut v = row(scene, &recs, (o, r));
+                v["demonstrated"] = json!(shown[o]);
+                v
+            })
             .collect();
         let not_demonstrated = match held {
             Some((k, a, j)) if k > 0 => json!({"objects": k, "accuracy": a, "jaccard": j}),

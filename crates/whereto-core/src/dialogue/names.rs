@@ -227,7 +227,7 @@ fn score(span: &[String], alias: &[String], head: Option<&str>) -> Option<Score>
 }
 
 /// The (id, name) of every entity of a kind.
-fn entities(scene: &Scene, kind: Kind) -> Vec<(&str, &str)> {
+pub(crate) fn entities(scene: &Scene, kind: Kind) -> Vec<(&str, &str)> {
     match kind {
         Kind::Object => scene
             .objects

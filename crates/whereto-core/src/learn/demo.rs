@@ -4,7 +4,7 @@
 //! receptacles are named by id or by name (case-insensitive), and a name that is not in
 //! the scene is a clear error suggesting the nearest names.
 
-use crate::dialogue::names::{Kind, nearest};
+use crate::dialogue::names::{Kind, entities, nearest};
 use crate::dialogue::semantic::key;
 use crate::scene::Scene;
 use crate::scene::names_only::id_from_name;
@@ -45,18 +45,7 @@ pub const MAX_PLACEMENTS: usize = 5000;
 /// the same without a leading article ("the drawer"). Ids are unique, so each step finds
 /// at most one.
 fn lookup(scene: &Scene, kind: Kind, text: &str) -> Option<usize> {
-    let items: Vec<(&str, &str)> = match kind {
-        Kind::Object => scene
-            .objects
-            .iter()
-            .map(|o| (o.id.as_str(), o.name.as_str()))
-            .collect(),
-        Kind::Receptacle => scene
-            .receptacles
-            .iter()
-            .map(|r| (r.id.as_str(), r.name.as_str()))
-            .collect(),
-    };
+    let items = entities(scene, kind);
     let find = |t: &str| {
         let k = key(t);
         items
