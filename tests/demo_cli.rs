@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{new_user, whereto};
+use common::{new_user, placement, whereto};
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 use whereto::session::{Session, Whose};
@@ -595,12 +595,7 @@ fn a_rule_by_shade_generalises_and_is_cited() {
         "{rule}"
     );
     let placed = |p: &Value, object: &str| -> (String, String) {
-        let x = p["placements"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|x| x["object"] == object)
-            .unwrap_or_else(|| panic!("{object} placed"));
+        let x = placement(p, object);
         (
             x["receptacle"].as_str().unwrap().to_string(),
             x["explanation"].as_str().unwrap().to_string(),
@@ -688,12 +683,7 @@ fn a_person_who_only_demonstrated_plans_with_the_weights_it_implies() {
     let p = lexical(&args);
     assert_eq!(p["weights_source"], "demonstration", "{p}");
     assert_eq!(p["demonstration"]["objects"], 4, "{p}");
-    let navy = p["placements"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|x| x["object"] == "navy_jeans")
-        .expect("navy jeans placed");
+    let navy = placement(&p, "navy_jeans");
     assert_eq!(navy["receptacle"], "closet", "{p}");
     // The profile says where the plans' weights come from.
     let shown_profile = ok(&db, &["profile", "show", "ana"]);
@@ -825,12 +815,7 @@ fn receptacles_named_for_a_shade_count_as_examples() {
     assert_eq!(rule(&named)["coloured_examples"], 3, "{named}");
     let posterior = |p: &Value| rule(p)["posterior"].as_f64().expect("a posterior");
     assert!(posterior(&named) > posterior(&plain), "{named}\n{plain}");
-    let hoodie = named["placements"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|x| x["object"] == "navy_hoodie")
-        .expect("placed");
+    let hoodie = placement(&named, "navy_hoodie");
     assert_eq!(hoodie["receptacle"], "darks_basket", "{hoodie}");
     let why = hoodie["explanation"].as_str().unwrap_or_default();
     assert!(why.contains("the black jeans"), "{why}");

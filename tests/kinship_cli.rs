@@ -75,13 +75,7 @@ fn a_demonstration_generalises_by_kind() {
     let db = dir.path().join("w.db");
     let scene = galley(dir.path());
     let placed = |p: &Value, object: &str| -> (String, String) {
-        let x = p["placements"]
-            .as_array()
-            .expect("placements")
-            .iter()
-            .find(|x| x["object"] == object)
-            .unwrap_or_else(|| panic!("{object} placed in {p}"))
-            .clone();
+        let x = common::placement(p, object);
         (
             x["receptacle"].as_str().unwrap_or_default().to_string(),
             x["explanation"].as_str().unwrap_or_default().to_string(),

@@ -9,6 +9,7 @@
 mod common;
 
 use common::llm::{completion, server, whereto_without_llm_env};
+use common::placement;
 use serde_json::{Value, json};
 use std::path::{Path, PathBuf};
 use wiremock::matchers::{body_string_contains, method};
@@ -217,15 +218,6 @@ fn requests(rt: &tokio::runtime::Runtime, server: &MockServer) -> (usize, usize)
         reqs.iter().filter(|r| has(r, RULES_REQUEST)).count(),
         reqs.iter().filter(|r| has(r, PRIORS_REQUEST)).count(),
     )
-}
-
-fn placement<'a>(plan: &'a Value, object: &str) -> &'a Value {
-    plan["placements"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|p| p["object"] == object)
-        .unwrap_or_else(|| panic!("no placement of {object}: {plan}"))
 }
 
 fn notices(plan: &Value) -> Vec<String> {

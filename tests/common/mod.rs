@@ -132,6 +132,16 @@ pub fn json_lexical(db: &Path, args: &[&str]) -> serde_json::Value {
     serde_json::from_str(&stdout_lexical(db, args)).expect("stdout is JSON")
 }
 
+/// The placement of `object` (an id) in a `plan --json`; it must be there.
+pub fn placement<'a>(plan: &'a serde_json::Value, object: &str) -> &'a serde_json::Value {
+    plan["placements"]
+        .as_array()
+        .expect("placements")
+        .iter()
+        .find(|p| p["object"] == object)
+        .unwrap_or_else(|| panic!("no placement of {object}: {plan}"))
+}
+
 /// Run `whereto --db DB ARGS` with `stdin`: (success, stdout, stderr).
 pub fn run(db: &Path, args: &[&str], stdin: &str) -> (bool, String, String) {
     run_cmd(whereto(db), args, stdin)
