@@ -59,6 +59,7 @@ pub fn scene_with(
         .insert("vectors".into(), serde_json::json!(model));
     let mut scene = from_scene_file(file, source)?;
     scene.commonsense_from_names = names_derived::scored_by_names(&derived);
+    scene.usage_stated = names_derived::usage_stated(&parsed);
     Ok(scene)
 }
 

@@ -352,10 +352,11 @@ impl Session {
             .get_or_insert_with(|| (**self.situation.base()).clone())
             .clone();
         let merged = crate::learn::Demonstration::merge(&self.demonstrations);
+        let stated = self.stated_usage(&population);
         if matches!(
             self.weights_origin,
             WeightsOrigin::Default | WeightsOrigin::Demonstration { .. }
-        ) && let Some(inferred) = crate::learn::infer(&population, &merged)
+        ) && let Some(inferred) = crate::learn::infer(&as_stated(&population, &stated), &merged)
         {
             self.situation.set_weights(inferred.weights);
             self.weights_origin = WeightsOrigin::Demonstration {
@@ -380,8 +381,12 @@ impl Session {
                 )),
             }
         }
-        let (mut scene, mut learned) =
-            crate::learn::personalize(&population, &self.demonstrations, self.similarity.as_ref());
+        let (mut scene, mut learned) = crate::learn::personalize_with(
+            &population,
+            &self.demonstrations,
+            self.similarity.as_ref(),
+            &stated,
+        );
         self.read_rules(&population, &merged, &mut scene, &mut learned, store);
         match self.situation.rebase(scene) {
             Ok(notices) => self.notices.extend(notices),
@@ -390,6 +395,17 @@ impl Session {
                 .push(format!("the demonstration could not be used: {e}")),
         }
         self.learned = Some(learned);
+    }
+
+    /// The usage the person stated ("I use the tea towel every day"), by object index in
+    /// `population`: what the demonstration is read with, and what it does not overrule.
+    fn stated_usage(&self, population: &Scene) -> std::collections::BTreeMap<usize, f64> {
+        self.situation
+            .facts()
+            .usage
+            .iter()
+            .filter_map(|(id, &u)| Some((population.object_index(id)?, u)))
+            .collect()
     }
 
     /// Ask the LLM (when one is set) for the person's rules as `merged` shows them in
@@ -477,7 +493,8 @@ impl Session {
         }
         let population = self.population.as_ref().unwrap_or(self.situation.base());
         let merged = crate::learn::Demonstration::merge(&self.demonstrations);
-        crate::learn::infer(population, &merged)
+        let stated = self.stated_usage(population);
+        crate::learn::infer(&as_stated(population, &stated), &merged)
     }
 
     /// The person's stored demonstrations of the room again (after an undo or a delete
@@ -570,6 +587,22 @@ impl Session {
 /// (in order, each named `stored #ID` plus the person's words). One that no longer
 /// fits — an object or receptacle renamed away — is left out with a notice saying why,
 /// never an error.
+/// `population` with the person's `stated` usage, for inferring their weights (a
+/// usage out of range was refused when it was stated, so it is skipped here).
+fn as_stated<'a>(
+    population: &'a Scene,
+    stated: &std::collections::BTreeMap<usize, f64>,
+) -> std::borrow::Cow<'a, Scene> {
+    if stated.is_empty() {
+        return std::borrow::Cow::Borrowed(population);
+    }
+    let mut scene = population.clone();
+    for (&i, &u) in stated {
+        let _ = scene.set_usage(i, u);
+    }
+    std::borrow::Cow::Owned(scene)
+}
+
 pub fn stored_demonstrations(
     scene: &Scene,
     stored: &[crate::profile::StoredDemo],

@@ -1053,3 +1053,60 @@ fn eval_scores_what_the_demonstration_did_not_show() {
         "{e}"
     );
 }
+
+/// What a demonstration implies about usage ("personal usage where the demonstration
+/// implies it"): learned for the shown objects, until the person says how often they use
+/// one — then their word is kept, and `learn` says so.
+#[test]
+fn a_demonstration_implies_usage_until_the_person_states_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    let demo = write(
+        dir.path(),
+        "k.json",
+        &json!({"scene": "kitchen", "placements": [
+            {"object": "electric kettle", "receptacle": "lower cabinet"},
+            {"object": "reusable shopping bags", "receptacle": "countertop"},
+            {"object": "apples", "receptacle": "fridge interior"}]}),
+    );
+    demo_add(&db, "ann", "kitchen", s(&demo));
+    let provenance = |db: &Path| -> Vec<String> {
+        let v: Value = serde_json::from_str(&ok(
+            db,
+            &["learn", "--user", "ann", "--scene", "kitchen", "--json"],
+        ))
+        .unwrap();
+        v["provenance"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p.as_str().unwrap().to_string())
+            .collect()
+    };
+    let before = provenance(&db);
+    assert!(
+        before
+            .iter()
+            .any(|p| p.starts_with("usage: of 3 shown object(s), from how easy to reach")),
+        "{before:?}"
+    );
+    let out = whereto(&db)
+        .env("WHERETO_EMBED", "lexical")
+        .args(["chat", "--user", "ann", "--scene", "kitchen"])
+        .write_stdin("I use the shopping bags twice a week\nquit\n")
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let after = provenance(&db);
+    assert!(
+        after
+            .iter()
+            .any(|p| p.starts_with("usage: of 2 shown object(s)")
+                && p.ends_with("kept as stated: reusable shopping bags")),
+        "{after:?}"
+    );
+}

@@ -457,3 +457,75 @@ fn commonsense_blended_with_the_persons_examples_says_so() {
         "{text}"
     );
 }
+
+#[test]
+fn a_usage_learned_from_the_demonstration_says_so_and_a_stated_one_is_kept() {
+    // The shopping bags on the countertop and the kettle in the low cabinet: the
+    // demonstration implies the bags are used more than the room assumes and the kettle
+    // less. A habitual explanation of a learned usage says where it comes from.
+    let kitchen = whereto::scenes::load_scene("kitchen").expect("kitchen");
+    let text = r#"{"placements": [
+        {"object": "electric_kettle", "receptacle": "lower_cabinet"},
+        {"object": "reusable_shopping_bags", "receptacle": "countertop"},
+        {"object": "apples", "receptacle": "fridge_interior"}]}"#;
+    let demo = whereto::learn::Demonstration::parse(text, &kitchen, "t").expect("parses");
+    let (learned, info) = whereto::learn::personalize(&kitchen, std::slice::from_ref(&demo), None);
+    let kettle = kitchen.object_index("electric_kettle").expect("kettle");
+    let bags = kitchen
+        .object_index("reusable_shopping_bags")
+        .expect("bags");
+    assert!(learned.usage_learned.contains(&kettle) && learned.usage_learned.contains(&bags));
+    assert!(learned.objects[kettle].usage < kitchen.objects[kettle].usage);
+    assert!(learned.objects[bags].usage > kitchen.objects[bags].usage);
+    assert!(
+        info.provenance
+            .iter()
+            .any(|p| p.starts_with("usage: of 3 shown object(s)")),
+        "{:?}",
+        info.provenance
+    );
+    let w = Weights::new([0.0, 1.0, 0.0, 0.0]).unwrap();
+    let x = whereto::session::Session::new(learned.clone(), w)
+        .plan(None)
+        .expect("plans")
+        .plan
+        .arrangement;
+    let drawers = kitchen.receptacle_index("drawers").expect("drawers");
+    let e =
+        explain_versus(&learned, &w, &x, bags, drawers, &Constraints::default()).expect("explains");
+    assert!(
+        e.text.contains("(going by where you put them)"),
+        "{}",
+        e.text
+    );
+
+    // Stated in so many words, a usage is the person's: the placement does not move it,
+    // and the explanation does not call it learned.
+    let stated = std::collections::BTreeMap::from([(bags, 2.0)]);
+    let (kept, info) = whereto::learn::personalize_with(&kitchen, &[demo], None, &stated);
+    assert!(!kept.usage_learned.contains(&bags));
+    assert_eq!(kept.objects[bags].usage, kitchen.objects[bags].usage);
+    assert!(
+        info.provenance
+            .iter()
+            .any(|p| p.ends_with("kept as stated: reusable shopping bags")),
+        "{:?}",
+        info.provenance
+    );
+    let x = whereto::session::Session::new(kept.clone(), w)
+        .plan(None)
+        .expect("plans")
+        .plan
+        .arrangement;
+    let e =
+        explain_versus(&kept, &w, &x, bags, drawers, &Constraints::default()).expect("explains");
+    assert!(
+        e.text.contains("you use them") && !e.text.contains("going by where you put"),
+        "{}",
+        e.text
+    );
+    // Setting a usage (a fact applied on top) forgets that it was learned.
+    let mut set = learned.clone();
+    set.set_usage(kettle, 21.0).expect("a valid usage");
+    assert!(!set.usage_learned.contains(&kettle));
+}

@@ -93,7 +93,7 @@ fn learn(person: Option<(&Store, &str)>, scene_arg: &str, files: &[PathBuf]) -> 
         Some((store, user)) => Some(store.state(user, Some(&scene.id))?),
         None => None,
     };
-    let (mut demos, left_out) = match &state {
+    let (mut demos, mut left_out) = match &state {
         Some(state) => stored_demonstrations(&scene, &state.demonstrations),
         None => (Vec::new(), Vec::new()),
     };
@@ -122,10 +122,18 @@ fn learn(person: Option<(&Store, &str)>, scene_arg: &str, files: &[PathBuf]) -> 
         .as_ref()
         .and_then(|s| weights_from_answers(s.answers().0).ok());
     let stored = state.as_ref().and_then(|s| s.weights);
-    // A session of the person's (or nobody's), planning nothing: it learns exactly as
-    // `plan --user` (or `plan --demo`) does.
-    let mut session = Session::new(scene, stored.unwrap_or_else(Weights::uniform));
-    session.user = person.map(|(_, user)| user.to_string());
+    // A session of the person's (their facts too: a usage they stated is not overruled
+    // by where they put the thing) or nobody's, planning nothing: it learns exactly as
+    // `plan --user` (or `plan --demo`) does. The weights in force are not replaced by
+    // the learned ones; the report shows both.
+    let mut session = match person {
+        Some((store, user)) => {
+            // Its notices already say which stored demonstrations no longer fit.
+            left_out.clear();
+            Session::for_user(scene, store, user)?
+        }
+        None => Session::new(scene, stored.unwrap_or_else(Weights::uniform)),
+    };
     session.weights_origin = WeightsOrigin::User;
     session.demonstrations = demos;
     session.learn(person.map(|(store, _)| store));

@@ -499,7 +499,15 @@ fn spatial_evidence(cx: &Ctx<'_>) -> String {
 fn habitual_evidence(cx: &Ctx<'_>) -> String {
     let r = &cx.scene.receptacles;
     let (a_here, a_alt) = (r[cx.here].accessibility, r[cx.alt].accessibility);
-    let usage = [("usage", usage_words(cx.scene.objects[cx.object].usage))];
+    let words = usage_words(cx.scene.objects[cx.object].usage);
+    // A usage learned from the demonstration says so: it is an estimate, not the
+    // person's word.
+    let words = if cx.scene.usage_learned.contains(&cx.object) {
+        cx.fill("usage.learned", &[("usage", words)])
+    } else {
+        words
+    };
+    let usage = [("usage", words)];
     if a_here > a_alt {
         let best = r.iter().map(|r| r.accessibility).fold(0.0, f64::max);
         let key = if a_here >= best - 1e-12 {

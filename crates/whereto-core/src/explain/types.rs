@@ -170,6 +170,7 @@ pub const TEMPLATE_KEYS: &[&str] = &[
     "usage.weekly",
     "usage.rarely",
     "usage.never",
+    "usage.learned",
     "but.weight",
     "but.difference",
     "evidence.habitual.away_frequent",

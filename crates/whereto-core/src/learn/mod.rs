@@ -11,13 +11,14 @@ pub mod demo;
 pub mod generalise;
 pub mod housekeep;
 pub mod personal;
+pub mod reach;
 pub mod rules;
 pub mod similarity;
 pub mod weights;
 pub mod wordnet;
 
 pub use demo::{DemoError, Demonstration, Placement};
-pub use personal::{Learned, personalize};
+pub use personal::{Learned, personalize, personalize_with};
 pub use rules::condition_on_rules;
 pub use similarity::Similarity;
 pub use weights::{Inferred, infer};

@@ -14,11 +14,10 @@
 //! - **σ** of an object not shown and a shown one: from the similarity of their
 //!   descriptions ([`crate::scene::names_derived::sigma_from_cosine`]): the larger of that
 //!   and the population's σ (a population repulsion, σ < 0, is kept).
-//! - **α** of a receptacle: where the person put the things they use most — the mean of
-//!   uᵢ/u_max of the objects shown in it (the α that maximises their f2),
-//!   `α = (n_r·α_shown + κ_α·α_population) / (n_r + κ_α)` with κ_α = 2; learned only
-//!   when the shown objects' usages differ (else they say nothing about reach).
-//! - **usage** is not inferred from placements (it would turn round the α estimate).
+//! - **α** of a receptacle and **usage** of a shown object, together ([`super::reach`]):
+//!   where the person put the things they use most, and how often the things they put
+//!   somewhere handy or out of reach seem to be used — f2's two priors, each shrunk
+//!   toward the population's (κ_α = κ_u = 2); a usage the person stated is kept.
 //!
 //! Reasons travel with the learned values (an affinity's reason, an object's spatial
 //! anchor), so explanations cite the demonstration when it decided.
@@ -34,7 +33,7 @@ use std::collections::BTreeMap;
 /// Shrinkage strengths (the population prior counts as this many demonstrations).
 pub const KAPPA_SPATIAL: f64 = 0.5;
 pub const KAPPA_AFFINITY: f64 = 0.5;
-pub const KAPPA_ACCESSIBILITY: f64 = 2.0;
+pub use super::reach::{KAPPA_ACCESSIBILITY, KAPPA_USAGE};
 /// Two shown objects this close on one surface count as together.
 pub const TOGETHER_DISTANCE: f64 = 0.6;
 /// An unshown object gets σ with at most this many shown objects, the most similar.
@@ -66,6 +65,18 @@ pub fn personalize(
     base: &Scene,
     demos: &[Demonstration],
     similarity: Option<&Similarity>,
+) -> (Scene, Learned) {
+    personalize_with(base, demos, similarity, &BTreeMap::new())
+}
+
+/// [`personalize`], with `stated[i]` the usage (uses a week) the person stated for object
+/// i, which a placement does not overrule (the usage of `base` stays the room's: the
+/// person's facts are applied on top of the learned scene, as before).
+pub fn personalize_with(
+    base: &Scene,
+    demos: &[Demonstration],
+    similarity: Option<&Similarity>,
+    stated: &BTreeMap<usize, f64>,
 ) -> (Scene, Learned) {
     let n = base.n_objects();
     let merged = Demonstration::merge(demos);
@@ -195,35 +206,23 @@ pub fn personalize(
         provenance.push(rule.describe());
     }
 
-    // α: where the most-used things went.
-    let umax = base.usage_max();
-    let usages: Vec<f64> = shown_ids.iter().map(|&i| base.objects[i].usage).collect();
-    let informative = umax > 0.0
-        && usages.len() > 1
-        && usages.iter().cloned().fold(f64::INFINITY, f64::min) * 1.5
-            < usages.iter().cloned().fold(0.0, f64::max);
-    if informative {
-        let mut per: BTreeMap<usize, Vec<f64>> = BTreeMap::new();
-        for &i in &shown_ids {
-            if let Some(r) = shown[i] {
-                per.entry(r).or_default().push(base.objects[i].usage / umax);
-            }
-        }
-        for (r, us) in &per {
-            let k = us.len() as f64;
-            let mean = us.iter().sum::<f64>() / k;
-            let pop = base.receptacles[*r].accessibility;
-            scene.receptacles[*r].accessibility = ((k * mean + KAPPA_ACCESSIBILITY * pop)
-                / (k + KAPPA_ACCESSIBILITY))
-                .clamp(0.0, 1.0);
-        }
-        provenance.push(format!(
-            "alpha: of {} receptacle(s), from the usage of what was put there, kappa {KAPPA_ACCESSIBILITY}",
-            per.len()
-        ));
-    } else {
-        provenance.push("alpha: unchanged (the shown objects' usages do not differ)".into());
+    // α and usage (f2's priors): where the most-used things went, and how often the
+    // things put somewhere handy or out of reach seem to be used.
+    let mut stated_usage = stated.clone();
+    for &i in &base.usage_stated {
+        stated_usage.entry(i).or_insert(base.objects[i].usage);
     }
+    let reach = super::reach::learn_reach(base, &shown, &stated_usage);
+    for &(r, alpha) in &reach.accessibility {
+        scene.receptacles[r].accessibility = alpha;
+    }
+    for &(i, u) in &reach.usage {
+        // `u` is finite and >= 0 (a convex blend of valid values), so this cannot fail.
+        if scene.set_usage(i, u).is_ok() {
+            scene.usage_learned.insert(i);
+        }
+    }
+    provenance.extend(reach.provenance);
     (
         scene,
         Learned {

@@ -151,6 +151,17 @@ pub fn derive_with(n: &NamesOnly, e: &Embeddings, housekeep: bool) -> Derived {
     }
 }
 
+/// The objects whose `usage_per_week` the file gives, for
+/// [`crate::scene::Scene::usage_stated`] (indices as in `n`, which are the scene's).
+pub fn usage_stated(n: &NamesOnly) -> std::collections::BTreeSet<usize> {
+    n.objects
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| o.usage_per_week.is_some())
+        .map(|(i, _)| i)
+        .collect()
+}
+
 /// The (object, receptacle) pairs whose derived commonsense is the names' similarity
 /// alone, for [`crate::scene::Scene::commonsense_from_names`] (indices as in `n`, which
 /// are the scene's).

@@ -32,6 +32,12 @@ pub struct Scene {
     /// showed (objects not shown, after a demonstration: `learn::generalise`):
     /// explanations then say "going by your examples and …", not the room's alone.
     pub commonsense_learned: BTreeSet<usize>,
+    /// The objects whose usage the person gave in the scene file itself (a names-only
+    /// room's `usage_per_week`): a demonstration does not overrule it.
+    pub usage_stated: BTreeSet<usize>,
+    /// The objects whose usage was learned from where the person put them
+    /// (`learn::reach`): explanations then say so. Setting a usage forgets it.
+    pub usage_learned: BTreeSet<usize>,
     /// All cells of all surfaces (surface by surface, row by row).
     pub cells: Vec<Cell>,
     /// All placement slots: first one slot per cell (in the order of `cells`), then the
@@ -162,6 +168,7 @@ impl Scene {
             });
         }
         self.objects[object].usage = usage;
+        self.usage_learned.remove(&object);
         Ok(())
     }
 }

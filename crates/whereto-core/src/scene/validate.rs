@@ -598,6 +598,8 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
         commonsense_notes,
         commonsense_from_names: Default::default(),
         commonsense_learned: Default::default(),
+        usage_stated: Default::default(),
+        usage_learned: Default::default(),
         cells,
         slots,
         fits,
