@@ -31,12 +31,35 @@ pub(super) fn open_connection(path: &Path) -> Result<Connection> {
     // Another process may have created the file since the read-only look; look again
     // (reads only) before the first write.
     check_schema(&conn, path)?;
-    conn.pragma_update_and_check(None, "journal_mode", "WAL", |r| r.get::<_, String>(0))?;
+    set_wal(&conn)?;
     conn.pragma_update(None, "foreign_keys", true)?;
     conn.pragma_update(None, "synchronous", "NORMAL")?;
     conn.set_transaction_behavior(TransactionBehavior::Immediate);
     migrate(&mut conn, path)?;
     Ok(conn)
+}
+
+/// Put the database in WAL mode. Switching a new database's journal mode needs an
+/// exclusive lock, and SQLite answers `SQLITE_BUSY` at once, without waiting on the busy
+/// handler, while another process is opening it too (measured: 2 of 30 rounds of nine
+/// processes creating one database failed before this waited). So wait here, as the busy
+/// timeout would: retry with a growing pause until [`BUSY_TIMEOUT`]. Once one process has
+/// switched, the pragma only reads the mode and needs no lock.
+fn set_wal(conn: &Connection) -> Result<()> {
+    let start = std::time::Instant::now();
+    let mut pause = Duration::from_millis(5);
+    loop {
+        match conn.pragma_update_and_check(None, "journal_mode", "WAL", |r| r.get::<_, String>(0)) {
+            Err(e)
+                if e.sqlite_error_code() == Some(rusqlite::ErrorCode::DatabaseBusy)
+                    && start.elapsed() + pause < BUSY_TIMEOUT =>
+            {
+                std::thread::sleep(pause);
+                pause = (pause * 2).min(Duration::from_millis(200));
+            }
+            other => return other.map(|_| ()).map_err(Into::into),
+        }
+    }
 }
 
 /// Open the database at `path` for reading only: nothing is created, migrated or
