@@ -354,6 +354,10 @@ impl ChatDriver {
 
     /// Plan the situation as it is; the event for the conversation.
     fn replan(&mut self, out: &mut Vec<ChatOutput>) -> Event {
+        // A usage the person just stated (or took back) is read into what their
+        // demonstrations taught before the plan is made.
+        self.session
+            .relearn_if_usage_changed(Some(&self.keeper.store));
         // A replan after a change starts from the plan on screen (warm start).
         let previous = self.outcome.as_ref().map(|o| o.plan.arrangement.clone());
         let planned = match self.progress.as_mut() {

@@ -104,6 +104,9 @@ pub struct Session {
     /// The objects' similarity, computed once (the room's names and tags do not change
     /// within a session, so every later [`Session::learn`] reuses it).
     similarity: Option<crate::learn::Similarity>,
+    /// The usage the person had stated when [`Session::learn`] last learned (by object
+    /// index): [`Session::relearn_if_usage_changed`] learns again when it differs.
+    learned_with_usage: Option<std::collections::BTreeMap<usize, f64>>,
 }
 
 /// The notice that shows the person their rules.
@@ -167,6 +170,7 @@ impl Session {
             llm: None,
             population: None,
             similarity: None,
+            learned_with_usage: None,
         }
     }
 
@@ -251,6 +255,7 @@ impl Session {
             llm: None,
             population: None,
             similarity: None,
+            learned_with_usage: None,
         })
     }
 
@@ -381,6 +386,7 @@ impl Session {
                 )),
             }
         }
+        self.learned_with_usage = Some(stated.clone());
         let (mut scene, mut learned) = crate::learn::personalize_with(
             &population,
             &self.demonstrations,
@@ -395,6 +401,43 @@ impl Session {
                 .push(format!("the demonstration could not be used: {e}")),
         }
         self.learned = Some(learned);
+    }
+
+    /// Learn again when the usage the person has stated is not what the last learning
+    /// read ("I use the kettle every day", or its undoing, in the conversation), so that
+    /// what the demonstration says about reach and usage is read with the person's word.
+    /// The weights in force and the notices stay as they are: the conversation owns the
+    /// weights (and "use what you learned" reads the weights learned anew). Whether it
+    /// learned again.
+    pub fn relearn_if_usage_changed(&mut self, store: Option<&Store>) -> bool {
+        let Some(before) = &self.learned_with_usage else {
+            return false;
+        };
+        if self.demonstrations.is_empty() {
+            return false;
+        }
+        let population = self.population.as_ref().unwrap_or(self.situation.base());
+        if &self.stated_usage(population) == before {
+            return false;
+        }
+        let (weights, origin, notices) = (
+            self.weights(),
+            self.weights_origin.clone(),
+            self.notices.clone(),
+        );
+        self.learn(store);
+        self.situation.set_weights(weights);
+        self.weights_origin = origin;
+        // Keep what learning anew had to say, but not the weights it would have set.
+        let fresh: Vec<String> = self
+            .notices
+            .iter()
+            .filter(|n| !notices.contains(n) && !n.starts_with(DEMONSTRATION_WEIGHTS))
+            .cloned()
+            .collect();
+        self.notices = notices;
+        self.notices.extend(fresh);
+        true
     }
 
     /// The usage the person stated ("I use the tea towel every day"), by object index in
@@ -474,6 +517,7 @@ impl Session {
             }
         }
         self.learned = None;
+        self.learned_with_usage = None;
         self.forget_rules();
         if matches!(self.weights_origin, WeightsOrigin::Demonstration { .. }) {
             self.situation.set_weights(Weights::uniform());

@@ -1070,6 +1070,35 @@ fn a_demonstration_implies_usage_until_the_person_states_it() {
             {"object": "apples", "receptacle": "fridge interior"}]}),
     );
     demo_add(&db, "ann", "kitchen", s(&demo));
+    // A session learns again when the person states a usage (as the conversation does
+    // before it replans): the low cabinet's α is then read with the kettle's stated use;
+    // the weights in force stay.
+    {
+        let store = Store::open_read_only(&db).unwrap();
+        let mut session =
+            Session::open("kitchen", Whose::User("ann".into()), Some(&store)).unwrap();
+        let low = session.scene().receptacle_index("lower_cabinet").unwrap();
+        let kettle = session.scene().object_index("electric_kettle").unwrap();
+        let alpha = session.scene().receptacles[low].accessibility;
+        let (weights, used) = (session.weights(), session.scene().objects[kettle].usage);
+        assert!(
+            !session.relearn_if_usage_changed(Some(&store)),
+            "nothing changed"
+        );
+        let said = whereto::profile::Change::UsageSet {
+            object: "electric_kettle".into(),
+            usage: 21.0,
+        };
+        session.situation.apply(&said).unwrap();
+        assert!(session.relearn_if_usage_changed(Some(&store)));
+        assert!(!session.relearn_if_usage_changed(Some(&store)), "once");
+        let scene = session.scene();
+        assert!(scene.receptacles[low].accessibility > alpha, "{alpha}");
+        assert_eq!(scene.objects[kettle].usage, 21.0);
+        assert!(used < 21.0, "the demonstration had implied less: {used}");
+        assert!(!scene.usage_learned.contains(&kettle));
+        assert_eq!(session.weights(), weights);
+    }
     let provenance = |db: &Path| -> Vec<String> {
         let v: Value = serde_json::from_str(&ok(
             db,
