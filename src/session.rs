@@ -627,10 +627,6 @@ impl Session {
     }
 }
 
-/// A person's stored demonstrations of a room, read again against the room as it is now
-/// (in order, each named `stored #ID` plus the person's words). One that no longer
-/// fits — an object or receptacle renamed away — is left out with a notice saying why,
-/// never an error.
 /// `population` with the person's `stated` usage, for inferring their weights (a
 /// usage out of range was refused when it was stated, so it is skipped here).
 fn as_stated<'a>(
@@ -647,6 +643,10 @@ fn as_stated<'a>(
     std::borrow::Cow::Owned(scene)
 }
 
+/// A person's stored demonstrations of a room, read again against the room as it is now
+/// (in order, each named `stored #ID` plus the person's words). One that no longer
+/// fits — an object or receptacle renamed away — is left out with a notice saying why,
+/// never an error.
 pub fn stored_demonstrations(
     scene: &Scene,
     stored: &[crate::profile::StoredDemo],
