@@ -34,6 +34,9 @@ use std::collections::BTreeMap;
 pub const KAPPA_SPATIAL: f64 = 0.5;
 pub const KAPPA_AFFINITY: f64 = 0.5;
 pub use super::reach::{KAPPA_ACCESSIBILITY, KAPPA_USAGE};
+/// A blended v* this close to where the person put the object is that spot (explanations
+/// print distances to a tenth of a metre).
+pub const SAME_SPOT: f64 = 0.05;
 /// Two shown objects this close on one surface count as together.
 pub const TOGETHER_DISTANCE: f64 = 0.6;
 /// An unshown object gets σ with at most this many shown objects, the most similar.
@@ -106,18 +109,23 @@ pub fn personalize_with(
         points[p.object] = Some(point);
         let k = times[p.object] as f64;
         let o = &mut scene.objects[p.object];
-        o.spatial_prior = Some(match base.objects[p.object].spatial_prior {
+        let v = match base.objects[p.object].spatial_prior {
             Some(pop) => (point * k + pop * KAPPA_SPATIAL) / (k + KAPPA_SPATIAL),
             None => point,
+        };
+        o.spatial_prior = Some(v);
+        let (it, its) = if crate::explain::is_plural(&base.objects[p.object]) {
+            ("them", "their")
+        } else {
+            ("it", "its")
+        };
+        // Explanations measure from v*: call it where the person put the thing only
+        // when it is (to the centimetres shown), else say what the blend is.
+        o.spatial_anchor = Some(if (v - point).norm() < SAME_SPOT {
+            format!("spot where you put {it}")
+        } else {
+            format!("spot between where you put {it} and {its} usual one")
         });
-        o.spatial_anchor = Some(format!(
-            "spot where you put {}",
-            if crate::explain::is_plural(&base.objects[p.object]) {
-                "them"
-            } else {
-                "it"
-            }
-        ));
     }
     if !unfit.is_empty() {
         provenance.push(format!(
@@ -238,6 +246,42 @@ pub fn personalize_with(
 mod tests {
     use super::*;
     use crate::scene::{from_scene_file, synthetic::synthetic};
+
+    #[test]
+    fn the_spot_where_you_put_it_is_named_so_only_when_v_star_is_that_spot() {
+        let base = crate::scene::loaded_reference("kitchen");
+        let kettle = base.object_index("electric_kettle").expect("kettle");
+        let cutlery = base.object_index("cutlery").expect("cutlery");
+        let drawers = base.receptacle_index("drawers").expect("drawers");
+        // The cutlery shown at a point of the drawers, and its population v* moved there
+        // too: v* is that point. The kettle in the low cabinet, far from where most
+        // people use it: v* is a blend, and says so.
+        let point = receptacle_point(&base, cutlery, drawers).expect("fits");
+        let mut room = base.clone();
+        room.objects[cutlery].spatial_prior = Some(point);
+        let text = format!(
+            r#"{{"placements": [
+                {{"object": "cutlery", "receptacle": "drawers", "position": [{}, {}, {}]}},
+                {{"object": "electric_kettle", "receptacle": "lower_cabinet"}}]}}"#,
+            point.x, point.y, point.z
+        );
+        let demo = Demonstration::parse(&text, &room, "t").expect("parses");
+        let (scene, _) = personalize(&room, &[demo], None);
+        let anchor = |i: usize| scene.objects[i].spatial_anchor.clone().unwrap_or_default();
+        assert_eq!(anchor(cutlery), "spot where you put it");
+        assert_eq!(
+            anchor(kettle),
+            "spot between where you put it and its usual one"
+        );
+        let v = scene.objects[kettle].spatial_prior.expect("a v*");
+        let shown = receptacle_point(
+            &room,
+            kettle,
+            room.receptacle_index("lower_cabinet").expect("low"),
+        )
+        .expect("fits");
+        assert!((v - shown).norm() >= SAME_SPOT);
+    }
 
     #[test]
     fn an_unshown_object_is_tied_to_its_nearest_shown_objects_only() {
