@@ -1139,3 +1139,56 @@ fn a_demonstration_implies_usage_until_the_person_states_it() {
         "{after:?}"
     );
 }
+
+/// What the person showed is planned where they showed it, even against what most
+/// people expect (the kettle in the low cabinet), and the explanation says why.
+#[test]
+fn the_objects_shown_are_planned_where_they_were_shown() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    let demo = write(
+        dir.path(),
+        "k.json",
+        &json!({"scene": "kitchen", "placements": [
+            {"object": "electric kettle", "receptacle": "lower cabinet"},
+            {"object": "reusable shopping bags", "receptacle": "countertop"},
+            {"object": "apples", "receptacle": "fridge interior"}]}),
+    );
+    let v: Value = serde_json::from_str(&ok(
+        &db,
+        &[
+            "eval",
+            "--scene",
+            "kitchen",
+            "--truth",
+            s(&demo),
+            "--demo",
+            s(&demo),
+            "--json",
+        ],
+    ))
+    .unwrap();
+    let rows = v["per_object"].as_array().unwrap();
+    assert_eq!(rows.len(), 3);
+    for row in rows {
+        assert_eq!(row["demonstrated"], true, "{row}");
+        assert_eq!(row["match"], true, "{row}");
+    }
+    let out = ok(
+        &db,
+        &[
+            "explain",
+            "--scene",
+            "kitchen",
+            "--demo",
+            s(&demo),
+            "--object",
+            "electric_kettle",
+        ],
+    );
+    assert!(
+        out.contains("Electric kettle → lower cabinet, mainly for commonsense appropriateness: this is where you put it."),
+        "{out}"
+    );
+    assert!(!db.exists(), "nothing stored");
+}

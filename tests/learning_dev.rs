@@ -5,7 +5,8 @@
 //! demonstration:
 //!
 //! 1. personal arrangements of the two reference scenes (`tests/learning/personas.json`,
-//!    written for this set): several seeded half/half splits per person;
+//!    written for this set): several seeded half/half splits per person; and how many of
+//!    the shown objects the plan puts where the person showed them;
 //! 2. few-example sorting rooms given as names-only scenes: with receptacle names that
 //!    tell the rule (`tests/learning/sorting.json`: "paper bin", "shoe rack") and with
 //!    plain ones that do not (`tests/learning/sorting_generic.json`: "drawer", "left
@@ -177,10 +178,12 @@ fn map_of(v: &Value) -> BTreeMap<String, String> {
         .collect()
 }
 
-fn personas() -> (Tally, Tally) {
+/// The personas: (hidden objects with the demonstration, hidden without, shown objects
+/// planned where they were shown).
+fn personas() -> (Tally, Tally, Tally) {
     let text = std::fs::read_to_string("tests/learning/personas.json").expect("personas.json");
     let data: Value = serde_json::from_str(&text).expect("personas.json is JSON");
-    let (mut with, mut without) = (Tally::default(), Tally::default());
+    let (mut with, mut without, mut kept) = (Tally::default(), Tally::default(), Tally::default());
     println!("\n  personal arrangements ({SPLITS} half/half splits each): with / without");
     for room in ["kitchen", "living_room"] {
         let scene = whereto::scenes::load_scene(room).expect("a reference scene");
@@ -206,6 +209,7 @@ fn personas() -> (Tally, Tally) {
                 }
                 show_detail(&scene, &p, &hidden, &how);
                 w.add(score(&scene, &p, &hidden));
+                kept.add(score(&scene, &p, &shown));
                 wo.add(score(&scene, &baseline, &hidden));
             }
             println!(
@@ -224,7 +228,11 @@ fn personas() -> (Tally, Tally) {
         without.rate(),
         with.total
     );
-    (with, without)
+    println!(
+        "    shown objects planned where they were shown: {} of {}",
+        kept.right, kept.total
+    );
+    (with, without, kept)
 }
 
 fn names_scene(v: &Value, housekeep: bool) -> Scene {
@@ -358,7 +366,7 @@ fn housekeep() -> Option<[Tally; 4]> {
 fn development_set() {
     let model = local_model();
     println!("\n  sentence embeddings: {}", backend());
-    let (p_with, p_without) = personas();
+    let (p_with, p_without, p_kept) = personas();
     let (s_with, s_without) = sorting("sorting.json", "names-only, telling names");
     let (g_with, g_without) = sorting("sorting_generic.json", "names-only, plain names");
     let hk = housekeep();
@@ -390,6 +398,13 @@ fn development_set() {
             t[3].rate()
         );
     }
+    // What the person showed is planned where they showed it (a few may not fit beside
+    // the rest: a persona puts more on the side table than it holds).
+    assert!(
+        p_kept.rate() >= 0.9,
+        "personas: shown objects planned where shown {:.3}",
+        p_kept.rate()
+    );
     // Floors well below the figures measured with each backend (the lexical sorting
     // floors sit above what it reached before the kinship of names in WordNet: 0.410
     // and 0.592).

@@ -474,18 +474,35 @@ mod tests {
     }
 
     #[test]
-    fn shown_objects_keep_their_own_commonsense() {
+    fn a_shown_object_belongs_where_it_was_put_shrunk_toward_the_room() {
+        // The bananas shown in the drawers: for them the drawers are where they belong,
+        // (n·1 + κ_c·c)/(n + κ_c), and every other place keeps κ_c/(n + κ_c) of its
+        // score; the reason is the person's.
         let base = kitchen();
         let (bananas, _) = idx(&base, "bananas");
+        let (_, drawers) = idx(&base, "drawers");
         let demo = bananas_in_the_drawers(&base);
         let sim = only_alike(base.n_objects(), 0, 1, 0.0);
         let (scene, _) = personalize(&base, &[demo], Some(&sim));
+        let k = KAPPA_COMMONSENSE;
         for r in 0..base.n_receptacles() {
-            assert_eq!(
-                scene.commonsense_score(bananas, r),
-                base.commonsense_score(bananas, r)
+            let c = base.commonsense_score(bananas, r);
+            let mine = if r == drawers { 1.0 } else { 0.0 };
+            let want = (mine + k * c) / (1.0 + k);
+            assert!(
+                (scene.commonsense_score(bananas, r) - want).abs() < 1e-12,
+                "{r}"
             );
         }
+        assert_eq!(best(&scene, bananas), drawers);
+        assert_eq!(
+            scene
+                .commonsense_notes
+                .get(&(bananas, drawers))
+                .map(String::as_str),
+            Some("this is where you put them")
+        );
+        assert!(scene.commonsense_learned.contains(&bananas));
     }
 
     #[test]

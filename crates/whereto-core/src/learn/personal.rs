@@ -8,6 +8,9 @@
 //!   the receptacle's slots that fit it), `v* = (n·v_shown + κ_v·v_population) / (n + κ_v)`
 //!   with n the number of demonstrations placing it and κ_v = 0.5; an object with no
 //!   population prior takes the shown one.
+//! - **commonsense c** of a shown object: where the person put it is, for them, where it
+//!   belongs, `c' = (n·[r = shown] + κ_c·c) / (n + κ_c)` with κ_c = 0.5 (the reason: "this
+//!   is where you put it"), so that what was shown is planned there.
 //! - **σ** of two shown objects: co-location (the same receptacle: 1, the same surface
 //!   within 0.6 m: 1, the same receptacle elsewhere: 0.7; apart: no evidence),
 //!   `σ = (m·σ_shown + κ_σ·σ_population) / (m + κ_σ)` with κ_σ = 0.5.
@@ -141,6 +144,33 @@ pub fn personalize_with(
     provenance.push(format!(
         "v*: where {} shown object(s) were put, shrunk to the population prior with kappa {KAPPA_SPATIAL}",
         points.iter().flatten().count()
+    ));
+
+    // f4 of the shown objects: where the person put a thing is, for them, where it
+    // belongs, shrunk toward the room's score as every prior is:
+    // c' = (n·[r = shown] + κ_c·c) / (n + κ_c).
+    let kappa_c = super::generalise::KAPPA_COMMONSENSE;
+    for p in &merged.placements {
+        let k = times[p.object].max(1) as f64;
+        for r in 0..base.n_receptacles() {
+            let mine = if r == p.receptacle { 1.0 } else { 0.0 };
+            let c = base.commonsense_score(p.object, r);
+            scene.set_commonsense(p.object, r, (k * mine + kappa_c * c) / (k + kappa_c));
+        }
+        let it = if crate::explain::is_plural(&base.objects[p.object]) {
+            "them"
+        } else {
+            "it"
+        };
+        scene.commonsense_notes.insert(
+            (p.object, p.receptacle),
+            format!("this is where you put {it}"),
+        );
+        scene.commonsense_learned.insert(p.object);
+    }
+    provenance.push(format!(
+        "commonsense of {} shown object(s): shrunk toward where each was put, kappa {kappa_c}",
+        merged.placements.len()
     ));
 
     // σ: co-location of shown pairs, similarity of unshown to shown.
