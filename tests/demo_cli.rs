@@ -1054,6 +1054,19 @@ fn eval_scores_what_the_demonstration_did_not_show() {
     );
 }
 
+/// A kitchen demonstration against what most people expect: the kettle in the low
+/// cabinet, the shopping bags on the countertop (and the apples in the fridge).
+fn kettle_in_the_low_cabinet(dir: &Path) -> PathBuf {
+    write(
+        dir,
+        "k.json",
+        &json!({"scene": "kitchen", "placements": [
+            {"object": "electric kettle", "receptacle": "lower cabinet"},
+            {"object": "reusable shopping bags", "receptacle": "countertop"},
+            {"object": "apples", "receptacle": "fridge interior"}]}),
+    )
+}
+
 /// What a demonstration implies about usage ("personal usage where the demonstration
 /// implies it"): learned for the shown objects, until the person says how often they use
 /// one — then their word is kept, and `learn` says so.
@@ -1061,14 +1074,7 @@ fn eval_scores_what_the_demonstration_did_not_show() {
 fn a_demonstration_implies_usage_until_the_person_states_it() {
     let dir = tempfile::tempdir().unwrap();
     let db = dir.path().join("w.db");
-    let demo = write(
-        dir.path(),
-        "k.json",
-        &json!({"scene": "kitchen", "placements": [
-            {"object": "electric kettle", "receptacle": "lower cabinet"},
-            {"object": "reusable shopping bags", "receptacle": "countertop"},
-            {"object": "apples", "receptacle": "fridge interior"}]}),
-    );
+    let demo = kettle_in_the_low_cabinet(dir.path());
     demo_add(&db, "ann", "kitchen", s(&demo));
     // A session learns again when the person states a usage (as the conversation does
     // before it replans): the low cabinet's α is then read with the kettle's stated use;
@@ -1119,17 +1125,12 @@ fn a_demonstration_implies_usage_until_the_person_states_it() {
             .any(|p| p.starts_with("usage: of 3 shown object(s), from how easy to reach")),
         "{before:?}"
     );
-    let out = whereto(&db)
-        .env("WHERETO_EMBED", "lexical")
-        .args(["chat", "--user", "ann", "--scene", "kitchen"])
-        .write_stdin("I use the shopping bags twice a week\nquit\n")
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let (success, _, err) = common::run_lexical(
+        &db,
+        &["chat", "--user", "ann", "--scene", "kitchen"],
+        "I use the shopping bags twice a week\nquit\n",
     );
+    assert!(success, "{err}");
     let after = provenance(&db);
     assert!(
         after
@@ -1146,14 +1147,7 @@ fn a_demonstration_implies_usage_until_the_person_states_it() {
 fn the_objects_shown_are_planned_where_they_were_shown() {
     let dir = tempfile::tempdir().unwrap();
     let db = dir.path().join("w.db");
-    let demo = write(
-        dir.path(),
-        "k.json",
-        &json!({"scene": "kitchen", "placements": [
-            {"object": "electric kettle", "receptacle": "lower cabinet"},
-            {"object": "reusable shopping bags", "receptacle": "countertop"},
-            {"object": "apples", "receptacle": "fridge interior"}]}),
-    );
+    let demo = kettle_in_the_low_cabinet(dir.path());
     let v: Value = serde_json::from_str(&ok(
         &db,
         &[

@@ -156,14 +156,21 @@ mod tests {
         )
     }
 
+    /// `shown` with each (object, receptacle) of `pairs` shown.
+    fn shown_as(scene: &Scene, pairs: &[(usize, usize)]) -> Vec<Option<usize>> {
+        let mut shown = vec![None; scene.n_objects()];
+        for &(o, r) in pairs {
+            shown[o] = Some(r);
+        }
+        shown
+    }
+
     #[test]
     fn the_kettle_in_the_low_cabinet_is_used_less_and_the_cabinet_is_handier() {
         let base = kitchen();
         let (kettle, low) = ix(&base, "electric_kettle", "lower_cabinet");
         let (bags, counter) = ix(&base, "reusable_shopping_bags", "countertop");
-        let mut shown = vec![None; base.n_objects()];
-        shown[kettle] = Some(low);
-        shown[bags] = Some(counter);
+        let shown = shown_as(&base, &[(kettle, low), (bags, counter)]);
         let reach = learn_reach(&base, &shown, &BTreeMap::new());
         let u = |i: usize| reach.usage.iter().find(|x| x.0 == i).map(|x| x.1);
         let a = |r: usize| reach.accessibility.iter().find(|x| x.0 == r).map(|x| x.1);
@@ -207,9 +214,7 @@ mod tests {
         let base = kitchen();
         let (kettle, low) = ix(&base, "electric_kettle", "lower_cabinet");
         let (cutlery, counter) = ix(&base, "cutlery", "countertop");
-        let mut shown = vec![None; base.n_objects()];
-        shown[kettle] = Some(low);
-        shown[cutlery] = Some(counter);
+        let mut shown = shown_as(&base, &[(kettle, low), (cutlery, counter)]);
         // Kettle and cutlery are both used 21 times a week: α is not learned.
         let reach = learn_reach(&base, &shown, &BTreeMap::new());
         assert!(reach.accessibility.is_empty(), "{reach:?}");
