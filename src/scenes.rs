@@ -60,6 +60,7 @@ pub fn scene_with(
     let mut scene = from_scene_file(file, source)?;
     scene.commonsense_from_names = names_derived::scored_by_names(&derived);
     scene.usage_stated = names_derived::usage_stated(&parsed);
+    scene.accessibility_unknown = names_derived::accessibility_unknown(&parsed);
     Ok(scene)
 }
 

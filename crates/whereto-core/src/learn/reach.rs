@@ -24,8 +24,10 @@
 //!
 //! Each side learns only where the placements can tell: α when the shown objects' usages
 //! differ by at least [`USAGE_RATIO`] (things used alike say nothing about reach), usage
-//! when the receptacles they went to differ in α⁰ by at least [`REACH_SPREAD`] (in a
-//! names-only room without heights every α is the neutral 0.5, so nothing is learned).
+//! when the receptacles they went to differ in α⁰ by at least [`REACH_SPREAD`]. A
+//! names-only receptacle without a height has a placeholder α (the neutral 0.5,
+//! [`Scene::accessibility_unknown`]): what was put there says nothing of its usage, and
+//! it does not count toward that spread (its α is still learned from the usage).
 
 use crate::scene::Scene;
 use std::collections::BTreeMap;
@@ -76,14 +78,20 @@ pub fn learn_reach(base: &Scene, shown: &[Option<usize>], stated: &BTreeMap<usiz
         })
     };
     let (u_lo, u_hi) = spread(&mut shown_ids.iter().map(|&(i, _)| usage[i]));
+    // A placeholder α (a names-only receptacle without a height) says nothing of usage.
+    let known = |r: usize| !base.accessibility_unknown.contains(&r);
     let (a_lo, a_hi) = spread(
         &mut shown_ids
             .iter()
+            .filter(|&&(_, r)| known(r))
             .map(|&(_, r)| base.receptacles[r].accessibility),
     );
     let learn_alpha = u_lo * USAGE_RATIO < u_hi;
     let learn_usage = a_hi - a_lo >= REACH_SPREAD;
-    let free = |i: usize| learn_usage && !stated.contains_key(&i);
+    let in_known: BTreeMap<usize, bool> = shown_ids.iter().map(|&(i, r)| (i, known(r))).collect();
+    let free = |i: usize| {
+        learn_usage && in_known.get(&i).copied().unwrap_or(false) && !stated.contains_key(&i)
+    };
     let c = KAPPA_USAGE / (1.0 + KAPPA_USAGE);
     let mut per: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
     for &(i, r) in &shown_ids {
@@ -109,7 +117,7 @@ pub fn learn_reach(base: &Scene, shown: &[Option<usize>], stated: &BTreeMap<usiz
             if free(i) {
                 let x = (alpha + KAPPA_USAGE * usage[i] / umax) / (1.0 + KAPPA_USAGE);
                 out.usage.push((i, (x * umax).max(0.0)));
-            } else if learn_usage {
+            } else if learn_usage && stated.contains_key(&i) {
                 kept.push(base.objects[i].name.clone());
             }
         }
@@ -207,6 +215,31 @@ mod tests {
                 assert!(at(v) > at(best), "coordinate {k} by {d}");
             }
         }
+    }
+
+    #[test]
+    fn a_placeholder_reach_says_nothing_of_usage() {
+        // The low cabinet's α marked a placeholder (as a names-only receptacle without a
+        // height): the kettle put there keeps its usage; the bags and the cleaner, put in
+        // places of known and different reach, learn theirs.
+        let mut base = kitchen();
+        let (kettle, low) = ix(&base, "electric_kettle", "lower_cabinet");
+        let (bags, counter) = ix(&base, "reusable_shopping_bags", "countertop");
+        let (cleaner, upper) = ix(&base, "surface_cleaner_bottle", "upper_cupboards");
+        base.accessibility_unknown.insert(low);
+        let shown = shown_as(&base, &[(kettle, low), (bags, counter), (cleaner, upper)]);
+        let reach = learn_reach(&base, &shown, &BTreeMap::new());
+        let learned: Vec<usize> = reach.usage.iter().map(|x| x.0).collect();
+        assert_eq!(learned, [bags, cleaner], "{reach:?}");
+        // α, the other way round, is learned for the placeholder too.
+        assert!(reach.accessibility.iter().any(|x| x.0 == low), "{reach:?}");
+        // With only the placeholder and one known place, the reach does not spread.
+        let shown = shown_as(&base, &[(kettle, low), (bags, counter)]);
+        assert!(
+            learn_reach(&base, &shown, &BTreeMap::new())
+                .usage
+                .is_empty()
+        );
     }
 
     #[test]

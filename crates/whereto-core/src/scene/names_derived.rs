@@ -162,6 +162,16 @@ pub fn usage_stated(n: &NamesOnly) -> std::collections::BTreeSet<usize> {
         .collect()
 }
 
+/// The receptacles without a `height_m`, for [`crate::scene::Scene::accessibility_unknown`].
+pub fn accessibility_unknown(n: &NamesOnly) -> std::collections::BTreeSet<usize> {
+    n.receptacles
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r.height_m.is_none())
+        .map(|(i, _)| i)
+        .collect()
+}
+
 /// The (object, receptacle) pairs whose derived commonsense is the names' similarity
 /// alone, for [`crate::scene::Scene::commonsense_from_names`] (indices as in `n`, which
 /// are the scene's).

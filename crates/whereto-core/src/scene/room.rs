@@ -38,6 +38,10 @@ pub struct Scene {
     /// The objects whose usage was learned from where the person put them
     /// (`learn::reach`): explanations then say so. Setting a usage forgets it.
     pub usage_learned: BTreeSet<usize>,
+    /// The receptacles whose accessibility is a placeholder, not a measure (a names-only
+    /// room's receptacle without `height_m`: the neutral 0.5): where something was put
+    /// there says nothing about how often it is used.
+    pub accessibility_unknown: BTreeSet<usize>,
     /// All cells of all surfaces (surface by surface, row by row).
     pub cells: Vec<Cell>,
     /// All placement slots: first one slot per cell (in the order of `cells`), then the

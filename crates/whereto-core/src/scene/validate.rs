@@ -600,6 +600,7 @@ fn validate(file: SceneFile, source: &str) -> Result<Scene, SceneError> {
         commonsense_learned: Default::default(),
         usage_stated: Default::default(),
         usage_learned: Default::default(),
+        accessibility_unknown: Default::default(),
         cells,
         slots,
         fits,
