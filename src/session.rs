@@ -361,7 +361,8 @@ impl Session {
         if matches!(
             self.weights_origin,
             WeightsOrigin::Default | WeightsOrigin::Demonstration { .. }
-        ) && let Some(inferred) = crate::learn::infer(&as_stated(&population, &stated), &merged)
+        ) && let Some(inferred) =
+            crate::learn::infer(&self.with_stated_usage(&population), &merged)
         {
             self.situation.set_weights(inferred.weights);
             self.weights_origin = WeightsOrigin::Demonstration {
@@ -451,6 +452,20 @@ impl Session {
             .collect()
     }
 
+    /// `population` with the usage the person stated, for inferring their weights
+    /// ([`Scene::with_usage`], as the situation applies it; a usage that could not be
+    /// applied was refused when it was stated).
+    fn with_stated_usage<'a>(&self, population: &'a Scene) -> std::borrow::Cow<'a, Scene> {
+        let usage = &self.situation.facts().usage;
+        if usage.is_empty() {
+            return std::borrow::Cow::Borrowed(population);
+        }
+        match population.with_usage(usage) {
+            Ok((scene, _)) => std::borrow::Cow::Owned(scene),
+            Err(_) => std::borrow::Cow::Borrowed(population),
+        }
+    }
+
     /// Ask the LLM (when one is set) for the person's rules as `merged` shows them in
     /// `population`, and condition the commonsense of the objects not shown in `scene` on
     /// the receptacles the rules imply. Every problem is a notice; the previous reading's
@@ -537,8 +552,7 @@ impl Session {
         }
         let population = self.population.as_ref().unwrap_or(self.situation.base());
         let merged = crate::learn::Demonstration::merge(&self.demonstrations);
-        let stated = self.stated_usage(population);
-        crate::learn::infer(&as_stated(population, &stated), &merged)
+        crate::learn::infer(&self.with_stated_usage(population), &merged)
     }
 
     /// The person's stored demonstrations of the room again (after an undo or a delete
@@ -625,22 +639,6 @@ impl Session {
             explanations,
         })
     }
-}
-
-/// `population` with the person's `stated` usage, for inferring their weights (a
-/// usage out of range was refused when it was stated, so it is skipped here).
-fn as_stated<'a>(
-    population: &'a Scene,
-    stated: &std::collections::BTreeMap<usize, f64>,
-) -> std::borrow::Cow<'a, Scene> {
-    if stated.is_empty() {
-        return std::borrow::Cow::Borrowed(population);
-    }
-    let mut scene = population.clone();
-    for (&i, &u) in stated {
-        let _ = scene.set_usage(i, u);
-    }
-    std::borrow::Cow::Owned(scene)
 }
 
 /// A person's stored demonstrations of a room, read again against the room as it is now

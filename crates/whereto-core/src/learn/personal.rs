@@ -117,11 +117,7 @@ pub fn personalize_with(
             None => point,
         };
         o.spatial_prior = Some(v);
-        let (it, its) = if crate::explain::is_plural(&base.objects[p.object]) {
-            ("them", "their")
-        } else {
-            ("it", "its")
-        };
+        let (it, its) = pronouns(&base.objects[p.object]);
         // Explanations measure from v*: call it where the person put the thing only
         // when it is (to the centimetres shown), else say what the blend is.
         o.spatial_anchor = Some(if (v - point).norm() < SAME_SPOT {
@@ -157,11 +153,7 @@ pub fn personalize_with(
             let c = base.commonsense_score(p.object, r);
             scene.set_commonsense(p.object, r, (k * mine + kappa_c * c) / (k + kappa_c));
         }
-        let it = if crate::explain::is_plural(&base.objects[p.object]) {
-            "them"
-        } else {
-            "it"
-        };
+        let (it, _) = pronouns(&base.objects[p.object]);
         scene.commonsense_notes.insert(
             (p.object, p.receptacle),
             format!("this is where you put {it}"),
@@ -270,6 +262,15 @@ pub fn personalize_with(
             colour,
         },
     )
+}
+
+/// "it"/"its", or "them"/"their" for a plural object, for the reasons written here.
+fn pronouns(o: &crate::scene::Object) -> (&'static str, &'static str) {
+    if crate::explain::is_plural(o) {
+        ("them", "their")
+    } else {
+        ("it", "its")
+    }
 }
 
 #[cfg(test)]

@@ -88,10 +88,8 @@ pub fn learn_reach(base: &Scene, shown: &[Option<usize>], stated: &BTreeMap<usiz
     );
     let learn_alpha = u_lo * USAGE_RATIO < u_hi;
     let learn_usage = a_hi - a_lo >= REACH_SPREAD;
-    let in_known: BTreeMap<usize, bool> = shown_ids.iter().map(|&(i, r)| (i, known(r))).collect();
-    let free = |i: usize| {
-        learn_usage && in_known.get(&i).copied().unwrap_or(false) && !stated.contains_key(&i)
-    };
+    // Object i, shown in r, learns its usage.
+    let free = |i: usize, r: usize| learn_usage && known(r) && !stated.contains_key(&i);
     let c = KAPPA_USAGE / (1.0 + KAPPA_USAGE);
     let mut per: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
     for &(i, r) in &shown_ids {
@@ -103,7 +101,7 @@ pub fn learn_reach(base: &Scene, shown: &[Option<usize>], stated: &BTreeMap<usiz
         let alpha = if learn_alpha {
             let (mut num, mut den) = (KAPPA_ACCESSIBILITY * a0, KAPPA_ACCESSIBILITY);
             for &i in objects {
-                let w = if free(i) { c } else { 1.0 };
+                let w = if free(i, r) { c } else { 1.0 };
                 num += w * usage[i] / umax;
                 den += w;
             }
@@ -114,7 +112,7 @@ pub fn learn_reach(base: &Scene, shown: &[Option<usize>], stated: &BTreeMap<usiz
             a0
         };
         for &i in objects {
-            if free(i) {
+            if free(i, r) {
                 let x = (alpha + KAPPA_USAGE * usage[i] / umax) / (1.0 + KAPPA_USAGE);
                 out.usage.push((i, (x * umax).max(0.0)));
             } else if learn_usage && stated.contains_key(&i) {
