@@ -5,8 +5,6 @@ mod common;
 
 use assert_cmd::Command;
 use common::llm::*;
-use std::io::{Read, Write};
-use std::net::TcpListener;
 use std::time::{Duration, Instant};
 use whereto::llm::{ChatBackend, ChatMessage, ChatRequest, HttpBackend, LlmError, Problem};
 use wiremock::matchers::method;
@@ -20,34 +18,6 @@ fn whereto(home: &std::path::Path) -> Command {
     c.env("XDG_DATA_HOME", home);
     c.env("XDG_STATE_HOME", home);
     c
-}
-
-/// A server that answers every request with headers at once and then one body byte per
-/// `every`, forever (until the client goes away).
-fn drip_server(every: Duration) -> String {
-    let listener = TcpListener::bind("127.0.0.1:0").unwrap();
-    let addr = listener.local_addr().unwrap();
-    std::thread::spawn(move || {
-        for stream in listener.incoming() {
-            let Ok(mut s) = stream else { continue };
-            std::thread::spawn(move || {
-                let mut buf = [0u8; 65536];
-                let _ = s.set_read_timeout(Some(Duration::from_millis(300)));
-                let _ = s.read(&mut buf);
-                let head = "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nContent-Length: 100000\r\n\r\n";
-                if s.write_all(head.as_bytes()).is_err() {
-                    return;
-                }
-                loop {
-                    std::thread::sleep(every);
-                    if s.write_all(b" ").and_then(|()| s.flush()).is_err() {
-                        return;
-                    }
-                }
-            });
-        }
-    });
-    format!("http://{addr}/v1")
 }
 
 fn request() -> ChatRequest {

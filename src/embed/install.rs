@@ -518,7 +518,7 @@ async fn fetch(
         } else if e.is_connect() {
             format!(
                 "could not connect ({})",
-                crate::llm::client::connect_detail(e)
+                crate::llm::transport::connect_detail(e)
             )
         } else {
             crate::text::sanitize_snippet(&e.to_string(), 200)
@@ -531,7 +531,7 @@ async fn fetch(
     };
     let status = resp.status();
     if !status.is_success() {
-        let ra = crate::llm::client::retry_after(resp.headers());
+        let ra = crate::llm::transport::retry_after(resp.headers());
         let why = format!("HTTP {status}");
         return Err(if status.as_u16() == 429 || status.is_server_error() {
             Fetch::Retry(why, ra)

@@ -1,17 +1,21 @@
 //! Embeddings from an OpenAI-compatible server: `POST {base}/embeddings` with
 //! `{"model", "input": [...]}`, reply `data[].embedding` ordered by `index` (OpenAI,
-//! Ollama `nomic-embed-text`, llama.cpp `--embedding` all serve it). Configuration,
-//! key handling, timeouts and retries are the chat client's ([`LlmConfig`]): the key is
-//! sent with `bearer_auth` and never printed; HTTP 429 and 5xx are retried with
-//! exponential backoff honouring `Retry-After`, 401/403 and `insufficient_quota` are
-//! not, a timeout once. The reply is untrusted: count, dimension and finiteness are
-//! checked, and every vector is normalised here.
+//! Ollama `nomic-embed-text`, llama.cpp `--embedding` all serve it). Configuration
+//! ([`LlmConfig`]) and the whole exchange are the chat client's (`llm::transport`): the
+//! key is sent with `bearer_auth` and never printed; each attempt has an overall
+//! deadline, so a server that drips bytes cannot hold the client; the body is read in
+//! chunks up to 256 MiB; HTTP 429 and 5xx are retried with exponential
+//! backoff honouring `Retry-After`, 401/403 and `insufficient_quota` are not, a timeout
+//! once; and the server's name in messages and in the cache's model id, like any text it
+//! sends back, has its secrets redacted. The reply is untrusted: count, dimension and
+//! finiteness are checked, and every vector is normalised here.
 
 use super::embedder::Embedder;
 use super::error::EmbedError;
 use super::http::Runner;
 use super::vector::l2_normalize;
-use crate::llm::client::{connect_detail, error_detail, retry_after};
+use crate::llm::redact::Redactor;
+use crate::llm::transport::Exchange;
 use crate::llm::{LlmConfig, Problem};
 use crate::text::sanitize_snippet;
 use serde_json::{Value, json};
@@ -21,7 +25,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 const BATCH: usize = 128;
 /// Longest vector accepted from a server.
 const MAX_DIMENSION: usize = 1 << 16;
-/// Largest reply body read.
+/// Largest reply body read: `BATCH` vectors of `MAX_DIMENSION` numbers, as JSON.
 const MAX_REPLY_BYTES: usize = 256 << 20;
 
 /// Default embedding models.
@@ -31,6 +35,7 @@ pub const DEFAULT_OLLAMA_MODEL: &str = "nomic-embed-text";
 /// The OpenAI-compatible embeddings client. `config.model` is the embedding model.
 pub struct OpenAiEmbedder {
     config: LlmConfig,
+    redactor: Redactor,
     id: String,
     client: reqwest::Client,
     runner: Runner,
@@ -48,8 +53,12 @@ impl std::fmt::Debug for OpenAiEmbedder {
 
 impl OpenAiEmbedder {
     pub fn new(config: LlmConfig) -> Result<Self, EmbedError> {
+        let redactor = Redactor::new(
+            &config.base_url,
+            config.api_key.as_ref().map(|k| k.expose()),
+        );
         let err = |detail: String| EmbedError::Server {
-            server: config.base_url.clone(),
+            server: redactor.shown_url().to_string(),
             model: config.model.clone(),
             problem: Problem::Transport { detail },
         };
@@ -57,12 +66,14 @@ impl OpenAiEmbedder {
             .connect_timeout(config.connect_timeout)
             .read_timeout(config.read_timeout)
             .build()
-            .map_err(|e| err(format!("cannot build the HTTP client: {e}")))?;
+            .map_err(|e| err(redactor.text(&format!("cannot build the HTTP client: {e}"))))?;
         let runner = Runner::new("whereto-embed")
             .map_err(|e| err(format!("cannot start the async runtime: {e}")))?;
         Ok(OpenAiEmbedder {
-            id: format!("openai:{}:{}", config.base_url, config.model),
+            // The cache's key for these vectors, stored in the database: never a secret.
+            id: format!("openai:{}:{}", redactor.shown_url(), config.model),
             config,
+            redactor,
             client,
             runner,
             dimension: AtomicUsize::new(0),
@@ -75,7 +86,7 @@ impl OpenAiEmbedder {
 
     fn error(&self, problem: Problem) -> EmbedError {
         EmbedError::Server {
-            server: self.config.base_url.clone(),
+            server: self.redactor.shown_url().to_string(),
             model: self.config.model.clone(),
             problem,
         }
@@ -83,7 +94,15 @@ impl OpenAiEmbedder {
 
     fn embed_batch(&self, texts: &[&str]) -> Result<Vec<Vec<f32>>, EmbedError> {
         let body = json!({"model": self.config.model, "input": texts});
-        let fut = post_with_retries(self.client.clone(), self.config.clone(), body);
+        let exchange = Exchange {
+            client: self.client.clone(),
+            config: self.config.clone(),
+            redactor: self.redactor.clone(),
+            url: format!("{}/embeddings", self.config.base_url),
+            max_bytes: MAX_REPLY_BYTES,
+            what: "embeddings",
+        };
+        let fut = exchange.post(body, |_| true);
         let text = match self.runner.run(fut) {
             Some(r) => r.map_err(|p| self.error(p))?,
             None => {
@@ -210,109 +229,6 @@ pub(crate) fn parse_embeddings(body: &str, n: usize) -> Result<Vec<Vec<f32>>, Pr
         .enumerate()
         .map(|(i, s)| s.ok_or_else(|| bad(format!("no embedding for input {i}"))))
         .collect()
-}
-
-async fn post_with_retries(
-    client: reqwest::Client,
-    config: LlmConfig,
-    body: Value,
-) -> Result<String, Problem> {
-    let url = format!("{}/embeddings", config.base_url);
-    let mut attempts: u32 = 0;
-    let mut retries: u32 = 0;
-    let mut timeouts: u32 = 0;
-    loop {
-        attempts += 1;
-        let mut rb = client.post(&url).json(&body);
-        if let Some(key) = &config.api_key {
-            rb = rb.bearer_auth(key.expose());
-        }
-        let timeout_problem = || Problem::Timeout {
-            secs: config.read_timeout.as_secs(),
-            attempts,
-        };
-        let resp = match rb.send().await {
-            Ok(r) => r,
-            Err(e) if e.is_timeout() => {
-                if timeouts < 1 {
-                    timeouts += 1;
-                    continue;
-                }
-                return Err(if e.is_connect() {
-                    Problem::Connect {
-                        detail: format!(
-                            "no connection within {} s",
-                            config.connect_timeout.as_secs()
-                        ),
-                    }
-                } else {
-                    timeout_problem()
-                });
-            }
-            Err(e) if e.is_connect() => {
-                return Err(Problem::Connect {
-                    detail: connect_detail(&e),
-                });
-            }
-            Err(e) => {
-                return Err(Problem::Transport {
-                    detail: sanitize_snippet(&e.to_string(), 240),
-                });
-            }
-        };
-        let status = resp.status().as_u16();
-        let ra = retry_after(resp.headers());
-        if resp
-            .content_length()
-            .is_some_and(|l| l > MAX_REPLY_BYTES as u64)
-        {
-            return Err(Problem::BadReply {
-                detail: format!("the reply is larger than {} MiB", MAX_REPLY_BYTES >> 20),
-            });
-        }
-        let text = match resp.text().await {
-            Ok(t) => t,
-            Err(e) if e.is_timeout() => {
-                if timeouts < 1 {
-                    timeouts += 1;
-                    continue;
-                }
-                return Err(timeout_problem());
-            }
-            Err(e) => {
-                return Err(Problem::BadReply {
-                    detail: format!(
-                        "the reply body could not be read ({})",
-                        sanitize_snippet(&e.to_string(), 200)
-                    ),
-                });
-            }
-        };
-        if (200..300).contains(&status) {
-            return Ok(text);
-        }
-        let detail = error_detail(&text);
-        let transient = match status {
-            429 => {
-                if text.contains("insufficient_quota") {
-                    return Err(Problem::Quota { detail });
-                }
-                true
-            }
-            s => s >= 500,
-        };
-        if !transient || retries >= config.max_retries {
-            return Err(Problem::Status {
-                status,
-                body: sanitize_snippet(&text, 2000),
-                detail,
-                attempts,
-            });
-        }
-        let delay = config.backoff.delay(retries, ra);
-        retries += 1;
-        tokio::time::sleep(delay).await;
-    }
 }
 
 #[cfg(test)]

@@ -5,11 +5,11 @@
 use super::config::LlmConfig;
 use super::error::{LlmError, Problem};
 use super::redact::Redactor;
+use super::transport::Exchange;
 use crate::text::sanitize_snippet;
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 use sha2::{Digest, Sha256};
-use std::time::Duration;
 
 /// One chat message.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -232,73 +232,6 @@ pub(crate) fn mentions_response_format(body: &str) -> bool {
     .any(|k| b.contains(k))
 }
 
-/// A one-line, sanitised summary of an error body (the server's `error.message` when it
-/// sends the OpenAI error shape).
-pub(crate) fn error_detail(body: &str) -> String {
-    let parsed: Option<Value> = serde_json::from_str(body).ok();
-    let msg = parsed.as_ref().and_then(|v| {
-        v.pointer("/error/message")
-            .and_then(Value::as_str)
-            .map(str::to_string)
-            .or_else(|| v.get("error").and_then(Value::as_str).map(str::to_string))
-            .or_else(|| {
-                v.get("detail").map(|d| {
-                    d.as_str()
-                        .map(str::to_string)
-                        .unwrap_or_else(|| d.to_string())
-                })
-            })
-            .or_else(|| v.get("message").and_then(Value::as_str).map(str::to_string))
-    });
-    sanitize_snippet(msg.as_deref().unwrap_or(body), 240)
-}
-
-pub(crate) fn retry_after(headers: &reqwest::header::HeaderMap) -> Option<Duration> {
-    let v = headers.get(reqwest::header::RETRY_AFTER)?.to_str().ok()?;
-    let secs: f64 = v.trim().parse().ok()?;
-    (secs.is_finite() && secs >= 0.0).then(|| Duration::from_secs_f64(secs.min(3600.0)))
-}
-
-/// Why a body could not be read in full.
-enum BodyError {
-    Timeout,
-    TooLarge,
-    Other(String),
-}
-
-/// Read a reply body in chunks: at most [`MAX_REPLY_BYTES`], and all of it within
-/// `within` (a server that drips one byte a second does not hold the client).
-async fn read_body(resp: reqwest::Response, within: Duration) -> Result<String, BodyError> {
-    if resp
-        .content_length()
-        .is_some_and(|n| n > MAX_REPLY_BYTES as u64)
-    {
-        return Err(BodyError::TooLarge);
-    }
-    let read = async move {
-        let mut resp = resp;
-        let mut body: Vec<u8> = Vec::new();
-        loop {
-            match resp.chunk().await {
-                Ok(Some(chunk)) => {
-                    if body.len() + chunk.len() > MAX_REPLY_BYTES {
-                        return Err(BodyError::TooLarge);
-                    }
-                    body.extend_from_slice(&chunk);
-                }
-                Ok(None) => break,
-                Err(e) if e.is_timeout() => return Err(BodyError::Timeout),
-                Err(e) => return Err(BodyError::Other(e.to_string())),
-            }
-        }
-        Ok(String::from_utf8_lossy(&body).into_owned())
-    };
-    match tokio::time::timeout(within, read).await {
-        Ok(r) => r,
-        Err(_) => Err(BodyError::Timeout),
-    }
-}
-
 async fn send_with_retries(
     client: reqwest::Client,
     config: LlmConfig,
@@ -311,140 +244,23 @@ async fn send_with_retries(
     if let (Some(n), Some(obj)) = (config.max_tokens, body.as_object_mut()) {
         obj.insert("max_tokens".into(), json!(n));
     }
-    let mut attempts: u32 = 0;
-    let mut retries: u32 = 0;
-    let mut timeouts: u32 = 0;
-    loop {
-        attempts += 1;
-        tracing::debug!(
-            target: "whereto::llm",
-            server = redactor.shown_url(),
-            model = %config.model,
-            attempt = attempts,
-            "chat completion request"
-        );
-        // An overall deadline per attempt, on top of the read timeout (which restarts with
-        // every byte): connecting, the headers and the whole body.
-        let mut rb = client
-            .post(&url)
-            .timeout(config.connect_timeout + config.read_timeout)
-            .json(&body);
-        if let Some(key) = &config.api_key {
-            rb = rb.bearer_auth(key.expose());
-        }
-        let timeout_problem = || Problem::Timeout {
-            secs: config.read_timeout.as_secs(),
-            attempts,
-        };
-        let resp = match rb.send().await {
-            Ok(r) => r,
-            Err(e) if e.is_timeout() => {
-                if timeouts < 1 {
-                    timeouts += 1;
-                    continue;
-                }
-                return Err(if e.is_connect() {
-                    Problem::Connect {
-                        detail: format!(
-                            "no connection within {} s",
-                            config.connect_timeout.as_secs()
-                        ),
-                    }
-                } else {
-                    timeout_problem()
-                });
-            }
-            Err(e) if e.is_connect() => {
-                return Err(Problem::Connect {
-                    detail: redactor.text(&connect_detail(&e)),
-                });
-            }
-            Err(e) => {
-                return Err(Problem::Transport {
-                    detail: sanitize_snippet(&redactor.text(&e.to_string()), 240),
-                });
-            }
-        };
-        let status = resp.status().as_u16();
-        let ra = retry_after(resp.headers());
-        let text = match read_body(resp, config.read_timeout).await {
-            Ok(t) => t,
-            Err(BodyError::Timeout) => {
-                if timeouts < 1 {
-                    timeouts += 1;
-                    continue;
-                }
-                return Err(timeout_problem());
-            }
-            Err(BodyError::TooLarge) => {
-                return Err(Problem::BadReply {
-                    detail: format!(
-                        "the reply is larger than {} MiB; refused",
-                        MAX_REPLY_BYTES / (1024 * 1024)
-                    ),
-                });
-            }
-            Err(BodyError::Other(e)) => {
-                return Err(Problem::BadReply {
-                    detail: format!(
-                        "the reply body could not be read ({})",
-                        sanitize_snippet(&redactor.text(&e), 200)
-                    ),
-                });
-            }
-        };
-        tracing::debug!(target: "whereto::llm", status, bytes = text.len(), "reply");
-        if (200..300).contains(&status) {
-            return parse_completion(&text);
-        }
-        // An error body may echo the key or the URL: never keep them.
-        let text = redactor.text(&text);
-        let detail = error_detail(&text);
-        let status_problem = |attempts| Problem::Status {
-            status,
-            body: text.clone(),
-            detail: detail.clone(),
-            attempts,
-        };
-        let transient = match status {
-            429 => {
-                if text.contains("insufficient_quota") {
-                    return Err(Problem::Quota { detail });
-                }
-                true
-            }
-            // A server that cannot do the requested response format is not going to
-            // learn it by being asked again: let the caller fall back at once.
-            s if s >= 500 => !(req.response_format.is_some() && mentions_response_format(&text)),
-            _ => false,
-        };
-        if !transient || retries >= config.max_retries {
-            return Err(status_problem(attempts));
-        }
-        let delay = config.backoff.delay(retries, ra);
-        retries += 1;
-        tokio::time::sleep(delay).await;
-    }
-}
-
-pub(crate) fn connect_detail(e: &reqwest::Error) -> String {
-    let mut source: Option<&dyn std::error::Error> = Some(e);
-    let mut last = String::new();
-    while let Some(s) = source {
-        last = s.to_string();
-        source = s.source();
-    }
-    let l = last.to_ascii_lowercase();
-    if l.contains("refused") {
-        "connection refused".into()
-    } else if l.contains("dns") || l.contains("resolve") || l.contains("lookup") {
-        format!(
-            "the host name did not resolve: {}",
-            sanitize_snippet(&last, 160)
-        )
-    } else {
-        sanitize_snippet(&last, 200)
-    }
+    let exchange = Exchange {
+        client,
+        config,
+        redactor,
+        url,
+        max_bytes: MAX_REPLY_BYTES,
+        what: "chat completion",
+    };
+    // A server that cannot do the requested response format is not going to learn it by
+    // being asked again: let the caller fall back at once.
+    let asks_format = req.response_format.is_some();
+    let text = exchange
+        .post(body, |text| {
+            !(asks_format && mentions_response_format(text))
+        })
+        .await?;
+    parse_completion(&text)
 }
 
 /// Parse a chat-completions body; never indexes `choices[0]` unchecked.
@@ -534,14 +350,5 @@ mod tests {
         c.model = "n".into();
         assert_ne!(request_hash(&a), request_hash(&c));
         assert_eq!(request_hash(&a).len(), 64);
-    }
-
-    #[test]
-    fn error_detail_prefers_the_message() {
-        assert_eq!(
-            error_detail(r#"{"error":{"message":"bad key","type":"x"}}"#),
-            "bad key"
-        );
-        assert_eq!(error_detail("plain\u{1b}[31m text"), "plain text");
     }
 }

@@ -24,6 +24,7 @@ pub mod prompt;
 pub mod redact;
 pub mod replay;
 pub mod rules;
+pub(crate) mod transport;
 
 pub use backend::{SharedBackend, build_backend};
 pub use cache::{MemoryCache, PriorCache, cache_key};

@@ -8,8 +8,9 @@
 //! refused request `"reply": {"error": {"status": 500, "body": "..."}}` — so the
 //! response-format fallback replays too.
 
-use super::client::{ChatBackend, ChatReply, ChatRequest, error_detail, request_hash};
+use super::client::{ChatBackend, ChatReply, ChatRequest, request_hash};
 use super::error::{LlmError, Problem};
+use super::transport::error_detail;
 use crate::text::sanitize_snippet;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;

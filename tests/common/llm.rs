@@ -1,6 +1,8 @@
 //! Shared helpers of the `tests/llm_*.rs` suites (wiremock servers, replies, scenes).
 
 use serde_json::{Value, json};
+use std::io::{Read, Write};
+use std::net::TcpListener;
 use std::time::Duration;
 use whereto::llm::config::Backoff;
 use whereto::llm::{HttpBackend, LlmConfig};
@@ -99,4 +101,32 @@ pub fn bodies(rt: &tokio::runtime::Runtime, server: &MockServer) -> Vec<Value> {
         .iter()
         .map(|r| serde_json::from_slice(&r.body).unwrap_or(Value::Null))
         .collect()
+}
+
+/// A server that answers every request with headers at once and then one body byte per
+/// `every`, forever (until the client goes away).
+pub fn drip_server(every: Duration) -> String {
+    let listener = TcpListener::bind("127.0.0.1:0").unwrap();
+    let addr = listener.local_addr().unwrap();
+    std::thread::spawn(move || {
+        for stream in listener.incoming() {
+            let Ok(mut s) = stream else { continue };
+            std::thread::spawn(move || {
+                let mut buf = [0u8; 65536];
+                let _ = s.set_read_timeout(Some(Duration::from_millis(300)));
+                let _ = s.read(&mut buf);
+                let head = "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nContent-Length: 100000\r\n\r\n";
+                if s.write_all(head.as_bytes()).is_err() {
+                    return;
+                }
+                loop {
+                    std::thread::sleep(every);
+                    if s.write_all(b" ").and_then(|()| s.flush()).is_err() {
+                        return;
+                    }
+                }
+            });
+        }
+    });
+    format!("http://{addr}/v1")
 }
