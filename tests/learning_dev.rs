@@ -10,7 +10,10 @@
 //! 2. few-example sorting rooms given as names-only scenes: with receptacle names that
 //!    tell the rule (`tests/learning/sorting.json`: "paper bin", "shoe rack") and with
 //!    plain ones that do not (`tests/learning/sorting_generic.json`: "drawer", "left
-//!    bin"), where only the examples carry it;
+//!    bin"), where only the examples carry it; and three sets of such rooms written
+//!    after every mechanism was built, to estimate accuracy on rooms nothing was tuned
+//!    on (`sorting_fresh.json`, `sorting_holdout.json`, `sorting_final.json`; see
+//!    `docs/learning.md` for what was measured on each, and when);
 //! 3. rooms from Housekeep's annotations (`../shared/datasets/housekeep/`): per room, the
 //!    categories with a clear most-voted receptacle, half shown; with and without
 //!    Housekeep's votes in the commonsense prior (with them it is partly circular: the
@@ -369,6 +372,15 @@ fn development_set() {
     let (p_with, p_without, p_kept) = personas();
     let (s_with, s_without) = sorting("sorting.json", "names-only, telling names");
     let (g_with, g_without) = sorting("sorting_generic.json", "names-only, plain names");
+    let (f_with, f_without) = sorting("sorting_fresh.json", "names-only, written last");
+    let (h_with, h_without) = sorting(
+        "sorting_holdout.json",
+        "names-only, written last, kept back",
+    );
+    let (c_with, c_without) = sorting(
+        "sorting_final.json",
+        "names-only, written last, measured once",
+    );
     let hk = housekeep();
 
     // A demonstration must help, whatever the backend.
@@ -389,6 +401,24 @@ fn development_set() {
         "sorting with plain names: demo {:.3} vs none {:.3}",
         g_with.rate(),
         g_without.rate()
+    );
+    assert!(
+        f_with.rate() > f_without.rate() + 0.05,
+        "sorting rooms written last: demo {:.3} vs none {:.3}",
+        f_with.rate(),
+        f_without.rate()
+    );
+    assert!(
+        h_with.rate() > h_without.rate() + 0.05,
+        "sorting rooms kept back: demo {:.3} vs none {:.3}",
+        h_with.rate(),
+        h_without.rate()
+    );
+    assert!(
+        c_with.rate() > c_without.rate() + 0.05,
+        "sorting rooms measured once: demo {:.3} vs none {:.3}",
+        c_with.rate(),
+        c_without.rate()
     );
     if let Some(t) = hk {
         assert!(
