@@ -5,12 +5,10 @@
 
 mod common;
 
-use common::llm::{config, drip_server, server};
+use common::llm::{config, drip_server, echoing_server};
 use std::time::{Duration, Instant};
 use whereto::embed::{EmbedError, Embedder, OpenAiEmbedder};
 use whereto::llm::{LlmConfig, Problem, Secret};
-use wiremock::matchers::method;
-use wiremock::{Mock, ResponseTemplate};
 
 /// Run `e.embed(texts)` on a thread and wait at most `limit` for it: a client that hangs
 /// fails the test instead of holding the suite.
@@ -56,20 +54,10 @@ fn a_slow_drip_server_cannot_hold_the_embedder() {
 
 #[test]
 fn secrets_in_the_url_and_error_bodies_never_reach_a_message_or_the_cache_id() {
-    let (rt, server) = server();
     let key = "sk-embed-very-secret-456";
-    let body = format!(
-        r#"{{"error": {{"message": "invalid key {key} for user ann:pa55word at {}/v1?api_key=qs-secret-777"}}}}"#,
-        server.uri()
-    );
-    rt.block_on(
-        Mock::given(method("POST"))
-            .respond_with(ResponseTemplate::new(401).set_body_string(body))
-            .mount(&server),
-    );
+    let (_rt, server, url) = echoing_server(key);
     let mut c = config(&server, "redact-embed");
-    c.base_url =
-        server.uri().replace("http://", "http://ann:pa55word@") + "/v1?api_key=qs-secret-777";
+    c.base_url = url;
     c.api_key = Some(Secret::new(key));
     let e = OpenAiEmbedder::new(c).unwrap();
     let id = e.model_id().to_string();

@@ -79,18 +79,8 @@ fn a_huge_reply_is_refused_without_reading_it_all() {
 
 #[test]
 fn secrets_in_the_url_and_error_bodies_are_redacted() {
-    let (rt, server) = server();
     let key = "sk-test-very-secret-123";
-    let body = format!(
-        r#"{{"error": {{"message": "invalid key {key} for user ann:pa55word at {}/v1?api_key=qs-secret-777"}}}}"#,
-        server.uri()
-    );
-    rt.block_on(
-        Mock::given(method("POST"))
-            .respond_with(ResponseTemplate::new(401).set_body_string(body))
-            .mount(&server),
-    );
-    let url = server.uri().replace("http://", "http://ann:pa55word@") + "/v1?api_key=qs-secret-777";
+    let (_rt, server, url) = echoing_server(key);
     let home = tempfile::tempdir().unwrap();
     for json in [false, true] {
         let mut cmd = whereto(home.path());

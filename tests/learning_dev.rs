@@ -365,6 +365,16 @@ fn housekeep() -> Option<[Tally; 4]> {
     Some(t)
 }
 
+/// Does the demonstration beat the plan without it by more than `margin`?
+fn helps(what: &str, with: &Tally, without: &Tally, margin: f64) {
+    assert!(
+        with.rate() > without.rate() + margin,
+        "{what}: demo {:.3} vs none {:.3}",
+        with.rate(),
+        without.rate()
+    );
+}
+
 #[test]
 fn development_set() {
     let model = local_model();
@@ -384,42 +394,12 @@ fn development_set() {
     let hk = housekeep();
 
     // A demonstration must help, whatever the backend.
-    assert!(
-        p_with.rate() > p_without.rate() + 0.08,
-        "personas: demo {:.3} vs none {:.3}",
-        p_with.rate(),
-        p_without.rate()
-    );
-    assert!(
-        s_with.rate() > s_without.rate(),
-        "sorting: demo {:.3} vs none {:.3}",
-        s_with.rate(),
-        s_without.rate()
-    );
-    assert!(
-        g_with.rate() > g_without.rate() + 0.1,
-        "sorting with plain names: demo {:.3} vs none {:.3}",
-        g_with.rate(),
-        g_without.rate()
-    );
-    assert!(
-        f_with.rate() > f_without.rate() + 0.05,
-        "sorting rooms written last: demo {:.3} vs none {:.3}",
-        f_with.rate(),
-        f_without.rate()
-    );
-    assert!(
-        h_with.rate() > h_without.rate() + 0.05,
-        "sorting rooms kept back: demo {:.3} vs none {:.3}",
-        h_with.rate(),
-        h_without.rate()
-    );
-    assert!(
-        c_with.rate() > c_without.rate() + 0.05,
-        "sorting rooms measured once: demo {:.3} vs none {:.3}",
-        c_with.rate(),
-        c_without.rate()
-    );
+    helps("personas", &p_with, &p_without, 0.08);
+    helps("sorting", &s_with, &s_without, 0.0);
+    helps("sorting with plain names", &g_with, &g_without, 0.1);
+    helps("sorting rooms written last", &f_with, &f_without, 0.05);
+    helps("sorting rooms kept back", &h_with, &h_without, 0.05);
+    helps("sorting rooms measured once", &c_with, &c_without, 0.05);
     if let Some(t) = hk {
         assert!(
             t[2].rate() > t[3].rate(),

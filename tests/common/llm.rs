@@ -130,3 +130,21 @@ pub fn drip_server(every: Duration) -> String {
     });
     format!("http://{addr}/v1")
 }
+
+/// A server that answers every request with HTTP 401 and an error body that echoes the
+/// key, a URL password and a secret query value, as a careless server might; and a base
+/// URL for it that carries that password (user `ann`) and query value (`api_key`).
+pub fn echoing_server(key: &str) -> (tokio::runtime::Runtime, MockServer, String) {
+    let (rt, server) = server();
+    let body = format!(
+        r#"{{"error": {{"message": "invalid key {key} for user ann:pa55word at {}/v1?api_key=qs-secret-777"}}}}"#,
+        server.uri()
+    );
+    rt.block_on(
+        wiremock::Mock::given(wiremock::matchers::method("POST"))
+            .respond_with(wiremock::ResponseTemplate::new(401).set_body_string(body))
+            .mount(&server),
+    );
+    let url = server.uri().replace("http://", "http://ann:pa55word@") + "/v1?api_key=qs-secret-777";
+    (rt, server, url)
+}
