@@ -397,6 +397,73 @@ fn hub_faults_install_nothing() {
     }
 }
 
+/// A hub that answers a request for any file with its pinned `Content-Length` and then
+/// one byte every 100 ms, forever (until the client goes away).
+fn trickling_hub(pins: &[FilePin]) -> String {
+    let sizes: Vec<(String, u64)> = pins.iter().map(|p| (p.name.clone(), p.bytes)).collect();
+    let listener = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let addr = listener.local_addr().unwrap();
+    std::thread::spawn(move || {
+        for stream in listener.incoming() {
+            let Ok(mut s) = stream else { continue };
+            let sizes = sizes.clone();
+            std::thread::spawn(move || {
+                use std::io::Read;
+                let mut buf = [0u8; 8192];
+                let n = s.read(&mut buf).unwrap_or(0);
+                let request = String::from_utf8_lossy(&buf[..n]).to_string();
+                let len = sizes
+                    .iter()
+                    .find(|(name, _)| request.contains(&format!("/{name} ")))
+                    .map_or(1, |(_, len)| *len);
+                let head = format!("HTTP/1.1 200 OK\r\nContent-Length: {len}\r\n\r\n");
+                if s.write_all(head.as_bytes()).is_err() {
+                    return;
+                }
+                loop {
+                    std::thread::sleep(Duration::from_millis(100));
+                    if s.write_all(b"{").and_then(|()| s.flush()).is_err() {
+                        return;
+                    }
+                }
+            });
+        }
+    });
+    format!("http://{addr}")
+}
+
+#[test]
+fn a_trickling_hub_cannot_hold_the_install() {
+    let (_src, pins) = tiny_files();
+    let home = tempfile::tempdir().unwrap();
+    let target = home.path().join("m");
+    let opts = HubOptions {
+        read_timeout: Duration::from_secs(1),
+        max_retries: 1,
+        ..fast_hub()
+    };
+    let hub = trickling_hub(&pins);
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut lines = Vec::new();
+        let r = install::install(&Source::Hub(hub), &target, &pins, &opts, &mut |l: &str| {
+            lines.push(l.to_string())
+        });
+        let _ = tx.send((r.map(|_| ()).map_err(|e| e.to_string()), lines));
+    });
+    let (result, lines) = rx
+        .recv_timeout(Duration::from_secs(30))
+        .expect("the install was still downloading after 30 s");
+    let e = result.expect_err("a trickle installed a model");
+    assert!(e.contains("the download stalled"), "{e}");
+    assert!(lines.iter().any(|l| l.contains("retrying")), "{lines:?}");
+    assert!(
+        entries(home.path()).is_empty(),
+        "{:?}",
+        entries(home.path())
+    );
+}
+
 /// The binary with a private data and config home (never the real one).
 fn whereto(home: &Path) -> assert_cmd::Command {
     let mut c = cargo_bin_cmd!("whereto");

@@ -480,7 +480,13 @@ fn download(
         let path = dir.join(&pin.name);
         let _ = std::fs::remove_file(&path);
         let writer = VerifiedWriter::new(dir, pin)?;
-        let fut = fetch(client.clone(), url.clone(), writer, pin.bytes);
+        let fut = fetch(
+            client.clone(),
+            url.clone(),
+            writer,
+            pin.bytes,
+            opts.read_timeout,
+        );
         let outcome = runner
             .run(fut)
             .unwrap_or_else(|| Err(Fetch::Fatal("the download task ended unexpectedly".into())));
@@ -506,11 +512,17 @@ enum Fetch {
     Local(EmbedError),
 }
 
+/// The least a download must bring in each `read_timeout` window: below it, the transfer
+/// has stalled (a server that sends a byte now and then would otherwise hold the
+/// install, since the read timeout restarts with every byte) and is retried.
+pub const MIN_BYTES_PER_WINDOW: u64 = 16 * 1024;
+
 async fn fetch(
     client: reqwest::Client,
     url: String,
     mut w: VerifiedWriter,
     limit: u64,
+    window: Duration,
 ) -> Result<VerifiedWriter, Fetch> {
     let describe = |e: &reqwest::Error| {
         if e.is_timeout() {
@@ -546,11 +558,35 @@ async fn fetch(
             "the server offers {len} bytes, the pinned file has {limit}"
         )));
     }
+    let stalled = |got: u64| {
+        Fetch::Retry(
+            format!(
+                "the download stalled: {got} bytes in {} s (at least {} KiB expected)",
+                window.as_secs(),
+                MIN_BYTES_PER_WINDOW / 1024
+            ),
+            None,
+        )
+    };
+    let mut since = tokio::time::Instant::now();
+    let mut got: u64 = 0;
     loop {
-        match resp.chunk().await {
-            Ok(Some(bytes)) => w.write(&bytes).map_err(Fetch::Local)?,
-            Ok(None) => return Ok(w),
-            Err(e) => return Err(Fetch::Retry(describe(&e), None)),
+        let left = window.saturating_sub(since.elapsed());
+        match tokio::time::timeout(left, resp.chunk()).await {
+            Ok(Ok(Some(bytes))) => {
+                got += bytes.len() as u64;
+                w.write(&bytes).map_err(Fetch::Local)?;
+            }
+            Ok(Ok(None)) => return Ok(w),
+            Ok(Err(e)) => return Err(Fetch::Retry(describe(&e), None)),
+            Err(_) => {}
+        }
+        if since.elapsed() >= window {
+            if got < MIN_BYTES_PER_WINDOW {
+                return Err(stalled(got));
+            }
+            since = tokio::time::Instant::now();
+            got = 0;
         }
     }
 }
