@@ -66,7 +66,8 @@ impl Learned {
 }
 
 /// The scene with the person's priors learned from `demos` (in order; later ones win per
-/// object, every one counts as evidence), and what was learned.
+/// object, and every one that put it where the winner did counts as evidence), and what
+/// was learned.
 pub fn personalize(
     base: &Scene,
     demos: &[Demonstration],
@@ -87,10 +88,13 @@ pub fn personalize_with(
     let n = base.n_objects();
     let merged = Demonstration::merge(demos);
     let shown = merged.receptacle_of(n);
+    // How many demonstrations put each object where the last one that placed it did: a
+    // later placement elsewhere replaces an earlier one (the thing was moved), so the
+    // earlier is no evidence for where it is now.
     let mut times = vec![0usize; n];
     for d in demos {
         for p in &d.placements {
-            if p.object < n {
+            if p.object < n && shown[p.object] == Some(p.receptacle) {
                 times[p.object] += 1;
             }
         }
@@ -312,6 +316,34 @@ mod tests {
         )
         .expect("fits");
         assert!((v - shown).norm() >= SAME_SPOT);
+    }
+
+    #[test]
+    fn a_demonstration_that_moved_a_thing_is_no_evidence_for_where_it_was() {
+        let base = crate::scene::loaded_reference("kitchen");
+        let kettle = base.object_index("electric_kettle").expect("kettle");
+        let counter = base.receptacle_index("countertop").expect("countertop");
+        let demo = |r: &str| {
+            let text = format!(
+                r#"{{"placements": [{{"object": "electric_kettle", "receptacle": "{r}"}}]}}"#
+            );
+            Demonstration::parse(&text, &base, "t").expect("parses")
+        };
+        let c = base.commonsense_score(kettle, counter);
+        let k = super::super::generalise::KAPPA_COMMONSENSE;
+        let learned = |demos: &[Demonstration]| {
+            personalize(&base, demos, None)
+                .0
+                .commonsense_score(kettle, counter)
+        };
+        // Shown in the low cabinet, then on the countertop: the later wins, as one
+        // demonstration of where it is now, not two.
+        let moved = learned(&[demo("lower_cabinet"), demo("countertop")]);
+        assert!((moved - (1.0 + k * c) / (1.0 + k)).abs() < 1e-9, "{moved}");
+        assert_eq!(moved, learned(&[demo("countertop")]));
+        // Shown on the countertop twice: two demonstrations of it.
+        let twice = learned(&[demo("countertop"), demo("countertop")]);
+        assert!((twice - (2.0 + k * c) / (2.0 + k)).abs() < 1e-9, "{twice}");
     }
 
     #[test]
