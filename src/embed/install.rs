@@ -12,7 +12,7 @@
 //! target that is a symbolic link is refused.
 
 use super::error::EmbedError;
-use super::http::Runner;
+use super::http::{Fetch, Runner, Sink, fetch};
 use super::local::{MODEL_FILES, MODEL_NAME};
 use crate::llm::config::Backoff;
 use serde::{Deserialize, Serialize};
@@ -284,6 +284,12 @@ struct VerifiedWriter {
     written: u64,
 }
 
+impl Sink for VerifiedWriter {
+    fn write(&mut self, chunk: &[u8]) -> Result<(), EmbedError> {
+        VerifiedWriter::write(self, chunk)
+    }
+}
+
 impl VerifiedWriter {
     fn new(dir: &Path, pin: &FilePin) -> Result<Self, EmbedError> {
         let path = dir.join(&pin.name);
@@ -502,91 +508,6 @@ fn download(
                 return Err(EmbedError::Install(format!("{url}: {why}")));
             }
             Err(Fetch::Local(e)) => return Err(e),
-        }
-    }
-}
-
-enum Fetch {
-    Retry(String, Option<Duration>),
-    Fatal(String),
-    Local(EmbedError),
-}
-
-/// The least a download must bring in each `read_timeout` window: below it, the transfer
-/// has stalled (a server that sends a byte now and then would otherwise hold the
-/// install, since the read timeout restarts with every byte) and is retried.
-pub const MIN_BYTES_PER_WINDOW: u64 = 16 * 1024;
-
-async fn fetch(
-    client: reqwest::Client,
-    url: String,
-    mut w: VerifiedWriter,
-    limit: u64,
-    window: Duration,
-) -> Result<VerifiedWriter, Fetch> {
-    let describe = |e: &reqwest::Error| {
-        if e.is_timeout() {
-            "no data within the timeout".to_string()
-        } else if e.is_connect() {
-            format!(
-                "could not connect ({})",
-                crate::llm::transport::connect_detail(e)
-            )
-        } else {
-            crate::text::sanitize_snippet(&e.to_string(), 200)
-        }
-    };
-    let mut resp = match client.get(&url).send().await {
-        Ok(r) => r,
-        Err(e) if e.is_timeout() => return Err(Fetch::Retry(describe(&e), None)),
-        Err(e) => return Err(Fetch::Fatal(describe(&e))),
-    };
-    let status = resp.status();
-    if !status.is_success() {
-        let ra = crate::llm::transport::retry_after(resp.headers());
-        let why = format!("HTTP {status}");
-        return Err(if status.as_u16() == 429 || status.is_server_error() {
-            Fetch::Retry(why, ra)
-        } else {
-            Fetch::Fatal(why)
-        });
-    }
-    if let Some(len) = resp.content_length()
-        && len != limit
-    {
-        return Err(Fetch::Fatal(format!(
-            "the server offers {len} bytes, the pinned file has {limit}"
-        )));
-    }
-    let stalled = |got: u64| {
-        Fetch::Retry(
-            format!(
-                "the download stalled: {got} bytes in {} s (at least {} KiB expected)",
-                window.as_secs(),
-                MIN_BYTES_PER_WINDOW / 1024
-            ),
-            None,
-        )
-    };
-    let mut since = tokio::time::Instant::now();
-    let mut got: u64 = 0;
-    loop {
-        let left = window.saturating_sub(since.elapsed());
-        match tokio::time::timeout(left, resp.chunk()).await {
-            Ok(Ok(Some(bytes))) => {
-                got += bytes.len() as u64;
-                w.write(&bytes).map_err(Fetch::Local)?;
-            }
-            Ok(Ok(None)) => return Ok(w),
-            Ok(Err(e)) => return Err(Fetch::Retry(describe(&e), None)),
-            Err(_) => {}
-        }
-        if since.elapsed() >= window {
-            if got < MIN_BYTES_PER_WINDOW {
-                return Err(stalled(got));
-            }
-            since = tokio::time::Instant::now();
-            got = 0;
         }
     }
 }
