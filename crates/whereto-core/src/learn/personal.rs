@@ -116,9 +116,14 @@ pub fn personalize_with(
         points[p.object] = Some(point);
         let k = times[p.object] as f64;
         let o = &mut scene.objects[p.object];
+        // Shrunk toward the population's spot only within the receptacle it was put in:
+        // which receptacle is f4's question (its commonsense, shrunk above), and a blend
+        // of spots in two receptacles is a point in neither.
         let v = match base.objects[p.object].spatial_prior {
-            Some(pop) => (point * k + pop * KAPPA_SPATIAL) / (k + KAPPA_SPATIAL),
-            None => point,
+            Some(pop) if receptacle_near(base, pop) == Some(p.receptacle) => {
+                (point * k + pop * KAPPA_SPATIAL) / (k + KAPPA_SPATIAL)
+            }
+            Some(_) | None => point,
         };
         o.spatial_prior = Some(v);
         let (it, its) = pronouns(&base.objects[p.object]);
@@ -269,6 +274,19 @@ pub fn personalize_with(
 }
 
 /// "it"/"its", or "them"/"their" for a plural object, for the reasons written here.
+/// The receptacle of the slot nearest to `point`.
+fn receptacle_near(scene: &Scene, point: Vector3<f64>) -> Option<usize> {
+    scene
+        .slots
+        .iter()
+        .min_by(|a, b| {
+            (a.position - point)
+                .norm()
+                .total_cmp(&(b.position - point).norm())
+        })
+        .map(|s| s.receptacle)
+}
+
 fn pronouns(o: &crate::scene::Object) -> (&'static str, &'static str) {
     if crate::explain::is_plural(o) {
         ("them", "their")
@@ -288,34 +306,47 @@ mod tests {
         let kettle = base.object_index("electric_kettle").expect("kettle");
         let cutlery = base.object_index("cutlery").expect("cutlery");
         let drawers = base.receptacle_index("drawers").expect("drawers");
-        // The cutlery shown at a point of the drawers, and its population v* moved there
-        // too: v* is that point. The kettle in the low cabinet, far from where most
-        // people use it: v* is a blend, and says so.
+        let low = base.receptacle_index("lower_cabinet").expect("low");
+        let demo = |room: &Scene, point: Vector3<f64>| {
+            let text = format!(
+                r#"{{"placements": [
+                    {{"object": "cutlery", "receptacle": "drawers", "position": [{}, {}, {}]}},
+                    {{"object": "electric_kettle", "receptacle": "lower_cabinet"}}]}}"#,
+                point.x, point.y, point.z
+            );
+            Demonstration::parse(&text, room, "t").expect("parses")
+        };
+        let anchor = |s: &Scene, i: usize| s.objects[i].spatial_anchor.clone().unwrap_or_default();
+        // The cutlery shown at a point of the drawers where most people use it too: v* is
+        // that point. The kettle in the low cabinet, where most people use it on the
+        // countertop: v* is where it was put, not a point between the two receptacles.
         let point = receptacle_point(&base, cutlery, drawers).expect("fits");
         let mut room = base.clone();
         room.objects[cutlery].spatial_prior = Some(point);
-        let text = format!(
-            r#"{{"placements": [
-                {{"object": "cutlery", "receptacle": "drawers", "position": [{}, {}, {}]}},
-                {{"object": "electric_kettle", "receptacle": "lower_cabinet"}}]}}"#,
-            point.x, point.y, point.z
-        );
-        let demo = Demonstration::parse(&text, &room, "t").expect("parses");
-        let (scene, _) = personalize(&room, &[demo], None);
-        let anchor = |i: usize| scene.objects[i].spatial_anchor.clone().unwrap_or_default();
-        assert_eq!(anchor(cutlery), "spot where you put it");
+        let (scene, _) = personalize(&room, &[demo(&room, point)], None);
+        assert_eq!(anchor(&scene, cutlery), "spot where you put it");
+        assert_eq!(anchor(&scene, kettle), "spot where you put it");
+        let shown = receptacle_point(&room, kettle, low).expect("fits");
+        let v = scene.objects[kettle].spatial_prior.expect("a v*");
+        assert!((v - shown).norm() < 1e-9, "{v:?} vs {shown:?}");
+        // Where most people use the cutlery is at the far end of the same drawers: within
+        // one receptacle, v* is shrunk toward it, and says so.
+        let far = room
+            .slots
+            .iter()
+            .filter(|s| s.receptacle == drawers)
+            .map(|s| s.position)
+            .max_by(|a, b| (a - point).norm().total_cmp(&(b - point).norm()))
+            .expect("slots");
+        assert!((far - point).norm() > 3.0 * SAME_SPOT);
+        room.objects[cutlery].spatial_prior = Some(far);
+        let (scene, _) = personalize(&room, &[demo(&room, point)], None);
         assert_eq!(
-            anchor(kettle),
+            anchor(&scene, cutlery),
             "spot between where you put it and its usual one"
         );
-        let v = scene.objects[kettle].spatial_prior.expect("a v*");
-        let shown = receptacle_point(
-            &room,
-            kettle,
-            room.receptacle_index("lower_cabinet").expect("low"),
-        )
-        .expect("fits");
-        assert!((v - shown).norm() >= SAME_SPOT);
+        let v = scene.objects[cutlery].spatial_prior.expect("a v*");
+        assert!((v - point).norm() >= SAME_SPOT);
     }
 
     #[test]
