@@ -284,9 +284,21 @@ struct VerifiedWriter {
     written: u64,
 }
 
+/// Every chunk counts toward the pinned size (a larger file is cut off at once) and the
+/// digest, and goes to the file.
 impl Sink for VerifiedWriter {
     fn write(&mut self, chunk: &[u8]) -> Result<(), EmbedError> {
-        VerifiedWriter::write(self, chunk)
+        self.written += chunk.len() as u64;
+        if self.written > self.pin.bytes {
+            return Err(EmbedError::Install(format!(
+                "{} is larger than the pinned {} bytes; it is not the expected file",
+                self.pin.name, self.pin.bytes
+            )));
+        }
+        self.hasher.update(chunk);
+        self.file
+            .write_all(chunk)
+            .map_err(|e| EmbedError::io(&self.path, e))
     }
 }
 
@@ -300,20 +312,6 @@ impl VerifiedWriter {
             hasher: Sha256::new(),
             written: 0,
         })
-    }
-
-    fn write(&mut self, chunk: &[u8]) -> Result<(), EmbedError> {
-        self.written += chunk.len() as u64;
-        if self.written > self.pin.bytes {
-            return Err(EmbedError::Install(format!(
-                "{} is larger than the pinned {} bytes; it is not the expected file",
-                self.pin.name, self.pin.bytes
-            )));
-        }
-        self.hasher.update(chunk);
-        self.file
-            .write_all(chunk)
-            .map_err(|e| EmbedError::io(&self.path, e))
     }
 
     fn finish(self) -> Result<ManifestFile, EmbedError> {

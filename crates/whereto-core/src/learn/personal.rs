@@ -6,8 +6,9 @@
 //!
 //! - **v\*** of a shown object: where it was put (the given position, else the middle of
 //!   the receptacle's slots that fit it), `v* = (n·v_shown + κ_v·v_population) / (n + κ_v)`
-//!   with n the number of demonstrations placing it and κ_v = 0.5; an object with no
-//!   population prior takes the shown one.
+//!   with n the number of demonstrations that put it in that receptacle (a later one
+//!   that put it elsewhere replaces them) and κ_v = 0.5, when the population's spot is
+//!   in that receptacle; otherwise (or with no population prior) the shown one.
 //! - **commonsense c** of a shown object: where the person put it is, for them, where it
 //!   belongs, `c' = (n·[r = shown] + κ_c·c) / (n + κ_c)` with κ_c = 0.5 (the reason: "this
 //!   is where you put it"), so that what was shown is planned there.
@@ -273,7 +274,6 @@ pub fn personalize_with(
     )
 }
 
-/// "it"/"its", or "them"/"their" for a plural object, for the reasons written here.
 /// The receptacle of the slot nearest to `point`.
 fn receptacle_near(scene: &Scene, point: Vector3<f64>) -> Option<usize> {
     scene
@@ -287,6 +287,7 @@ fn receptacle_near(scene: &Scene, point: Vector3<f64>) -> Option<usize> {
         .map(|s| s.receptacle)
 }
 
+/// "it"/"its", or "them"/"their" for a plural object, for the reasons written here.
 fn pronouns(o: &crate::scene::Object) -> (&'static str, &'static str) {
     if crate::explain::is_plural(o) {
         ("them", "their")
