@@ -12,8 +12,10 @@
 //!    plain ones that do not (`tests/learning/sorting_generic.json`: "drawer", "left
 //!    bin"), where only the examples carry it; and three sets of such rooms written
 //!    after every mechanism was built, to estimate accuracy on rooms nothing was tuned
-//!    on (`sorting_fresh.json`, `sorting_holdout.json`, `sorting_final.json`; see
-//!    `docs/learning.md` for what was measured on each, and when);
+//!    on (`sorting_fresh.json`, `sorting_holdout.json`, `sorting_final.json`), and two
+//!    more with fewer examples per receptacle, written together before either was
+//!    measured (`sorting_sixth.json`, `sorting_blind.json`; see `docs/learning.md` for
+//!    what was measured on each, and when);
 //! 3. rooms from Housekeep's annotations (`../shared/datasets/housekeep/`): per room, the
 //!    categories with a clear most-voted receptacle, half shown; with and without
 //!    Housekeep's votes in the commonsense prior (with them it is partly circular: the
@@ -23,7 +25,9 @@
 //! The figures depend on the sentence-embedding backend in use (the local MiniLM when
 //! installed, else the lexical fallback), which is printed. The floors asserted are well
 //! below the measured figures: they catch a mechanism that stops working, not noise.
-//! Run with `--nocapture` to see the tables.
+//! Run with `--nocapture` to see the tables. `WHERETO_DEV_FILES=a.json,b.json` measures
+//! only those sorting files of `tests/learning/` (a developer's quick look; it says that
+//! it skipped the rest and asserts nothing).
 
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
@@ -379,6 +383,18 @@ fn helps(what: &str, with: &Tally, without: &Tally, margin: f64) {
 fn development_set() {
     let model = local_model();
     println!("\n  sentence embeddings: {}", backend());
+    if let Ok(files) = std::env::var("WHERETO_DEV_FILES") {
+        let mut all = Tally::default();
+        for f in files.split(',').filter(|f| !f.is_empty()) {
+            let t = sorting(f, f).0;
+            all.add((t.right, t.total));
+        }
+        println!("  TOTAL {} / {} = {:.3}", all.right, all.total, all.rate());
+        println!(
+            "  skipped: the rest of the development set and its assertions (WHERETO_DEV_FILES)"
+        );
+        return;
+    }
     let (p_with, p_without, p_kept) = personas();
     let (s_with, s_without) = sorting("sorting.json", "names-only, telling names");
     let (g_with, g_without) = sorting("sorting_generic.json", "names-only, plain names");
@@ -391,6 +407,14 @@ fn development_set() {
         "sorting_final.json",
         "names-only, written last, measured once",
     );
+    let (x_with, x_without) = sorting(
+        "sorting_sixth.json",
+        "names-only, fewer examples, written last",
+    );
+    let (b_with, b_without) = sorting(
+        "sorting_blind.json",
+        "names-only, fewer examples, written last, measured once",
+    );
     let hk = housekeep();
 
     // A demonstration must help, whatever the backend.
@@ -400,6 +424,13 @@ fn development_set() {
     helps("sorting rooms written last", &f_with, &f_without, 0.05);
     helps("sorting rooms kept back", &h_with, &h_without, 0.05);
     helps("sorting rooms measured once", &c_with, &c_without, 0.05);
+    helps("sorting rooms, fewer examples", &x_with, &x_without, 0.05);
+    helps(
+        "sorting rooms, fewer examples, measured once",
+        &b_with,
+        &b_without,
+        0.05,
+    );
     if let Some(t) = hk {
         assert!(
             t[2].rate() > t[3].rate(),

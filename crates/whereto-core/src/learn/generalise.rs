@@ -6,11 +6,13 @@
 //!
 //! For an object o not shown, two kinds of shown objects j are evidence:
 //!
-//! - **similar** ones: s(o, j) = [`sigma_from_cosine`] of their descriptions (each
-//!   cosine raised to the names' kinship in WordNet where that is higher,
-//!   [`Similarity::with_wordnet`]). Per
-//!   receptacle r, S_r = the largest s(o, j) over the shown objects put in r, and
-//!   m = max_r S_r; below [`MIN_EVIDENCE`] there is no similarity evidence.
+//! - **similar** ones: how alike the descriptions are (each cosine raised to the names'
+//!   kinship in WordNet where that is higher, [`Similarity::with_wordnet`]), read
+//!   against how alike o is to the room's objects on average: s(o, j) =
+//!   [`evidence_of_likeness`]. Per receptacle r, S_r = the largest s(o, j) over the
+//!   shown objects put in r, and m = max_r S_r; below [`MIN_EVIDENCE`] there is no
+//!   similarity evidence. Only a shown object alike by σ ([`sigma_from_cosine`] ≥
+//!   [`MIN_EVIDENCE`]) speaks for o as "like the …".
 //! - **analogous** ones: a(o, j) = Σ_r p_o(r)·p_j(r), the chance that the population
 //!   would put o and j in the same receptacle, with p the [`choice_profiles`] (a softmax
 //!   of f1 + f2 + f4 under balanced weights), counted above chance: (a − 1/M)/(1 − 1/M),
@@ -54,7 +56,8 @@ use super::similarity::Similarity;
 
 /// Shrinkage of the commonsense score and of v* toward the similar shown objects.
 pub const KAPPA_COMMONSENSE: f64 = 0.5;
-/// Weaker similarity than this is no evidence.
+/// Weaker similarity evidence than this is none ([`evidence_of_likeness`]), and a
+/// weaker σ does not make two objects alike enough to say so.
 pub const MIN_EVIDENCE: f64 = 0.1;
 /// The weight of the analogy evidence (where the person put the shown objects the
 /// population would put where it puts this one), at full analogy mass.
@@ -124,6 +127,17 @@ pub fn choice_profiles(base: &Scene) -> Vec<Vec<f64>> {
                 .collect()
         })
         .collect()
+}
+
+/// How much a shown object's likeness `c` to o says about where o goes: how far it
+/// stands above o's `typical` likeness to the room's objects, on
+/// [`sigma_from_cosine`]'s scale (0.40 of likeness from nothing to all), in [0, 1].
+/// Read against the room rather than against a fixed cosine, because MiniLM's cosines
+/// of short names are low throughout: quinoa is at 0.36 to the pasta and 0.24 to the
+/// crisps, which is as plain a sign as the examples give, and below σ's 0.35 that counted
+/// as nothing.
+pub fn evidence_of_likeness(c: f64, typical: f64) -> f64 {
+    ((c - typical) / 0.40).clamp(0.0, 1.0)
 }
 
 /// The person's receptacles as prototypes: receptacle r is the sum of the embedding of
@@ -238,15 +252,21 @@ pub fn condition_unshown(
         // Per receptacle: the most similar shown object put there (S_r), and the analogy
         // mass of the shown objects put there (A_r: how much each would share o's place
         // in the population's eyes), with the best analogy there and its chance a.
-        let mut best: Vec<(f64, Option<usize>)> = vec![(0.0, None); m_r];
+        // Per receptacle, the evidence of the likest shown object there (read against
+        // o's typical likeness) and the most similar one by σ, which alone may speak
+        // for o ("like the …"): a claim that the two are alike.
+        let mut best: Vec<f64> = vec![0.0; m_r];
+        let mut alike: Vec<(f64, Option<usize>)> = vec![(0.0, None); m_r];
         let mut analog: Vec<(f64, Option<usize>, f64)> = vec![(0.0, None, 0.0); m_r];
+        let typical = similarity.map_or(0.0, |sim| sim.typical(o));
         for (j, r) in shown.iter().enumerate() {
             let Some(r) = *r else { continue };
             if let Some(sim) = similarity {
+                best[r] = best[r].max(evidence_of_likeness(sim.likeness(o, j), typical));
                 let (full, heads) = sim.get(o, j);
                 let s = sigma_from_cosine(full, heads);
-                if s > best[r].0 {
-                    best[r] = (s, Some(j));
+                if s > alike[r].0 {
+                    alike[r] = (s, Some(j));
                 }
             }
             // Above chance only: with flat profiles (no population knowledge) a is 1/M.
@@ -268,7 +288,7 @@ pub fn condition_unshown(
                 analog[r].2 = a;
             }
         }
-        let m = best.iter().map(|b| b.0).fold(0.0, f64::max);
+        let m = best.iter().cloned().fold(0.0, f64::max);
         let s_evidence = if m >= MIN_EVIDENCE { 1.0 } else { 0.0 };
         let a_total: f64 = analog.iter().map(|a| a.0).sum();
         let colour = by_colour
@@ -286,7 +306,7 @@ pub fn condition_unshown(
                 .into_iter()
                 .map(|x| FLOOR_PROTOTYPE + x)
                 .collect(),
-            _ => best.iter().map(|b| FLOOR_SIMILAR + b.0).collect(),
+            _ => best.iter().map(|b| FLOOR_SIMILAR + b).collect(),
         };
         let post: Vec<f64> = (0..m_r)
             .map(|r| {
@@ -330,7 +350,7 @@ pub fn condition_unshown(
         // The shown object that speaks for r̂: the one nearest in colour when the person
         // sorts by colour and the colour points to r̂, else the most similar one, else the
         // best analogy.
-        let (s_hat, j_sim) = best[r_hat];
+        let (s_hat, j_sim) = alike[r_hat];
         let by_shade = colour
             .as_ref()
             .filter(|(rule, (p, _))| rule.strength() > 0.5 && p.iter().all(|&x| x <= p[r_hat]))
@@ -471,6 +491,53 @@ mod tests {
             (0..base.n_receptacles())
                 .all(|r| (0.0..=1.0).contains(&scene.commonsense_score(apples, r)))
         );
+    }
+
+    #[test]
+    fn a_low_likeness_counts_against_how_alike_the_room_is() {
+        // Every pair at 0.15 but apples and bananas at 0.32: below σ's 0.35, so the two
+        // are not alike enough to be called so, yet the bananas stand well above what
+        // the apples are to anything else: evidence for where the apples go (MiniLM's
+        // quinoa is at 0.36 to the pasta and 0.24 to the crisps).
+        let base = kitchen();
+        let (apples, _) = idx(&base, "apples");
+        let (bananas, _) = idx(&base, "bananas");
+        let (_, drawers) = idx(&base, "drawers");
+        let n = base.n_objects();
+        let room_at = |pair: f32| {
+            let mut m = vec![vec![0.15f32; n]; n];
+            for (i, row) in m.iter_mut().enumerate() {
+                row[i] = 1.0;
+            }
+            m[apples][bananas] = pair;
+            m[bananas][apples] = pair;
+            Similarity::new(m.clone(), m).expect("square")
+        };
+        let sim = room_at(0.32);
+        let typical = (0.15 * (n - 2) as f64 + 0.32) / (n - 1) as f64;
+        assert!((sim.typical(apples) - typical).abs() < 1e-6);
+        let demo = bananas_in_the_drawers(&base);
+        let (scene, _) = personalize(&base, std::slice::from_ref(&demo), Some(&sim));
+        // The analogy alone (the bananas no nearer than anything else) moves the
+        // apples' score too; the likeness moves it further.
+        let (by_analogy, _) = personalize(&base, &[demo], Some(&room_at(0.15)));
+        assert!(scene.commonsense_learned.contains(&apples));
+        let (before, analogy, both) = (
+            base.commonsense_score(apples, drawers),
+            by_analogy.commonsense_score(apples, drawers),
+            scene.commonsense_score(apples, drawers),
+        );
+        assert!(
+            both > analogy + 0.05 && analogy >= before,
+            "{before} → {analogy} → {both}"
+        );
+        // Not alike enough to say so: no "like the bananas".
+        let note = scene.commonsense_notes.get(&(apples, drawers));
+        assert!(!note.is_some_and(|n| n.starts_with("like")), "{note:?}");
+        // Read against the room: the same 0.32 where everything is at 0.32 says nothing.
+        assert_eq!(evidence_of_likeness(0.32, 0.32), 0.0);
+        assert!((evidence_of_likeness(0.32, 0.12) - 0.5).abs() < 1e-9);
+        assert_eq!(evidence_of_likeness(0.95, 0.0), 1.0);
     }
 
     #[test]

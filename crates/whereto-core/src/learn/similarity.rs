@@ -95,6 +95,25 @@ impl Similarity {
     pub fn get(&self, i: usize, j: usize) -> (f32, f32) {
         (self.cos[i * self.n + j], self.heads[i * self.n + j])
     }
+
+    /// How alike objects i and j are ([`crate::scene::names_derived::likeness`]).
+    pub fn likeness(&self, i: usize, j: usize) -> f64 {
+        let (full, heads) = self.get(i, j);
+        crate::scene::names_derived::likeness(full, heads)
+    }
+
+    /// How alike object i is to the room's other objects on average: the level its
+    /// likeness to any one of them is read against (0 in a room of one).
+    pub fn typical(&self, i: usize) -> f64 {
+        if self.n < 2 || i >= self.n {
+            return 0.0;
+        }
+        let sum: f64 = (0..self.n)
+            .filter(|&j| j != i)
+            .map(|j| self.likeness(i, j))
+            .sum();
+        sum / (self.n - 1) as f64
+    }
 }
 
 #[cfg(test)]

@@ -18,8 +18,13 @@ use serde_json::{Value, json};
 /// that rising linearly to 1 at 0.75; the head nouns count too ("dark purple shirt" and
 /// "yellow shirt" share "shirt", at 0.9 of its weight).
 pub fn sigma_from_cosine(full: f32, heads: f32) -> f64 {
-    let c = f64::from(full.max(0.9 * heads));
-    ((c - 0.35) / 0.40).clamp(0.0, 1.0)
+    ((likeness(full, heads) - 0.35) / 0.40).clamp(0.0, 1.0)
+}
+
+/// How alike two names are, as [`sigma_from_cosine`] reads their cosines: the whole
+/// names', or the head nouns' at 0.9 of their weight, whichever is higher.
+pub fn likeness(full: f32, heads: f32) -> f64 {
+    f64::from(full.max(0.9 * heads))
 }
 
 /// An embedding cosine `c` of two names raised to their kinship `k` in WordNet: the
