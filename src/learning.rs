@@ -27,13 +27,17 @@ pub fn description(scene: &Scene, o: usize) -> String {
     }
 }
 
-/// The objects' similarity, or why there is none (no embedding backend could be built or
-/// asked).
-pub fn similarity(scene: &Scene, store: Option<&Store>) -> Result<(Similarity, String), String> {
+/// The objects' similarity and the embedding backend's notices (the lexical fallback's,
+/// when the model is not installed), or why there is none (no embedding backend could be
+/// built or asked).
+pub fn similarity(
+    scene: &Scene,
+    store: Option<&Store>,
+) -> Result<(Similarity, Vec<String>), String> {
     let resolved = EmbedSettings::default()
         .resolve()
         .map_err(|e| e.to_string())?;
-    let (embedder, _) = build_embedder(&resolved).map_err(|e| e.to_string())?;
+    let (embedder, notices) = build_embedder(&resolved).map_err(|e| e.to_string())?;
     let n = scene.n_objects();
     let m = scene.n_receptacles();
     let texts: Vec<String> = (0..n)
@@ -78,7 +82,7 @@ pub fn similarity(scene: &Scene, store: Option<&Store>) -> Result<(Similarity, S
         })
         .map(|mut s| {
             s.with_wordnet(&names);
-            (s, embedder.model_id().to_string())
+            (s, notices)
         })
         .ok_or_else(|| "the similarity table is not square".to_string())
 }

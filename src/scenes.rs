@@ -19,13 +19,17 @@ pub fn is_names_only(bytes: &[u8]) -> Option<serde_json::Value> {
     names_only::is_names_only(&v).then_some(v)
 }
 
-/// The vectors of `texts` from the default backend, or none (with the reason) when no
-/// backend can be built.
-fn vectors(texts: &[String]) -> Result<(Embeddings, String), String> {
+/// The scene provenance's key for what the person should know about the vectors (the
+/// lexical fallback's notice when the model is not installed); [`scene_notices`] reads it.
+pub const VECTORS_NOTICES: &str = "vectors_notices";
+
+/// The vectors of `texts` from the default backend, the backend's id and its notices, or
+/// why there are none (no backend can be built).
+fn vectors(texts: &[String]) -> Result<(Embeddings, String, Vec<String>), String> {
     let resolved = EmbedSettings::default()
         .resolve()
         .map_err(|e| e.to_string())?;
-    let (embedder, _notices) = build_embedder(&resolved).map_err(|e| e.to_string())?;
+    let (embedder, notices) = build_embedder(&resolved).map_err(|e| e.to_string())?;
     let kind = crate::embed::vector_kind(embedder.as_ref());
     let refs: Vec<&str> = texts.iter().map(String::as_str).collect();
     let vs = embedder.embed(&refs).map_err(|e| e.to_string())?;
@@ -33,7 +37,22 @@ fn vectors(texts: &[String]) -> Result<(Embeddings, String), String> {
     for (t, v) in texts.iter().zip(vs) {
         e.insert(t, v);
     }
-    Ok((e, embedder.model_id().to_string()))
+    Ok((e, embedder.model_id().to_string(), notices))
+}
+
+/// What a scene's provenance says the person should know about how it was derived: the
+/// embedding backend's notices for a names-only room (empty for any other scene).
+pub fn scene_notices(scene: &Scene) -> Vec<String> {
+    scene
+        .provenance
+        .get(VECTORS_NOTICES)
+        .and_then(|v| v.as_array())
+        .map(|a| {
+            a.iter()
+                .filter_map(|n| n.as_str().map(str::to_string))
+                .collect()
+        })
+        .unwrap_or_default()
 }
 
 /// Build the scene of a names-only file.
@@ -49,14 +68,24 @@ pub fn scene_with(
 ) -> Result<Scene, SceneError> {
     let parsed = names_only::parse(v, source)?;
     let texts = names_only::texts_needed(&parsed);
-    let (e, model) = match vectors(&texts) {
+    let (e, model, notices) = match vectors(&texts) {
         Ok(x) => x,
-        Err(why) => (Embeddings::new(VectorKind::None), format!("none ({why})")),
+        Err(why) => (
+            Embeddings::new(VectorKind::None),
+            format!("none ({why})"),
+            vec![format!(
+                "no sentence embeddings ({why}): the names' priors are neutral"
+            )],
+        ),
     };
     let derived = names_derived::derive_with(&parsed, &e, housekeep);
     let mut file = names_derived::to_scene_file(&parsed, &derived, source)?;
     file.provenance
         .insert("vectors".into(), serde_json::json!(model));
+    if !notices.is_empty() {
+        file.provenance
+            .insert(VECTORS_NOTICES.into(), serde_json::json!(notices));
+    }
     let mut scene = from_scene_file(file, source)?;
     scene.commonsense_from_names = names_derived::scored_by_names(&derived);
     scene.usage_stated = names_derived::usage_stated(&parsed);

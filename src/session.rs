@@ -154,12 +154,13 @@ impl WeightsOrigin {
 impl Session {
     /// A session for `scene` with `weights` and no facts.
     pub fn new(scene: Scene, weights: Weights) -> Session {
+        let notices = crate::scenes::scene_notices(&scene);
         Session {
             priors_source: default_priors_source(&scene).into(),
             situation: Situation::without_facts(Arc::new(scene), weights),
             user: None,
             config: PlannerConfig::default(),
-            notices: Vec::new(),
+            notices,
             demonstrations: Vec::new(),
             stored_demonstrations: 0,
             missing_weights: None,
@@ -233,7 +234,9 @@ impl Session {
         };
         let (demonstrations, demo_notices) = stored_demonstrations(&scene, &state.demonstrations);
         let priors_source = default_priors_source(&scene).into();
-        let (situation, mut notices) = Situation::new(Arc::new(scene), preferences)?;
+        let mut notices = crate::scenes::scene_notices(&scene);
+        let (situation, situation_notices) = Situation::new(Arc::new(scene), preferences)?;
+        notices.extend(situation_notices);
         notices.extend(demo_notices);
         Ok(Session {
             situation: situation.with_questionnaire(questionnaire),
@@ -347,6 +350,16 @@ impl Session {
     /// the examples and writes the person's rules, which are shown (a notice) and
     /// condition the commonsense of the objects not shown; its answer is cached in
     /// `store` when there is one. Idempotent: the population priors are kept aside.
+    /// Add each of `notices` that is not said yet: the embedding backend's fallback
+    /// notice is the same whether the names-only room or the learning asked for vectors.
+    fn notice_once(&mut self, notices: Vec<String>) {
+        for n in notices {
+            if !self.notices.contains(&n) {
+                self.notices.push(n);
+            }
+        }
+    }
+
     pub fn learn(&mut self, store: Option<&Store>) {
         if self.demonstrations.is_empty() {
             self.forget_learned();
@@ -381,7 +394,10 @@ impl Session {
         }
         if self.similarity.is_none() {
             match crate::learning::similarity(&population, store) {
-                Ok((s, _model)) => self.similarity = Some(s),
+                Ok((s, notices)) => {
+                    self.similarity = Some(s);
+                    self.notice_once(notices);
+                }
                 Err(why) => self.notices.push(format!(
                     "objects not shown learn nothing from the ones shown: no sentence embeddings ({why})"
                 )),
