@@ -239,7 +239,7 @@ pub fn personalize_with(
     let (changed, colour) =
         super::generalise::condition_unshown(&mut scene, base, &shown, &points, similarity);
     provenance.push(format!(
-        "commonsense and v* of {changed} object(s) not shown: shrunk toward where the most similar shown object went, kappa {}",
+        "commonsense of {changed} object(s) not shown: blended toward where the shown objects most like them went (likeness read against the room's, the receptacles as prototypes, analogies), kappa {}; v* moved to the spot of the shown object that speaks for the best receptacle",
         super::generalise::KAPPA_COMMONSENSE
     ));
     if let Some(rule) = &colour {
