@@ -14,8 +14,9 @@
 //!    after every mechanism was built, to estimate accuracy on rooms nothing was tuned
 //!    on (`sorting_fresh.json`, `sorting_holdout.json`, `sorting_final.json`), and two
 //!    more with fewer examples per receptacle, written together before either was
-//!    measured (`sorting_sixth.json`, `sorting_blind.json`; see `docs/learning.md` for
-//!    what was measured on each, and when);
+//!    measured (`sorting_sixth.json`, `sorting_blind.json`), and ten written after the
+//!    last change (`sorting_last.json`; see `docs/learning.md` for what was measured on
+//!    each, and when);
 //! 3. rooms from Housekeep's annotations (`../shared/datasets/housekeep/`): per room, the
 //!    categories with a clear most-voted receptacle, half shown; with and without
 //!    Housekeep's votes in the commonsense prior (with them it is partly circular: the
@@ -414,6 +415,10 @@ fn development_set() {
     let (b_with, b_without) = sorting(
         "sorting_blind.json",
         "names-only, fewer examples, written last, measured once",
+    );
+    let (l_with, l_without) = sorting(
+        "sorting_last.json",
+        "names-only, written after the last change, measured once",
     );
     let hk = housekeep();
 
