@@ -100,6 +100,8 @@ pub fn plan_json(session: &Session, outcome: &PlanOutcome) -> Value {
             let mut v = json!({
                 "object": scene.objects[i].id,
                 "receptacle": scene.receptacles[slot.receptacle].id,
+                "object_name": scene.objects[i].name,
+                "receptacle_name": scene.receptacles[slot.receptacle].name,
                 "position": v3(&slot.position),
                 "surface": slot.surface,
                 "slot": s,

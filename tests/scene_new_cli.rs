@@ -529,3 +529,30 @@ fn priors_write_of_a_names_only_scene_says_which_pairs_the_llm_scored() {
         "given (usage_per_week)"
     );
 }
+
+#[test]
+fn plan_json_of_a_names_only_scene_gives_each_placement_its_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("laundry.json");
+    std::fs::write(&scene, laundry().to_string()).unwrap();
+    let plan = common::json_lexical(
+        &dir.path().join("w.db"),
+        &["plan", "--scene", s(&scene), "--json"],
+    );
+    let placements = plan["placements"].as_array().expect("placements");
+    assert_eq!(placements.len(), 3);
+    let names = ["basket", "drawer", "top shelf"];
+    for p in placements {
+        // The ids stay as they were; the names the person wrote come beside them.
+        let (id, name) = (
+            p["object"].as_str().unwrap(),
+            p["object_name"].as_str().unwrap(),
+        );
+        assert_eq!(id, name.replace(' ', "_"), "{p}");
+        let receptacle = p["receptacle_name"].as_str().expect("a receptacle name");
+        assert!(names.contains(&receptacle), "{p}");
+        assert_eq!(p["receptacle"], receptacle.replace(' ', "_"), "{p}");
+    }
+    let socks = common::placement(&plan, "socks");
+    assert_eq!(socks["object_name"], "socks");
+}
