@@ -436,6 +436,12 @@ fn development_set() {
         &b_without,
         0.05,
     );
+    helps(
+        "sorting rooms written after the last change",
+        &l_with,
+        &l_without,
+        0.05,
+    );
     if let Some(t) = hk {
         assert!(
             t[2].rate() > t[3].rate(),
