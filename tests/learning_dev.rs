@@ -380,6 +380,32 @@ fn helps(what: &str, with: &Tally, without: &Tally, margin: f64) {
     );
 }
 
+/// The sorting sets written after the mechanisms were built (`docs/learning.md` says
+/// what was measured on each, and when): file, and what it is.
+const WRITTEN_LAST: [(&str, &str); 6] = [
+    ("sorting_fresh.json", "names-only, written last"),
+    (
+        "sorting_holdout.json",
+        "names-only, written last, kept back",
+    ),
+    (
+        "sorting_final.json",
+        "names-only, written last, measured once",
+    ),
+    (
+        "sorting_sixth.json",
+        "names-only, fewer examples, written last",
+    ),
+    (
+        "sorting_blind.json",
+        "names-only, fewer examples, written last, measured once",
+    ),
+    (
+        "sorting_last.json",
+        "names-only, written after the last change, measured once",
+    ),
+];
+
 #[test]
 fn development_set() {
     let model = local_model();
@@ -399,49 +425,23 @@ fn development_set() {
     let (p_with, p_without, p_kept) = personas();
     let (s_with, s_without) = sorting("sorting.json", "names-only, telling names");
     let (g_with, g_without) = sorting("sorting_generic.json", "names-only, plain names");
-    let (f_with, f_without) = sorting("sorting_fresh.json", "names-only, written last");
-    let (h_with, h_without) = sorting(
-        "sorting_holdout.json",
-        "names-only, written last, kept back",
-    );
-    let (c_with, c_without) = sorting(
-        "sorting_final.json",
-        "names-only, written last, measured once",
-    );
-    let (x_with, x_without) = sorting(
-        "sorting_sixth.json",
-        "names-only, fewer examples, written last",
-    );
-    let (b_with, b_without) = sorting(
-        "sorting_blind.json",
-        "names-only, fewer examples, written last, measured once",
-    );
-    let (l_with, l_without) = sorting(
-        "sorting_last.json",
-        "names-only, written after the last change, measured once",
-    );
+    // The sets written after the mechanisms, each held to "a demonstration helps".
+    let written_last: Vec<(&str, Tally, Tally)> = WRITTEN_LAST
+        .iter()
+        .map(|&(file, what)| {
+            let (with, without) = sorting(file, what);
+            (what, with, without)
+        })
+        .collect();
     let hk = housekeep();
 
     // A demonstration must help, whatever the backend.
     helps("personas", &p_with, &p_without, 0.08);
     helps("sorting", &s_with, &s_without, 0.0);
     helps("sorting with plain names", &g_with, &g_without, 0.1);
-    helps("sorting rooms written last", &f_with, &f_without, 0.05);
-    helps("sorting rooms kept back", &h_with, &h_without, 0.05);
-    helps("sorting rooms measured once", &c_with, &c_without, 0.05);
-    helps("sorting rooms, fewer examples", &x_with, &x_without, 0.05);
-    helps(
-        "sorting rooms, fewer examples, measured once",
-        &b_with,
-        &b_without,
-        0.05,
-    );
-    helps(
-        "sorting rooms written after the last change",
-        &l_with,
-        &l_without,
-        0.05,
-    );
+    for (what, with, without) in &written_last {
+        helps(what, with, without, 0.05);
+    }
     if let Some(t) = hk {
         assert!(
             t[2].rate() > t[3].rate(),

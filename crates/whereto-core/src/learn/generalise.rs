@@ -442,7 +442,12 @@ mod tests {
 
     /// A similarity in which only `a` and `b` are alike.
     fn only_alike(n: usize, a: usize, b: usize, cos: f32) -> Similarity {
-        let mut m = vec![vec![0.0f32; n]; n];
+        alike_among(n, a, b, cos, 0.0)
+    }
+
+    /// Every pair at `rest` but a and b, at `cos`.
+    fn alike_among(n: usize, a: usize, b: usize, cos: f32, rest: f32) -> Similarity {
+        let mut m = vec![vec![rest; n]; n];
         for (i, row) in m.iter_mut().enumerate() {
             row[i] = 1.0;
         }
@@ -504,15 +509,7 @@ mod tests {
         let (bananas, _) = idx(&base, "bananas");
         let (_, drawers) = idx(&base, "drawers");
         let n = base.n_objects();
-        let room_at = |pair: f32| {
-            let mut m = vec![vec![0.15f32; n]; n];
-            for (i, row) in m.iter_mut().enumerate() {
-                row[i] = 1.0;
-            }
-            m[apples][bananas] = pair;
-            m[bananas][apples] = pair;
-            Similarity::new(m.clone(), m).expect("square")
-        };
+        let room_at = |pair: f32| alike_among(n, apples, bananas, pair, 0.15);
         let sim = room_at(0.32);
         let typical = (0.15 * (n - 2) as f64 + 0.32) / (n - 1) as f64;
         assert!((sim.typical(apples) - typical).abs() < 1e-6);
