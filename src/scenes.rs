@@ -74,7 +74,7 @@ pub fn scene_with(
             Embeddings::new(VectorKind::None),
             format!("none ({why})"),
             vec![format!(
-                "no sentence embeddings ({why}): the names' priors are neutral"
+                "no sentence embeddings ({why}): the room's priors come from Housekeep's votes and WordNet's kinship where they know its names, else they are neutral"
             )],
         ),
     };

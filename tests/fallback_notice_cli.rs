@@ -2,7 +2,8 @@
 //! the local model is not installed whereto falls back to the lexical ones, and `plan`
 //! says so once (on stderr and in `--json`'s notices), whether the room's priors or the
 //! learning asked for the vectors. Chosen on purpose (`WHERETO_EMBED=lexical`), it is
-//! not a fallback and nothing is said. Everything runs in a temporary directory, with
+//! not a fallback and nothing is said; with no embeddings at all the room says what its
+//! priors then are. Everything runs in a temporary directory, with
 //! the data and config directories pointed into it (no model there).
 
 mod common;
@@ -106,4 +107,40 @@ fn planning_on_the_lexical_fallback_says_so_once() {
     chosen.env("WHERETO_EMBED", "lexical");
     let plan = plan_json(chosen, &["plan", "--scene", &room, "--demo", &demo]);
     assert_eq!(fallbacks(&plan["notices"]), 0, "{}", plan["notices"]);
+}
+
+#[test]
+fn a_names_only_room_without_any_embeddings_says_what_its_priors_are() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let room = write(
+        d,
+        "pantry.json",
+        &json!({"id": "pantry", "receptacles": ["left shelf", "right shelf"],
+                "objects": ["rice", "pasta"]}),
+    );
+    // A port nothing listens on: the embedding server cannot be reached.
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .expect("a free local port")
+        .port();
+    let mut cmd = without_model(d);
+    cmd.env("WHERETO_EMBED", "openai")
+        .env("OPENAI_BASE_URL", format!("http://127.0.0.1:{port}/v1"))
+        .env_remove("OPENAI_API_KEY");
+    let plan = plan_json(cmd, &["plan", "--scene", &room]);
+    let said: Vec<&str> = plan["notices"]
+        .as_array()
+        .expect("notices")
+        .iter()
+        .filter_map(Value::as_str)
+        .filter(|n| n.starts_with("no sentence embeddings"))
+        .collect();
+    assert_eq!(said.len(), 1, "{}", plan["notices"]);
+    assert!(
+        said[0].contains(&format!("127.0.0.1:{port}")),
+        "{}",
+        said[0]
+    );
+    assert!(said[0].contains("neutral"), "{}", said[0]);
 }

@@ -249,12 +249,11 @@ pub fn condition_unshown(
     let by_colour = ColourRule::learn(&names, &receptacles, shown, m_r, similarity);
     let mut changed = 0;
     for o in (0..n).filter(|&o| shown[o].is_none()) {
-        // Per receptacle: the most similar shown object put there (S_r), and the analogy
-        // mass of the shown objects put there (A_r: how much each would share o's place
-        // in the population's eyes), with the best analogy there and its chance a.
-        // Per receptacle, the evidence of the likest shown object there (read against
-        // o's typical likeness) and the most similar one by σ, which alone may speak
-        // for o ("like the …"): a claim that the two are alike.
+        // Per receptacle: the evidence of the likest shown object put there (S_r, read
+        // against o's typical likeness); the most similar one by σ, which alone may speak
+        // for o ("like the …": a claim that the two are alike); and the analogy mass of
+        // the shown objects put there (A_r: how much each would share o's place in the
+        // population's eyes), with the best analogy there and its chance a.
         let mut best: Vec<f64> = vec![0.0; m_r];
         let mut alike: Vec<(f64, Option<usize>)> = vec![(0.0, None); m_r];
         let mut analog: Vec<(f64, Option<usize>, f64)> = vec![(0.0, None, 0.0); m_r];
