@@ -101,8 +101,14 @@ pub fn derive_with(n: &NamesOnly, e: &Embeddings, housekeep: bool) -> Derived {
             if s <= 0.0 {
                 continue;
             }
+            // The reason quotes the cosine σ counted: the head nouns' where they decided
+            // ("tinned tuna" ~ "rice" through "tuna" ~ "rice").
             let why = match kin.reason(i, j).filter(|_| by_kin) {
                 Some(r) => format!("{r}, kinship {c:.2}"),
+                None if likeness(0.0, h) > f64::from(raised) => format!(
+                    "similar head nouns {} and {}, cosine {h:.2}",
+                    heads[i], heads[j]
+                ),
                 None => format!("similar names, cosine {c:.2}"),
             };
             affinities.push((i, j, (s * 1000.0).round() / 1000.0, why));
@@ -381,6 +387,36 @@ mod tests {
         // The whole names are nearer than WordNet finds them.
         assert!(!kin_decides(0.5, 0.6, 0.1));
         assert!(kin_decides(0.5, 0.5, 0.0), "a tie goes to the kinship");
+    }
+
+    #[test]
+    fn an_affinity_quotes_the_cosine_that_made_it() {
+        use crate::dialogue::{Embeddings, VectorKind};
+        // "tinned tuna" is at 0.31 to "rice", below σ's 0.35; its head noun "tuna" at
+        // 0.45, which at 0.9 counts 0.405: the heads made σ, and the reason says so.
+        let mut e = Embeddings::new(VectorKind::Model);
+        let (a, b) = (0.31f32, 0.45f32);
+        e.insert("rice", vec![1.0, 0.0, 0.0]);
+        e.insert("tinned tuna", vec![a, (1.0 - a * a).sqrt(), 0.0]);
+        e.insert("tuna", vec![b, 0.0, (1.0 - b * b).sqrt()]);
+        e.insert("pasta", vec![0.8, 0.6, 0.0]);
+        e.insert("shelf", vec![0.0, 0.0, 1.0]);
+        let room = serde_json::json!({"id": "pantry", "receptacles": ["shelf"],
+            "objects": ["tinned tuna", "rice", "pasta"]});
+        let parsed = super::super::names_only::parse(&room, "test").expect("a room");
+        let d = derive_with(&parsed, &e, false);
+        let reason = |x: usize, y: usize| {
+            d.affinities
+                .iter()
+                .find(|p| (p.0, p.1) == (x, y))
+                .map(|p| p.3.clone())
+        };
+        assert_eq!(
+            reason(0, 1).as_deref(),
+            Some("similar head nouns tuna and rice, cosine 0.45")
+        );
+        // Where the whole names decide, their cosine is quoted (rice ~ pasta: 0.80).
+        assert_eq!(reason(1, 2).as_deref(), Some("similar names, cosine 0.80"));
     }
 
     #[test]
