@@ -293,6 +293,44 @@ fn a_pin_moves_the_object_and_the_diff_names_it() {
 }
 
 #[test]
+fn keeping_one_thing_with_another_pins_it_where_the_other_is() {
+    let mut c = Chat::started(false);
+    let (kettle, jar) = (c.idx("electric_kettle"), c.idx("spice_jar"));
+    let place = |c: &Chat, o: usize| c.s.scene().slots[c.conv.plan().unwrap()[o]].receptacle;
+    let there = place(&c, jar);
+    let (name, id) = {
+        let r = &c.s.scene().receptacles[there];
+        (r.name.clone(), r.id.clone())
+    };
+    let fx = c.say("keep the kettle next to the spice jar");
+    match recorded(&fx).as_slice() {
+        [e] => assert_eq!(
+            e.change,
+            Change::Pin {
+                object: "electric_kettle".into(),
+                receptacle: id
+            }
+        ),
+        other => panic!("{other:?}"),
+    }
+    let text = printed(&fx);
+    assert!(
+        text.contains(&format!("{name}, with the spice jar")),
+        "{text}"
+    );
+    assert_eq!(c.s.constraints().pinned(kettle), Some(there));
+    assert_eq!(place(&c, kettle), there);
+    // Said again, it is already so; with itself, it is refused and nothing changes.
+    assert!(printed(&c.say("put the kettle with the spice jar")).contains("already kept"));
+    let fx = c.say("keep the spice jar with the spice jar");
+    assert!(printed(&fx).contains("with itself"), "{}", printed(&fx));
+    assert!(recorded(&fx).is_empty());
+    // Undo takes the pin back, as any pin.
+    c.say("undo");
+    assert_eq!(c.s.constraints().pinned(kettle), None);
+}
+
+#[test]
 fn why_not_refers_to_the_object_last_talked_about() {
     let mut c = Chat::started(false);
     c.say("keep the kettle on the island");

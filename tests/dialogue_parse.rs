@@ -346,7 +346,7 @@ fn refuses_what_it_does_not_understand() {
         ("keep the piano in the fridge", "piano"),
         ("keep the kettle in the garage", "garage"),
         (
-            "keep the kettle next to the spice jar",
+            "never put the kettle next to the spice jar",
             "object, not a place",
         ),
         ("I use the kettle a lot", "how often"),

@@ -112,6 +112,7 @@ fn matches(expect: &str, got: &Intent, scene: &Scene, last: Option<usize>) -> bo
             *object == o(a) && *receptacle == r(b)
         }
         (["unpin", a], Intent::Unpin { object }) => *object == o(a),
+        (["with", a, b], Intent::PinWith { object, with }) => *object == o(a) && *with == o(b),
         (["why", a], Intent::WhyHere { object }) => *object == o(a),
         (["whynot", a, b], Intent::WhyNot { object, receptacle }) => {
             // No object named means the one last talked about.

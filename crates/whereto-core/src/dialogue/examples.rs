@@ -10,6 +10,7 @@ pub const EXAMPLES: &[&str] = &[
     "reset to my questionnaire",
     "I use the tea towel every day",
     "keep the kettle on the island",
+    "keep the apples with the bananas",
     "never put the cleaner in the upper cupboards",
     "why is the kettle on the countertop?",
     "why not the drawers?",

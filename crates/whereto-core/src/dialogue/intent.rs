@@ -51,6 +51,12 @@ pub enum Intent {
     Unpin {
         object: usize,
     },
+    /// "Put the popcorn with the crisps": pin `object` to the receptacle `with` is in,
+    /// in the plan as it stands.
+    PinWith {
+        object: usize,
+        with: usize,
+    },
     Ban {
         object: usize,
         receptacle: usize,

@@ -64,7 +64,10 @@ impl Conversation {
             Intent::Usage {
                 object, per_week, ..
             } => self.change_usage(s, object, per_week, &words),
-            Intent::Pin { object, receptacle } => self.pin(s, object, receptacle, &words, from_llm),
+            Intent::Pin { object, receptacle } => {
+                self.pin(s, object, receptacle, None, &words, from_llm)
+            }
+            Intent::PinWith { object, with } => self.pin_with(s, object, with, &words, from_llm),
             Intent::Unpin { object } => self.unpin(s, object, &words),
             Intent::Ban { object, receptacle } => self.ban(s, object, receptacle, &words, from_llm),
             Intent::Unban { object, receptacle } => self.unban(s, object, receptacle, &words),
@@ -253,16 +256,23 @@ impl Conversation {
         }
     }
 
+    /// Pin `object` to `receptacle`; `with`: the object it is kept with, which chose the
+    /// place ("Pinned: the popcorn stays on the bottom shelf, with the crisps").
     fn pin(
         &mut self,
         s: &mut Situation,
         object: usize,
         receptacle: usize,
+        with: Option<usize>,
         words: &str,
         from_llm: bool,
     ) -> Vec<Effect> {
         self.last_object = Some(object);
         let (o, at) = self.names(s, object, receptacle);
+        let at = match with {
+            Some(j) => format!("{at}, with the {}", object_name(s.scene(), j)),
+            None => at,
+        };
         if s.constraints().pinned(object) == Some(receptacle) {
             let verb = Self::verb(s, object, "is", "are");
             return vec![print(format!("The {o} {verb} already kept {at}."))];
@@ -281,6 +291,37 @@ impl Conversation {
             format!("keep the {o} {at}"),
             question,
         )
+    }
+
+    /// "Put the popcorn with the crisps": pin it where the crisps are in the plan now.
+    fn pin_with(
+        &mut self,
+        s: &mut Situation,
+        object: usize,
+        with: usize,
+        words: &str,
+        from_llm: bool,
+    ) -> Vec<Effect> {
+        if object == with {
+            return vec![print(format!(
+                "Keep the {} with itself? Name another object, or a place.",
+                object_name(s.scene(), object)
+            ))];
+        }
+        let place = self
+            .plan
+            .as_deref()
+            .filter(|plan| crate::explain::check_arrangement(s.scene(), plan).is_ok())
+            .and_then(|plan| plan.get(with))
+            .and_then(|&slot| s.scene().slots.get(slot))
+            .map(|slot| slot.receptacle);
+        match place {
+            Some(receptacle) => self.pin(s, object, receptacle, Some(with), words, from_llm),
+            None => vec![print(format!(
+                "I have no plan that says where the {} is; say 'replan'.",
+                object_name(s.scene(), with)
+            ))],
+        }
     }
 
     fn unpin(&mut self, s: &mut Situation, object: usize, words: &str) -> Vec<Effect> {

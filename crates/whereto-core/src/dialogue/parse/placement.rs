@@ -5,7 +5,7 @@
 
 use super::constructs::mentions;
 use super::reading_types::{Context, Reading, refuse_with};
-use super::spans::{Found, content, object_of, split_prep, with_object, with_pair};
+use super::spans::{Found, content, object_of, split_prep, split_with, with_object, with_pair};
 use super::words::{find, starts};
 use crate::dialogue::intent::Intent;
 
@@ -253,7 +253,7 @@ fn split_rule(rest: &[&str], cx: &Context, kind: Rule) -> Option<Reading> {
             )
         })
         .collect();
-    let (x, _, y) = split_prep(&rest)?;
+    let (x, _, y) = split_prep(&rest).or_else(|| split_with(&rest))?;
     // "I'd prefer the magazine was never left on the settee": a pin said with a "never".
     let kind = if kind == Rule::Pin && x.iter().any(|t| matches!(*t, "never" | "not")) {
         Rule::Ban
@@ -422,7 +422,7 @@ fn verb_rule(w: &[&str], cx: &Context, verbs: &[&[&str]], kind: Rule) -> Option<
         kind
     };
     let after = &w[at + verb..];
-    let (before_prep, _, y) = split_prep(after)?;
+    let (before_prep, _, y) = split_prep(after).or_else(|| split_with(after))?;
     if !content(before_prep)
         .iter()
         .all(|t| matches!(*t, "kept" | "stored" | "placed" | "left" | "in" | "there"))
@@ -493,6 +493,18 @@ fn rule(cx: &Context, x: &[&str], y: &[&str], kind: Rule) -> Option<Reading> {
         })
     {
         return None;
+    }
+    // "Put the popcorn with the crisps": where an object is named instead of a place,
+    // a pin keeps one with the other.
+    if kind == Rule::Pin
+        && matches!(super::spans::place_of(cx, &y), Found::No(_))
+        && !y.iter().all(|t| matches!(*t, "it" | "them" | "the"))
+        && let Found::One(with) = object_of(cx, &y)
+    {
+        return Some(with_object(cx, &x, &|object| Intent::PinWith {
+            object,
+            with,
+        }));
     }
     Some(with_pair(cx, &x, &y, &|object, receptacle| match kind {
         Rule::Pin => Intent::Pin { object, receptacle },

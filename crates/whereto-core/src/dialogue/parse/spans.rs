@@ -46,6 +46,19 @@ pub(super) fn split_prep<'a, 'b>(
     None
 }
 
+/// Split at the first "together with", "with" or "alongside" (keeping one thing with
+/// another): (before, the word, after).
+pub(super) fn split_with<'a, 'b>(
+    w: &'b [&'a str],
+) -> Option<(&'b [&'a str], String, &'b [&'a str])> {
+    let at = w.iter().position(|t| matches!(*t, "with" | "alongside"))?;
+    let before = match w[..at].last() {
+        Some(&"together") => &w[..at - 1],
+        _ => &w[..at],
+    };
+    Some((before, w[at].to_string(), &w[at + 1..]))
+}
+
 /// What a span names.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) enum Found {
