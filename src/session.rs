@@ -343,13 +343,6 @@ impl Session {
         }
     }
 
-    /// Learn from the session's demonstrations: personal priors blended with the room's
-    /// (generalising to the objects not shown by the similarity of their descriptions),
-    /// and — when nobody's weights were given — the weights under which the demonstration
-    /// is closest to optimal. With an LLM set ([`Session::derive_llm_priors`]), the LLM also reads
-    /// the examples and writes the person's rules, which are shown (a notice) and
-    /// condition the commonsense of the objects not shown; its answer is cached in
-    /// `store` when there is one. Idempotent: the population priors are kept aside.
     /// Add each of `notices` that is not said yet: the embedding backend's fallback
     /// notice is the same whether the names-only room or the learning asked for vectors.
     fn notice_once(&mut self, notices: Vec<String>) {
@@ -360,6 +353,13 @@ impl Session {
         }
     }
 
+    /// Learn from the session's demonstrations: personal priors blended with the room's
+    /// (generalising to the objects not shown by the similarity of their descriptions),
+    /// and — when nobody's weights were given — the weights under which the demonstration
+    /// is closest to optimal. With an LLM set ([`Session::derive_llm_priors`]), the LLM also reads
+    /// the examples and writes the person's rules, which are shown (a notice) and
+    /// condition the commonsense of the objects not shown; its answer is cached in
+    /// `store` when there is one. Idempotent: the population priors are kept aside.
     pub fn learn(&mut self, store: Option<&Store>) {
         if self.demonstrations.is_empty() {
             self.forget_learned();
