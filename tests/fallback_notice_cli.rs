@@ -30,6 +30,15 @@ fn write(dir: &Path, name: &str, v: &Value) -> String {
     p.to_str().expect("a UTF-8 temp path").to_string()
 }
 
+/// A names-only pantry of two shelves holding `objects`, written into `dir`.
+fn pantry(dir: &Path, objects: &[&str]) -> String {
+    write(
+        dir,
+        "pantry.json",
+        &json!({"id": "pantry", "receptacles": ["left shelf", "right shelf"], "objects": objects}),
+    )
+}
+
 fn fallbacks(notices: &Value) -> usize {
     notices
         .as_array()
@@ -53,12 +62,7 @@ fn plan_json(mut cmd: assert_cmd::Command, args: &[&str]) -> Value {
 fn planning_on_the_lexical_fallback_says_so_once() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let room = write(
-        d,
-        "pantry.json",
-        &json!({"id": "pantry", "receptacles": ["left shelf", "right shelf"],
-                "objects": ["rice", "pasta", "crisps", "pretzels"]}),
-    );
+    let room = pantry(d, &["rice", "pasta", "crisps", "pretzels"]);
     let demo = write(
         d,
         "demo.json",
@@ -113,12 +117,7 @@ fn planning_on_the_lexical_fallback_says_so_once() {
 fn a_names_only_room_without_any_embeddings_says_what_its_priors_are() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let room = write(
-        d,
-        "pantry.json",
-        &json!({"id": "pantry", "receptacles": ["left shelf", "right shelf"],
-                "objects": ["rice", "pasta"]}),
-    );
+    let room = pantry(d, &["rice", "pasta"]);
     // A port nothing listens on: the embedding server cannot be reached.
     let port = std::net::TcpListener::bind("127.0.0.1:0")
         .and_then(|l| l.local_addr())

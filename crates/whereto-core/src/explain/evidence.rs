@@ -459,16 +459,7 @@ fn tradeoff(cx: &Ctx<'_>, c: Construct, cmp: &Comparison) -> String {
 /// The receptacle of the fitting slot nearest to the object's spatial prior.
 fn natural_receptacle(scene: &Scene, object: usize) -> Option<usize> {
     let prior = scene.objects[object].spatial_prior?;
-    scene.fits[object]
-        .iter()
-        .map(|&s| {
-            (
-                scene.slots[s].receptacle,
-                (scene.slots[s].position - prior).norm(),
-            )
-        })
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-        .map(|(r, _)| r)
+    scene.receptacle_nearest(prior, scene.fits[object].iter().copied())
 }
 
 fn spatial_evidence(cx: &Ctx<'_>) -> String {

@@ -137,7 +137,7 @@ pub fn choice_profiles(base: &Scene) -> Vec<Vec<f64>> {
 /// crisps, which is as plain a sign as the examples give, and below σ's 0.35 that counted
 /// as nothing.
 pub fn evidence_of_likeness(c: f64, typical: f64) -> f64 {
-    ((c - typical) / 0.40).clamp(0.0, 1.0)
+    crate::scene::names_derived::likeness_above(c, typical)
 }
 
 /// The person's receptacles as prototypes: receptacle r is the sum of the embedding of

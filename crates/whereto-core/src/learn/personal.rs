@@ -121,7 +121,9 @@ pub fn personalize_with(
         // which receptacle is f4's question (its commonsense, shrunk above), and a blend
         // of spots in two receptacles is a point in neither.
         let v = match base.objects[p.object].spatial_prior {
-            Some(pop) if receptacle_near(base, pop) == Some(p.receptacle) => {
+            Some(pop)
+                if base.receptacle_nearest(pop, 0..base.slots.len()) == Some(p.receptacle) =>
+            {
                 (point * k + pop * KAPPA_SPATIAL) / (k + KAPPA_SPATIAL)
             }
             Some(_) | None => point,
@@ -272,19 +274,6 @@ pub fn personalize_with(
             colour,
         },
     )
-}
-
-/// The receptacle of the slot nearest to `point`.
-fn receptacle_near(scene: &Scene, point: Vector3<f64>) -> Option<usize> {
-    scene
-        .slots
-        .iter()
-        .min_by(|a, b| {
-            (a.position - point)
-                .norm()
-                .total_cmp(&(b.position - point).norm())
-        })
-        .map(|s| s.receptacle)
 }
 
 /// "it"/"its", or "them"/"their" for a plural object, for the reasons written here.

@@ -18,7 +18,14 @@ use serde_json::{Value, json};
 /// that rising linearly to 1 at 0.75; the head nouns count too ("dark purple shirt" and
 /// "yellow shirt" share "shirt", at 0.9 of its weight).
 pub fn sigma_from_cosine(full: f32, heads: f32) -> f64 {
-    ((likeness(full, heads) - 0.35) / 0.40).clamp(0.0, 1.0)
+    likeness_above(likeness(full, heads), 0.35)
+}
+
+/// σ's scale: how far a likeness `l` stands above `floor`, from 0 at the floor to 1 at
+/// 0.40 above it. σ reads it above 0.35; the evidence of an example for an object not
+/// shown, above that object's typical likeness (`learn::generalise::evidence_of_likeness`).
+pub fn likeness_above(l: f64, floor: f64) -> f64 {
+    ((l - floor) / 0.40).clamp(0.0, 1.0)
 }
 
 /// How alike two names are, as [`sigma_from_cosine`] reads their cosines: the whole

@@ -145,6 +145,19 @@ impl Scene {
     pub fn receptacle_index(&self, id: &str) -> Option<usize> {
         self.receptacles.iter().position(|r| r.id == id)
     }
+    /// The receptacle of the slot among `slots` nearest to `point` (`None`: no slots).
+    pub fn receptacle_nearest(
+        &self,
+        point: nalgebra::Vector3<f64>,
+        slots: impl IntoIterator<Item = usize>,
+    ) -> Option<usize> {
+        slots
+            .into_iter()
+            .filter_map(|s| self.slots.get(s))
+            .map(|s| (s.receptacle, (s.position - point).norm()))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(r, _)| r)
+    }
     /// Largest usage frequency u_max (> 0 by validation).
     pub fn usage_max(&self) -> f64 {
         self.objects.iter().map(|o| o.usage).fold(0.0, f64::max)
