@@ -14,9 +14,10 @@
 //!    after every mechanism was built, to estimate accuracy on rooms nothing was tuned
 //!    on (`sorting_fresh.json`, `sorting_holdout.json`, `sorting_final.json`), and two
 //!    more with fewer examples per receptacle, written together before either was
-//!    measured (`sorting_sixth.json`, `sorting_blind.json`), and ten written after the
-//!    last change (`sorting_last.json`; see `docs/learning.md` for what was measured on
-//!    each, and when);
+//!    measured (`sorting_sixth.json`, `sorting_blind.json`), ten written after the
+//!    last change (`sorting_last.json`) and ten written blind a stop later
+//!    (`sorting_unseen.json`; see `docs/learning.md` for what was measured on each, and
+//!    when);
 //! 3. rooms from Housekeep's annotations (`../shared/datasets/housekeep/`): per room, the
 //!    categories with a clear most-voted receptacle, half shown; with and without
 //!    Housekeep's votes in the commonsense prior (with them it is partly circular: the
@@ -382,7 +383,7 @@ fn helps(what: &str, with: &Tally, without: &Tally, margin: f64) {
 
 /// The sorting sets written after the mechanisms were built (`docs/learning.md` says
 /// what was measured on each, and when): file, and what it is.
-const WRITTEN_LAST: [(&str, &str); 6] = [
+const WRITTEN_LAST: [(&str, &str); 7] = [
     ("sorting_fresh.json", "names-only, written last"),
     (
         "sorting_holdout.json",
@@ -403,6 +404,10 @@ const WRITTEN_LAST: [(&str, &str); 6] = [
     (
         "sorting_last.json",
         "names-only, written after the last change, measured once",
+    ),
+    (
+        "sorting_unseen.json",
+        "names-only, written blind a stop later, measured once before its misses were read",
     ),
 ];
 

@@ -179,9 +179,20 @@ impl WordNet {
         })
     }
 
+    /// A word written closed that WordNet writes as a compound of two: "cornflakes" →
+    /// "corn_flake", "sweetcorn" → "sweet_corn", "hairspray" → "hair_spray" (each part at
+    /// least two letters; the first split, from the left, that is a lemma).
+    fn closed_compound(&self, word: &str) -> Option<&str> {
+        word.char_indices()
+            .map(|(k, _)| k)
+            .filter(|&k| k >= 2 && word.len() - k >= 2)
+            .find_map(|k| self.lemma(&format!("{}_{}", &word[..k], &word[k..])))
+    }
+
     /// The longest run of the last words that is a lemma: (where it starts, the lemma);
     /// failing that, of the words before the last ("wok 2"). Runs are tried joined as
-    /// WordNet writes compounds: "frying_pan", "t-shirt".
+    /// WordNet writes compounds: "frying_pan", "t-shirt"; a single word also as a compound
+    /// written closed ([`WordNet::closed_compound`]: "cornflakes").
     /// A compound WordNet has only as something else ("video game", an activity) ends
     /// the search: the name is not read (`Some(None)`).
     fn head<'a>(&'a self, words: &[String]) -> Option<(usize, &'a str)> {
@@ -193,6 +204,10 @@ impl WordNet {
                     let found = ["_", "-", ""]
                         .iter()
                         .find_map(|sep| self.lemma(&run.join(sep)))
+                        .or_else(|| match run {
+                            [word] => self.closed_compound(word),
+                            _ => None,
+                        })
                         .map(|l| Some((i, l)));
                     let elsewhere = || {
                         self.singular(&run.join("_"), |w| self.other.contains(w).then_some(()))
@@ -486,6 +501,13 @@ mod tests {
         assert_eq!(lemma("light grey t-shirt").as_deref(), Some("t-shirt"));
         assert_eq!(lemma("alarm clock").as_deref(), Some("alarm_clock"));
         assert_eq!(lemma("wok 2").as_deref(), Some("wok"));
+        // Compounds written closed that WordNet writes open, plural or not; a word that
+        // is a lemma as written is not split.
+        assert_eq!(lemma("cornflakes").as_deref(), Some("corn_flake"));
+        assert_eq!(lemma("tinned sweetcorn").as_deref(), Some("sweet_corn"));
+        assert_eq!(lemma("hairspray").as_deref(), Some("hair_spray"));
+        assert_eq!(lemma("carpet").as_deref(), Some("carpet"));
+        assert!(kin("cornflakes", "granola") > kin("cornflakes", "flour"));
         // A container named by what it holds is read as its content.
         assert_eq!(lemma("spice jar").as_deref(), Some("spice"));
         assert_eq!(lemma("bag of potatoes").as_deref(), Some("potato"));
