@@ -68,8 +68,14 @@ pub fn similarity(
         t
     };
     let (full, heads) = (table(0), table(n));
+    let receptacle_names: Vec<&str> = scene.receptacles.iter().map(|r| r.name.as_str()).collect();
+    let groups = whereto_core::scene::place_names::place_groups(&receptacle_names);
     let rec: Vec<Vec<f32>> = (0..n)
-        .map(|a| (0..m).map(|r| dot(&units[a], &units[2 * n + r])).collect())
+        .map(|a| {
+            let mut row: Vec<f32> = (0..m).map(|r| dot(&units[a], &units[2 * n + r])).collect();
+            whereto_core::scene::place_names::pool(&mut row, &groups);
+            row
+        })
         .collect();
     let names: Vec<&str> = scene.objects.iter().map(|o| o.name.as_str()).collect();
     Similarity::new(full, heads)

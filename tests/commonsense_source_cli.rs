@@ -52,3 +52,47 @@ fn an_explanation_says_whether_people_or_the_names_gave_the_commonsense() {
     }
     assert!(by_names >= 1 && by_people >= 1, "{plan}");
 }
+
+#[test]
+fn receptacles_named_by_where_they_are_get_one_commonsense_from_the_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    let scene = dir.path().join("cupboard.json");
+    // "top shelf" and "bottom shelf" say nothing of what each holds; "pen pot" does. Before, the top hat was 0.75 on the top shelf and 0.39 on the bottom
+    // one, the bottom bracket 0.05 and 0.95, for the words they share with the shelves.
+    let room = json!({"id": "cupboard", "receptacles": ["top shelf", "bottom shelf", "pen pot"],
+        "objects": ["thimble", "top hat", "bottom bracket", "gel pen"]});
+    std::fs::write(&scene, room.to_string()).unwrap();
+    let path = scene.to_str().unwrap();
+    let shown = lexical(&db, &["scene", "show", path, "--json"]);
+    let score: BTreeMap<(String, String), f64> = shown["commonsense"]
+        .as_array()
+        .expect("commonsense")
+        .iter()
+        .map(|c| {
+            let s = |k: &str| c[k].as_str().expect("a string").to_string();
+            (
+                (s("object"), s("receptacle")),
+                c["score"].as_f64().expect("a score"),
+            )
+        })
+        .collect();
+    for o in ["thimble", "top_hat", "bottom_bracket", "gel_pen"] {
+        let at = |r: &str| score[&(o.to_string(), r.to_string())];
+        assert_eq!(at("top_shelf"), at("bottom_shelf"), "{o}: {score:?}");
+    }
+    // The names still tell the shelves from the pen pot.
+    let pen = |r: &str| score[&("gel_pen".to_string(), r.to_string())];
+    assert!(pen("pen_pot") > pen("top_shelf"), "{score:?}");
+    // And no explanation says the names prefer one shelf to the other.
+    let plan = lexical(&db, &["plan", "--scene", path, "--json"]);
+    for p in plan["placements"].as_array().expect("placements") {
+        let (r, e) = (
+            p["receptacle"].as_str().unwrap(),
+            p["explanation"].as_str().unwrap(),
+        );
+        if r.ends_with("_shelf") {
+            assert!(!e.contains("going by the names"), "{e}");
+        }
+    }
+}

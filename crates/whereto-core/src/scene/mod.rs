@@ -18,6 +18,7 @@ pub mod model;
 pub mod names_derived;
 pub mod names_only;
 mod objects;
+pub mod place_names;
 mod reference;
 mod room;
 pub mod synthetic;

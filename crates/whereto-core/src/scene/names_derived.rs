@@ -122,15 +122,19 @@ pub fn derive_with(n: &NamesOnly, e: &Embeddings, housekeep: bool) -> Derived {
         }
     }
     let hk = crate::learn::housekeep::table();
+    let receptacle_names: Vec<&str> = n.receptacles.iter().map(|r| r.name.as_str()).collect();
+    let groups = super::place_names::place_groups(&receptacle_names);
     let commonsense = n
         .objects
         .iter()
         .map(|o| {
-            let cos: Vec<f32> = n
+            let mut cos: Vec<f32> = n
                 .receptacles
                 .iter()
                 .map(|r| e.similarity(&o.name, &r.name).unwrap_or(0.0))
                 .collect();
+            // Receptacles named by where they are do not differ in what they hold.
+            super::place_names::pool(&mut cos, &groups);
             let have_vectors = e.similarity(&o.name, &n.receptacles[0].name).is_some();
             let from_names = commonsense_from_cosines(&cos);
             let category = if housekeep {
