@@ -69,11 +69,11 @@ pub fn similarity(
     };
     let (full, heads) = (table(0), table(n));
     let receptacle_names: Vec<&str> = scene.receptacles.iter().map(|r| r.name.as_str()).collect();
-    let groups = whereto_core::scene::place_names::place_groups(&receptacle_names);
+    let groups = whereto_core::scene::place_names::PlaceGroups::of(&receptacle_names);
     let rec: Vec<Vec<f32>> = (0..n)
         .map(|a| {
             let mut row: Vec<f32> = (0..m).map(|r| dot(&units[a], &units[2 * n + r])).collect();
-            whereto_core::scene::place_names::pool(&mut row, &groups);
+            groups.pool(&mut row);
             row
         })
         .collect();

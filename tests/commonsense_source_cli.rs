@@ -81,6 +81,15 @@ fn receptacles_named_by_where_they_are_get_one_commonsense_from_the_names() {
         let at = |r: &str| score[&(o.to_string(), r.to_string())];
         assert_eq!(at("top_shelf"), at("bottom_shelf"), "{o}: {score:?}");
     }
+    // The provenance says so, for the shelves alone.
+    for r in shown["receptacles"].as_array().expect("receptacles") {
+        let said = r["provenance"]["named_by_place"].as_str();
+        match r["id"].as_str() {
+            Some("top_shelf") => assert!(said.is_some_and(|s| s.contains("bottom shelf")), "{r}"),
+            Some("pen_pot") => assert!(said.is_none(), "{r}"),
+            _ => {}
+        }
+    }
     // The names still tell the shelves from the pen pot.
     let pen = |r: &str| score[&("gel_pen".to_string(), r.to_string())];
     assert!(pen("pen_pot") > pen("top_shelf"), "{score:?}");

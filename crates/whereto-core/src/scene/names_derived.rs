@@ -123,7 +123,7 @@ pub fn derive_with(n: &NamesOnly, e: &Embeddings, housekeep: bool) -> Derived {
     }
     let hk = crate::learn::housekeep::table();
     let receptacle_names: Vec<&str> = n.receptacles.iter().map(|r| r.name.as_str()).collect();
-    let groups = super::place_names::place_groups(&receptacle_names);
+    let groups = super::place_names::PlaceGroups::of(&receptacle_names);
     let commonsense = n
         .objects
         .iter()
@@ -134,7 +134,7 @@ pub fn derive_with(n: &NamesOnly, e: &Embeddings, housekeep: bool) -> Derived {
                 .map(|r| e.similarity(&o.name, &r.name).unwrap_or(0.0))
                 .collect();
             // Receptacles named by where they are do not differ in what they hold.
-            super::place_names::pool(&mut cos, &groups);
+            groups.pool(&mut cos);
             let have_vectors = e.similarity(&o.name, &n.receptacles[0].name).is_some();
             let from_names = commonsense_from_cosines(&cos);
             let category = if housekeep {
@@ -233,10 +233,13 @@ pub fn value_provenance(n: &NamesOnly, d: &Derived) -> Value {
             (o.id.clone(), v)
         })
         .collect();
+    let receptacle_names: Vec<&str> = n.receptacles.iter().map(|r| r.name.as_str()).collect();
+    let by_place = super::place_names::PlaceGroups::of(&receptacle_names);
     let receptacles: serde_json::Map<String, Value> = n
         .receptacles
         .iter()
-        .map(|r| {
+        .enumerate()
+        .map(|(i, r)| {
             let (accessibility, height) = match r.height_m {
                 Some(h) => (
                     format!("derived: from height_m {h} with the default reach model"),
@@ -262,6 +265,16 @@ pub fn value_provenance(n: &NamesOnly, d: &Derived) -> Value {
                     (false, _) => "given",
                 },
             });
+            let mut v = v;
+            let alike = by_place.others(i);
+            if !alike.is_empty() {
+                let names: Vec<&str> = alike.iter().map(|&q| receptacle_names[q]).collect();
+                v["named_by_place"] = json!(format!(
+                    "its name differs from {}'s only in where it is: the names' commonsense \
+                     is the same for them (scene::place_names)",
+                    names.join("'s and ")
+                ));
+            }
             (r.id.clone(), v)
         })
         .collect();

@@ -7,8 +7,8 @@
 //! for a preference, as would the receptacles' prototypes.
 //!
 //! So the receptacles whose names are the same but for such words form a group
-//! ([`place_groups`]), and an object's cosines to the members of a group are pooled to
-//! their mean ([`pool`]): the names still tell the group from the other receptacles
+//! ([`PlaceGroups::of`]), and an object's cosines to the members of a group are pooled
+//! to their mean ([`PlaceGroups::pool`]): the names still tell the group from the other receptacles
 //! ("pen pot" from "left drawer" and "right drawer"), not its members from each other.
 //! Only the person's examples do that.
 
@@ -36,32 +36,62 @@ fn what_it_is(name: &str) -> Vec<String> {
         .collect()
 }
 
-/// For each receptacle, the first receptacle whose name is the same as its own but for
-/// words of place, order or label (itself when there is none before it): a group is the
-/// receptacles that share this index. Two receptacles whose names are wholly such words
-/// ("left", "right") are one group; a name that differs otherwise ("pen pot") is its own.
-pub fn place_groups(names: &[&str]) -> Vec<usize> {
-    let what: Vec<Vec<String>> = names.iter().map(|n| what_it_is(n)).collect();
-    (0..names.len())
-        .map(|r| (0..r).find(|&q| what[q] == what[r]).unwrap_or(r))
-        .collect()
+/// The groups of a room's receptacles whose names are the same but for words of place,
+/// order or label. Two receptacles whose names are wholly such words ("left", "right")
+/// are one group; a name that differs otherwise ("pen pot") is alone.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlaceGroups {
+    /// The groups of two or more receptacles.
+    groups: Vec<Vec<usize>>,
+    receptacles: usize,
 }
 
-/// Replace an object's cosines to the receptacles of each group by their mean (`cos`
-/// and `groups` are over the same receptacles; nothing changes when their lengths
-/// differ).
-pub fn pool(cos: &mut [f32], groups: &[usize]) {
-    if cos.len() != groups.len() {
-        return;
-    }
-    for g in 0..groups.len() {
-        let members: Vec<usize> = (0..groups.len()).filter(|&r| groups[r] == g).collect();
-        if members.len() < 2 {
-            continue;
+impl PlaceGroups {
+    /// Group the receptacles named `names`.
+    pub fn of(names: &[&str]) -> PlaceGroups {
+        let mut by_what: Vec<(Vec<String>, Vec<usize>)> = Vec::new();
+        for (r, name) in names.iter().enumerate() {
+            let what = what_it_is(name);
+            match by_what.iter_mut().find(|(w, _)| *w == what) {
+                Some((_, members)) => members.push(r),
+                None => by_what.push((what, vec![r])),
+            }
         }
-        let mean = members.iter().map(|&r| cos[r]).sum::<f32>() / members.len() as f32;
-        for r in members {
-            cos[r] = mean;
+        PlaceGroups {
+            groups: by_what
+                .into_iter()
+                .map(|(_, m)| m)
+                .filter(|m| m.len() > 1)
+                .collect(),
+            receptacles: names.len(),
+        }
+    }
+
+    /// The groups of two or more receptacles, each in the room's order.
+    pub fn groups(&self) -> &[Vec<usize>] {
+        &self.groups
+    }
+
+    /// The other members of receptacle r's group (empty when it is alone).
+    pub fn others(&self, r: usize) -> Vec<usize> {
+        self.groups
+            .iter()
+            .find(|g| g.contains(&r))
+            .map(|g| g.iter().copied().filter(|&q| q != r).collect())
+            .unwrap_or_default()
+    }
+
+    /// Replace an object's cosines to the receptacles of each group by their mean
+    /// (`cos` over the same receptacles; nothing changes when its length differs).
+    pub fn pool(&self, cos: &mut [f32]) {
+        if cos.len() != self.receptacles {
+            return;
+        }
+        for g in &self.groups {
+            let mean = g.iter().map(|&r| cos[r]).sum::<f32>() / g.len() as f32;
+            for &r in g {
+                cos[r] = mean;
+            }
         }
     }
 }
@@ -73,36 +103,38 @@ mod tests {
     #[test]
     fn names_that_differ_only_in_place_form_a_group() {
         assert_eq!(
-            place_groups(&["top shelf", "middle shelf", "bottom shelf"]),
-            vec![0, 0, 0]
+            PlaceGroups::of(&["top shelf", "middle shelf", "bottom shelf"]).groups(),
+            [vec![0, 1, 2]]
         );
         assert_eq!(
-            place_groups(&["left drawer", "right drawer", "pen pot"]),
-            vec![0, 0, 2]
+            PlaceGroups::of(&["left drawer", "right drawer", "pen pot"]).groups(),
+            [vec![0, 1]]
         );
         assert_eq!(
-            place_groups(&["Drawer 1", "drawer 2", "box A", "Box b"]),
-            vec![0, 0, 2, 2]
+            PlaceGroups::of(&["Drawer 1", "drawer 2", "box A", "Box b"]).groups(),
+            [vec![0, 1], vec![2, 3]]
         );
         // What a receptacle holds, or is, tells it apart.
-        assert_eq!(
-            place_groups(&["paper bin", "plastic bin", "shoe rack", "whites basket"]),
-            vec![0, 1, 2, 3]
+        assert!(
+            PlaceGroups::of(&["paper bin", "plastic bin", "shoe rack", "whites basket"])
+                .groups()
+                .is_empty()
         );
-        assert_eq!(place_groups(&["left", "right"]), vec![0, 0]);
-        assert_eq!(place_groups(&[]), Vec::<usize>::new());
+        assert_eq!(PlaceGroups::of(&["left", "right"]).groups(), [vec![0, 1]]);
+        assert!(PlaceGroups::of(&[]).groups().is_empty());
+        assert_eq!(PlaceGroups::of(&["a", "b", "shelf c"]).others(1), vec![0]);
     }
 
     #[test]
     fn cosines_within_a_group_are_pooled_to_their_mean() {
-        let groups = place_groups(&["top shelf", "pen pot", "bottom shelf"]);
+        let groups = PlaceGroups::of(&["top shelf", "pen pot", "bottom shelf"]);
         let mut cos = [0.30f32, 0.50, 0.20];
-        pool(&mut cos, &groups);
+        groups.pool(&mut cos);
         assert!((cos[0] - 0.25).abs() < 1e-6 && (cos[2] - 0.25).abs() < 1e-6);
         assert_eq!(cos[1], 0.50);
         // A table of the wrong length is left as it is.
         let mut short = [0.3f32, 0.2];
-        pool(&mut short, &groups);
+        groups.pool(&mut short);
         assert_eq!(short, [0.3, 0.2]);
     }
 }
