@@ -58,8 +58,9 @@ fn receptacles_named_by_where_they_are_get_one_commonsense_from_the_names() {
     let dir = tempfile::tempdir().unwrap();
     let db = dir.path().join("w.db");
     let scene = dir.path().join("cupboard.json");
-    // "top shelf" and "bottom shelf" say nothing of what each holds; "pen pot" does. Before, the top hat was 0.75 on the top shelf and 0.39 on the bottom
-    // one, the bottom bracket 0.05 and 0.95, for the words they share with the shelves.
+    // "top shelf" and "bottom shelf" say nothing of what each holds; "pen pot" does.
+    // Before, the top hat was 0.75 on the top shelf and 0.39 on the bottom one, the
+    // bottom bracket 0.05 and 0.95, for the words they share with the shelves.
     let room = json!({"id": "cupboard", "receptacles": ["top shelf", "bottom shelf", "pen pot"],
         "objects": ["thimble", "top hat", "bottom bracket", "gel pen"]});
     std::fs::write(&scene, room.to_string()).unwrap();

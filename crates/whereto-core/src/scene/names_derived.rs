@@ -250,7 +250,7 @@ pub fn value_provenance(n: &NamesOnly, d: &Derived) -> Value {
                     "default: 0.9 m".to_string(),
                 ),
             };
-            let v = json!({
+            let mut v = json!({
                 "id": r.id_from,
                 "name": "given",
                 "accessibility": accessibility,
@@ -265,7 +265,6 @@ pub fn value_provenance(n: &NamesOnly, d: &Derived) -> Value {
                     (false, _) => "given",
                 },
             });
-            let mut v = v;
             let alike = by_place.others(i);
             if !alike.is_empty() {
                 let names: Vec<&str> = alike.iter().map(|&q| receptacle_names[q]).collect();
