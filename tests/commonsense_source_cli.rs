@@ -10,28 +10,41 @@ use common::json_lexical as lexical;
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
 
-#[test]
-fn an_explanation_says_whether_people_or_the_names_gave_the_commonsense() {
-    let dir = tempfile::tempdir().unwrap();
-    let db = dir.path().join("w.db");
-    let scene = dir.path().join("den.json");
-    // Housekeep has votes for the mug and the book on a shelf, a basket and a counter;
-    // none for toy cars and trains.
-    let room = json!({"id": "den", "receptacles": ["shelf", "toy basket", "counter"],
-        "objects": ["teddy bear", "mug", "book", "toy car", "toy train", "yo-yo"]});
-    std::fs::write(&scene, room.to_string()).unwrap();
-    let path = scene.to_str().unwrap();
-
-    let shown = lexical(&db, &["scene", "show", path, "--json"]);
-    let source: BTreeMap<(String, String), String> = shown["commonsense"]
+/// `scene show --json`'s commonsense, per (object id, receptacle id): what `field`
+/// reads of each entry.
+fn commonsense<T>(shown: &Value, field: impl Fn(&Value) -> T) -> BTreeMap<(String, String), T> {
+    shown["commonsense"]
         .as_array()
         .expect("commonsense")
         .iter()
         .map(|c| {
             let s = |k: &str| c[k].as_str().expect("a string").to_string();
-            ((s("object"), s("receptacle")), s("source"))
+            ((s("object"), s("receptacle")), field(c))
         })
-        .collect();
+        .collect()
+}
+
+/// A names-only room written into `dir` as FILE, and the database beside it.
+fn room_in(dir: &std::path::Path, file: &str, room: &Value) -> (std::path::PathBuf, String) {
+    let scene = dir.join(file);
+    std::fs::write(&scene, room.to_string()).unwrap();
+    (dir.join("w.db"), scene.to_str().unwrap().to_string())
+}
+
+#[test]
+fn an_explanation_says_whether_people_or_the_names_gave_the_commonsense() {
+    let dir = tempfile::tempdir().unwrap();
+    // Housekeep has votes for the mug and the book on a shelf, a basket and a counter;
+    // none for toy cars and trains.
+    let room = json!({"id": "den", "receptacles": ["shelf", "toy basket", "counter"],
+        "objects": ["teddy bear", "mug", "book", "toy car", "toy train", "yo-yo"]});
+    let (db, path) = room_in(dir.path(), "den.json", &room);
+    let path = path.as_str();
+
+    let shown = lexical(&db, &["scene", "show", path, "--json"]);
+    let source = commonsense(&shown, |c| {
+        c["source"].as_str().expect("a source").to_string()
+    });
     let plan: Value = lexical(&db, &["plan", "--scene", path, "--json"]);
     let (mut by_names, mut by_people) = (0, 0);
     for p in plan["placements"].as_array().expect("placements") {
@@ -56,28 +69,15 @@ fn an_explanation_says_whether_people_or_the_names_gave_the_commonsense() {
 #[test]
 fn receptacles_named_by_where_they_are_get_one_commonsense_from_the_names() {
     let dir = tempfile::tempdir().unwrap();
-    let db = dir.path().join("w.db");
-    let scene = dir.path().join("cupboard.json");
     // "top shelf" and "bottom shelf" say nothing of what each holds; "pen pot" does.
     // Before, the top hat was 0.75 on the top shelf and 0.39 on the bottom one, the
     // bottom bracket 0.05 and 0.95, for the words they share with the shelves.
     let room = json!({"id": "cupboard", "receptacles": ["top shelf", "bottom shelf", "pen pot"],
         "objects": ["thimble", "top hat", "bottom bracket", "gel pen"]});
-    std::fs::write(&scene, room.to_string()).unwrap();
-    let path = scene.to_str().unwrap();
+    let (db, path) = room_in(dir.path(), "cupboard.json", &room);
+    let path = path.as_str();
     let shown = lexical(&db, &["scene", "show", path, "--json"]);
-    let score: BTreeMap<(String, String), f64> = shown["commonsense"]
-        .as_array()
-        .expect("commonsense")
-        .iter()
-        .map(|c| {
-            let s = |k: &str| c[k].as_str().expect("a string").to_string();
-            (
-                (s("object"), s("receptacle")),
-                c["score"].as_f64().expect("a score"),
-            )
-        })
-        .collect();
+    let score = commonsense(&shown, |c| c["score"].as_f64().expect("a score"));
     for o in ["thimble", "top_hat", "bottom_bracket", "gel_pen"] {
         let at = |r: &str| score[&(o.to_string(), r.to_string())];
         assert_eq!(at("top_shelf"), at("bottom_shelf"), "{o}: {score:?}");
