@@ -25,7 +25,9 @@
 //!   shown objects put in it; Q_r = a softmax over r of cos(o, prototype_r) at
 //!   temperature 0.005 (a centroid is steadier than the single nearest example, and the
 //!   name keeps "boots" off the sock drawer although boots are nearer socks than
-//!   trainers).
+//!   trainers). The cosines are the embeddings' own, or with the room's mean vector
+//!   taken out where the person's examples show that they sort by kind
+//!   ([`super::prototypes`]).
 //!
 //! - when the person's examples show that they sort by **colour** ([`ColourRule`]: how
 //!   light or dark things are, or their colour, explains the examples better than what
@@ -52,6 +54,7 @@ use crate::scene::names_derived::sigma_from_cosine;
 use nalgebra::Vector3;
 
 use super::colour::ColourRule;
+use super::prototypes::{FLOOR_PROTOTYPE, Prototypes};
 use super::similarity::Similarity;
 
 /// Shrinkage of the commonsense score and of v* toward the similar shown objects.
@@ -66,9 +69,6 @@ pub const KAPPA_ANALOGY: f64 = 1.0;
 pub const FLOOR_COMMONSENSE: f64 = 0.05;
 pub const FLOOR_SIMILAR: f64 = 0.1;
 pub const FLOOR_ANALOGY: f64 = 0.2;
-/// The prototype expert: its floor and its softmax temperature (over cosines).
-pub const FLOOR_PROTOTYPE: f64 = 0.1;
-pub const PROTOTYPE_TEMPERATURE: f64 = 0.005;
 /// Temperature of the population's choice profiles (utilities f1 + f2 + f4 in [0, 3]).
 pub const TEMPERATURE: f64 = 0.25;
 
@@ -138,71 +138,6 @@ pub fn choice_profiles(base: &Scene) -> Vec<Vec<f64>> {
 /// as nothing.
 pub fn evidence_of_likeness(c: f64, typical: f64) -> f64 {
     crate::scene::names_derived::likeness_above(c, typical)
-}
-
-/// The person's receptacles as prototypes: receptacle r is the sum of the embedding of
-/// its name and those of the shown objects put in it. Computed from cosines alone:
-/// cos(o, proto_r) = (cos(o, r) + Σ_j cos(o, j)) / |v_r + Σ_j v_j|, with
-/// |v_r + Σ_j v_j|² = 1 + 2·Σ_j cos(j, r) + Σ_jk cos(j, k) over the shown j in r.
-struct Prototypes {
-    members: Vec<Vec<usize>>,
-    norms: Vec<f64>,
-}
-
-impl Prototypes {
-    /// `None` without receptacle cosines.
-    fn new(sim: &Similarity, shown: &[Option<usize>], m_r: usize) -> Option<Prototypes> {
-        if !sim.has_receptacles() {
-            return None;
-        }
-        let mut members = vec![Vec::new(); m_r];
-        for (j, r) in shown.iter().enumerate() {
-            if let Some(r) = *r
-                && r < m_r
-            {
-                members[r].push(j);
-            }
-        }
-        let norms = members
-            .iter()
-            .enumerate()
-            .map(|(r, js)| {
-                let with_name: f64 = js
-                    .iter()
-                    .map(|&j| f64::from(sim.receptacle(j, r).unwrap_or(0.0)))
-                    .sum();
-                let among: f64 = js
-                    .iter()
-                    .flat_map(|&j| js.iter().map(move |&k| (j, k)))
-                    .map(|(j, k)| f64::from(sim.get(j, k).0))
-                    .sum();
-                (1.0 + 2.0 * with_name + among).max(1e-9).sqrt()
-            })
-            .collect();
-        Some(Prototypes { members, norms })
-    }
-
-    /// A softmax over the receptacles of o's cosine to each prototype, at temperature
-    /// [`PROTOTYPE_TEMPERATURE`].
-    fn softmax(&self, sim: &Similarity, o: usize) -> Vec<f64> {
-        let cos: Vec<f64> = self
-            .members
-            .iter()
-            .enumerate()
-            .map(|(r, js)| {
-                let own = f64::from(sim.receptacle(o, r).unwrap_or(0.0));
-                let shown: f64 = js.iter().map(|&j| f64::from(sim.get(o, j).0)).sum();
-                (own + shown) / self.norms[r]
-            })
-            .collect();
-        let top = cos.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-        let e: Vec<f64> = cos
-            .iter()
-            .map(|c| ((c - top) / PROTOTYPE_TEMPERATURE).exp())
-            .collect();
-        let z: f64 = e.iter().sum();
-        e.iter().map(|x| x / z).collect()
-    }
 }
 
 /// "like the frying pan, which you put there", and what kind of thing the two both are
@@ -301,7 +236,7 @@ pub fn condition_unshown(
         let a_strength = a_total.min(1.0);
         let similar: Vec<f64> = match (&prototypes, similarity) {
             (Some(p), Some(sim)) => p
-                .softmax(sim, o)
+                .predict(sim, o)
                 .into_iter()
                 .map(|x| FLOOR_PROTOTYPE + x)
                 .collect(),
@@ -566,34 +501,6 @@ mod tests {
             Some("this is where you put them")
         );
         assert!(scene.commonsense_learned.contains(&bananas));
-    }
-
-    #[test]
-    fn a_prototype_is_the_receptacle_name_with_what_was_put_there() {
-        // Objects 0 (boots, unshown), 1 (socks, in r0) and 2 (trainers, in r1). Boots are
-        // nearer socks than trainers, but the shoe rack's name and the trainers together
-        // make the nearer prototype.
-        let full = vec![
-            vec![1.0, 0.56, 0.34],
-            vec![0.56, 1.0, 0.30],
-            vec![0.34, 0.30, 1.0],
-        ];
-        let rec = vec![vec![0.16, 0.50], vec![0.40, 0.20], vec![0.15, 0.45]];
-        let sim = Similarity::new(full.clone(), full)
-            .and_then(|s| s.with_receptacles(rec))
-            .expect("square tables");
-        let shown = [None, Some(0), Some(1)];
-        let p = Prototypes::new(&sim, &shown, 2).expect("receptacle cosines");
-        let soft = p.softmax(&sim, 0);
-        assert!((soft.iter().sum::<f64>() - 1.0).abs() < 1e-9);
-        assert!(soft[1] > 0.9, "{soft:?}");
-        // Without receptacle cosines there are no prototypes.
-        let bare = Similarity::new(vec![vec![1.0]], vec![vec![1.0]]).expect("square");
-        assert!(Prototypes::new(&bare, &[None], 1).is_none());
-        assert!(
-            bare.with_receptacles(vec![vec![0.1], vec![0.2]]).is_none(),
-            "not N×M"
-        );
     }
 
     #[test]

@@ -11,6 +11,7 @@ pub mod demo;
 pub mod generalise;
 pub mod housekeep;
 pub mod personal;
+pub mod prototypes;
 pub mod reach;
 pub mod rules;
 pub mod similarity;
