@@ -140,7 +140,15 @@ fn learning(c: &mut Criterion) {
     let alike: Vec<Vec<f32>> = (0..n)
         .map(|i| (0..n).map(|j| if i == j { 1.0 } else { 0.8 }).collect())
         .collect();
-    let sim = Similarity::new(alike.clone(), alike).expect("square");
+    // With the receptacles' name cosines, as the shell always gives them, so that the
+    // receptacles' prototypes (and the choice of their geometry) are measured too.
+    let m = scene.n_receptacles();
+    let named: Vec<Vec<f32>> = (0..n)
+        .map(|i| (0..m).map(|r| 0.2 + 0.1 * ((i + r) % 3) as f32).collect())
+        .collect();
+    let sim = Similarity::new(alike.clone(), alike)
+        .and_then(|s| s.with_receptacles(named))
+        .expect("square");
     let mut g = c.benchmark_group("learn-n1000-m200-500-shown");
     g.sample_size(10);
     // The names' kinship in WordNet: 1,000 household names (40 kinds, numbered).
