@@ -9,8 +9,8 @@
 //! short names sit at cosines of 0.2 to 0.5 from each other), so a sum of several
 //! examples points toward that common direction and is nearer to *everything* than one
 //! example is: a receptacle with two examples draws an object away from one with a single
-//! example of its own kind. Measured: of the sorting rooms' misses, half went to a
-//! receptacle with more examples than the right one, one in twenty to one with fewer.
+//! example of its own kind. Measured: of the sorting rooms' misses, two in five went to
+//! a receptacle with more examples than the right one, one in twenty to one with fewer.
 //! Removing the room's mean from every vector (centring the cosine table as a kernel:
 //! K − row means − column means + the grand mean; the receptacles' names by the objects'
 //! mean) takes that direction out, so that only what an object shares with a
@@ -28,6 +28,8 @@
 //! expert is π·Q_centred + (1 − π)·Q_raw. With nothing to predict, or where both
 //! geometries predict the examples alike, π stays at the prior.
 
+use super::similarity::Similarity;
+
 /// The prototype expert's floor in [`super::generalise`]'s product of experts, and its
 /// softmax temperature (over cosines).
 pub const FLOOR_PROTOTYPE: f64 = 0.1;
@@ -38,7 +40,6 @@ pub const PROTOTYPE_TEMPERATURE: f64 = 0.005;
 /// person's examples (chosen on the development set among ½, 0.2 and 0.05:
 /// `docs/learning.md`).
 pub const PRIOR_BY_KIND: f64 = 0.05;
-use super::similarity::Similarity;
 
 /// The two ways of comparing an object with a prototype.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
