@@ -50,6 +50,15 @@ enum Geometry {
     Centred,
 }
 
+impl Geometry {
+    fn index(self) -> usize {
+        match self {
+            Geometry::Raw => 0,
+            Geometry::Centred => 1,
+        }
+    }
+}
+
 /// The receptacles as prototypes, and how sure the examples make it that the person sorts
 /// by kind.
 #[derive(Debug, Clone, PartialEq)]
@@ -63,6 +72,9 @@ pub struct Prototypes {
     grand: f64,
     /// π, the posterior of the centred geometry.
     by_kind: f64,
+    /// Each prototype's length under each geometry ([`Geometry::index`]), every shown
+    /// object counted: what every object not shown is compared with.
+    lengths: [Vec<f64>; 2],
 }
 
 impl Prototypes {
@@ -106,7 +118,10 @@ impl Prototypes {
             rec,
             grand,
             by_kind: PRIOR_BY_KIND,
+            lengths: [Vec::new(), Vec::new()],
         };
+        p.lengths = [Geometry::Raw, Geometry::Centred]
+            .map(|g| (0..m_r).map(|r| p.length(sim, g, r, None)).collect());
         p.by_kind = p.posterior_by_kind(sim, shown);
         Some(p)
     }
@@ -166,25 +181,42 @@ impl Prototypes {
         }
     }
 
+    /// The length of receptacle r's prototype under g, leaving shown object `without`
+    /// out: |v_r + Σ_j v_j|.
+    fn length(&self, sim: &Similarity, g: Geometry, r: usize, without: Option<usize>) -> f64 {
+        let js = || {
+            self.members[r]
+                .iter()
+                .copied()
+                .filter(move |&j| Some(j) != without)
+        };
+        let with_name: f64 = js().map(|j| self.named(sim, g, j, r)).sum();
+        let among: f64 = js()
+            .flat_map(|j| js().map(move |k| (j, k)))
+            .map(|(j, k)| self.k(sim, g, j, k))
+            .sum();
+        (self.name_length(g, r) + 2.0 * with_name + among)
+            .max(1e-9)
+            .sqrt()
+    }
+
     /// o's cosine to every prototype under g, leaving shown object `without` out of its
-    /// receptacle's prototype.
+    /// receptacle's prototype (the other prototypes keep their cached lengths).
     fn cosines(&self, sim: &Similarity, g: Geometry, o: usize, without: Option<usize>) -> Vec<f64> {
         let own = self.k(sim, g, o, o).max(1e-9).sqrt();
         self.members
             .iter()
             .enumerate()
             .map(|(r, js)| {
-                let js: Vec<usize> = js.iter().copied().filter(|&j| Some(j) != without).collect();
-                let with_name: f64 = js.iter().map(|&j| self.named(sim, g, j, r)).sum();
-                let among: f64 = js
+                let length = match without {
+                    Some(w) if js.contains(&w) => self.length(sim, g, r, without),
+                    _ => self.lengths[g.index()][r],
+                };
+                let shown: f64 = js
                     .iter()
-                    .flat_map(|&j| js.iter().map(move |&k| (j, k)))
-                    .map(|(j, k)| self.k(sim, g, j, k))
+                    .filter(|&&j| Some(j) != without)
+                    .map(|&j| self.k(sim, g, o, j))
                     .sum();
-                let length = (self.name_length(g, r) + 2.0 * with_name + among)
-                    .max(1e-9)
-                    .sqrt();
-                let shown: f64 = js.iter().map(|&j| self.k(sim, g, o, j)).sum();
                 (self.named(sim, g, o, r) + shown) / (length * own)
             })
             .collect()
