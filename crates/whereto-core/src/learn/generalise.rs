@@ -374,6 +374,14 @@ mod tests {
         (o.unwrap_or(usize::MAX), r.unwrap_or(usize::MAX))
     }
 
+    /// The kitchen's apples and bananas (objects) and its drawers (a receptacle).
+    fn apples_bananas_drawers(base: &Scene) -> (usize, usize, usize) {
+        let (apples, _) = idx(base, "apples");
+        let (bananas, _) = idx(base, "bananas");
+        let (_, drawers) = idx(base, "drawers");
+        (apples, bananas, drawers)
+    }
+
     /// A similarity in which only `a` and `b` are alike.
     fn only_alike(n: usize, a: usize, b: usize, cos: f32) -> Similarity {
         alike_among(n, a, b, cos, 0.0)
@@ -403,9 +411,7 @@ mod tests {
     #[test]
     fn an_unshown_object_follows_a_very_similar_shown_one() {
         let base = kitchen();
-        let (apples, _) = idx(&base, "apples");
-        let (bananas, _) = idx(&base, "bananas");
-        let (_, drawers) = idx(&base, "drawers");
+        let (apples, bananas, drawers) = apples_bananas_drawers(&base);
         let demo = bananas_in_the_drawers(&base);
         let sim = only_alike(base.n_objects(), apples, bananas, 0.95);
         let (scene, _) = personalize(&base, &[demo], Some(&sim));
@@ -439,9 +445,7 @@ mod tests {
         // the apples are to anything else: evidence for where the apples go (MiniLM's
         // quinoa is at 0.36 to the pasta and 0.24 to the crisps).
         let base = kitchen();
-        let (apples, _) = idx(&base, "apples");
-        let (bananas, _) = idx(&base, "bananas");
-        let (_, drawers) = idx(&base, "drawers");
+        let (apples, bananas, drawers) = apples_bananas_drawers(&base);
         let n = base.n_objects();
         let room_at = |pair: f32| alike_among(n, apples, bananas, pair, 0.15);
         let sim = room_at(0.32);
