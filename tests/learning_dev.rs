@@ -15,9 +15,11 @@
 //!    on (`sorting_fresh.json`, `sorting_holdout.json`, `sorting_final.json`), and two
 //!    more with fewer examples per receptacle, written together before either was
 //!    measured (`sorting_sixth.json`, `sorting_blind.json`), ten written after the
-//!    last change (`sorting_last.json`) and thirty written blind a stop later
-//!    (`sorting_unseen.json`, `sorting_blind_two.json`, `sorting_blind_three.json`; see
-//!    `docs/learning.md` for what was measured on each, and when);
+//!    last change (`sorting_last.json`), thirty written blind a stop later
+//!    (`sorting_unseen.json`, `sorting_blind_two.json`, `sorting_blind_three.json`) and
+//!    ten more a stop after that (`sorting_blind_four.json`; see `docs/learning.md` for
+//!    what was measured on each, and when). `sorting_blind_five.json`, written with it,
+//!    is held out and not run here;
 //! 3. rooms from Housekeep's annotations (`../shared/datasets/housekeep/`): per room, the
 //!    categories with a clear most-voted receptacle, half shown; with and without
 //!    Housekeep's votes in the commonsense prior (with them it is partly circular: the
@@ -383,7 +385,7 @@ fn helps(what: &str, with: &Tally, without: &Tally, margin: f64) {
 
 /// The sorting sets written after the mechanisms were built (`docs/learning.md` says
 /// what was measured on each, and when): file, and what it is.
-const WRITTEN_LAST: [(&str, &str); 9] = [
+const WRITTEN_LAST: [(&str, &str); 10] = [
     ("sorting_fresh.json", "names-only, written last"),
     (
         "sorting_holdout.json",
@@ -416,6 +418,10 @@ const WRITTEN_LAST: [(&str, &str); 9] = [
     (
         "sorting_blind_three.json",
         "names-only, written blind before the centred geometry, measured once on each code",
+    ),
+    (
+        "sorting_blind_four.json",
+        "names-only, written blind two stops later, measured once before its misses were read",
     ),
 ];
 
