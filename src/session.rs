@@ -16,6 +16,8 @@ use crate::situation::Situation;
 use crate::store::Store;
 use std::sync::Arc;
 
+mod ask;
+
 /// Planner settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlannerConfig {
@@ -392,17 +394,7 @@ impl Session {
                 inferred.confidence
             ));
         }
-        if self.similarity.is_none() {
-            match crate::learning::similarity(&population, store) {
-                Ok((s, notices)) => {
-                    self.similarity = Some(s);
-                    self.notice_once(notices);
-                }
-                Err(why) => self.notices.push(format!(
-                    "objects not shown learn nothing from the ones shown: no sentence embeddings ({why})"
-                )),
-            }
-        }
+        self.ensure_similarity(&population, store);
         self.learned_with_usage = Some(stated.clone());
         let (mut scene, mut learned) = crate::learn::personalize_with(
             &population,

@@ -67,18 +67,61 @@ fn predict(scene: &Scene, shown: Option<&BTreeMap<String, String>>) -> Vec<usize
 }
 
 /// [`predict`], with the session's weights and notices.
+/// `shown` (object name → receptacle name) as a demonstration of `scene`.
+fn demo_of(scene: &Scene, shown: &BTreeMap<String, String>) -> Demonstration {
+    let placements: Vec<Value> = shown
+        .iter()
+        .map(|(o, r)| json!({"object": o, "receptacle": r}))
+        .collect();
+    let text = json!({"scene": scene.id, "placements": placements}).to_string();
+    Demonstration::parse(&text, scene, "dev-set").expect("the dev set's demo parses")
+}
+
+/// The plan's receptacle for every object after the person was asked `k` times, one
+/// object at a time, as `whereto demo next` asks (the first of `Session::questions`,
+/// learned again after each answer), each answer taken from `truth`; and the part of
+/// `truth` that was not asked about.
+fn asked(
+    scene: &Scene,
+    truth: &BTreeMap<String, String>,
+    k: usize,
+) -> (Vec<usize>, BTreeMap<String, String>) {
+    let mut s = Session::new(scene.clone(), Weights::uniform());
+    let mut shown = BTreeMap::new();
+    for _ in 0..k {
+        let Some(q) = s.questions(None).first().cloned() else {
+            break;
+        };
+        let object = &scene.objects[q.object];
+        let (name, place) = truth
+            .iter()
+            .find(|(o, _)| object.id == **o || object.name.eq_ignore_ascii_case(o))
+            .expect("every object asked about has a true place");
+        shown.insert(name.clone(), place.clone());
+        s.demonstrations = vec![demo_of(scene, &shown)];
+        s.weights_origin = WeightsOrigin::Default;
+        s.learn(None);
+    }
+    let out = s.plan(None).expect("a feasible plan");
+    let placed = out
+        .plan
+        .arrangement
+        .iter()
+        .map(|&slot| s.scene().slots[slot].receptacle)
+        .collect();
+    let rest = truth
+        .iter()
+        .filter(|(o, _)| !shown.contains_key(*o))
+        .map(|(o, r)| (o.clone(), r.clone()))
+        .collect();
+    (placed, rest)
+}
+
 fn predict_detail(scene: &Scene, shown: Option<&BTreeMap<String, String>>) -> (Vec<usize>, String) {
     let mut s = Session::new(scene.clone(), Weights::uniform());
     s.weights_origin = WeightsOrigin::Default;
     if let Some(shown) = shown {
-        let placements: Vec<Value> = shown
-            .iter()
-            .map(|(o, r)| json!({"object": o, "receptacle": r}))
-            .collect();
-        let text = json!({"scene": scene.id, "placements": placements}).to_string();
-        let demo =
-            Demonstration::parse(&text, scene, "dev-set").expect("the dev set's demo parses");
-        s.demonstrations.push(demo);
+        s.demonstrations.push(demo_of(scene, shown));
         s.learn(None);
     }
     let out = s.plan(None).expect("a feasible plan");
@@ -190,11 +233,13 @@ fn map_of(v: &Value) -> BTreeMap<String, String> {
 }
 
 /// The personas: (hidden objects with the demonstration, hidden without, shown objects
-/// planned where they were shown).
-fn personas() -> (Tally, Tally, Tally) {
+/// planned where they were shown, and asked: every object when half of them were shown
+/// as `demo next` asks for them).
+fn personas() -> (Tally, Tally, Tally, Tally) {
     let text = std::fs::read_to_string("tests/learning/personas.json").expect("personas.json");
     let data: Value = serde_json::from_str(&text).expect("personas.json is JSON");
     let (mut with, mut without, mut kept) = (Tally::default(), Tally::default(), Tally::default());
+    let (mut asked_room, mut asked_hidden) = (Tally::default(), Tally::default());
     println!("\n  personal arrangements ({SPLITS} half/half splits each): with / without");
     for room in ["kitchen", "living_room"] {
         let scene = whereto::scenes::load_scene(room).expect("a reference scene");
@@ -223,6 +268,9 @@ fn personas() -> (Tally, Tally, Tally) {
                 kept.add(score(&scene, &p, &shown));
                 wo.add(score(&scene, &baseline, &hidden));
             }
+            let (p, rest) = asked(&scene, &full, names.len() / 2);
+            asked_room.add(score(&scene, &p, &full));
+            asked_hidden.add(score(&scene, &p, &rest));
             println!(
                 "    {room:<12} {:<58} {:.2} / {:.2}",
                 person.chars().take(58).collect::<String>(),
@@ -243,18 +291,34 @@ fn personas() -> (Tally, Tally, Tally) {
         "    shown objects planned where they were shown: {} of {}",
         kept.right, kept.total
     );
-    (with, without, kept)
+    println!(
+        "    asked for half the objects, one at a time (`demo next`): {} of {} of the room right ({:.3}), against {} of {} with a random half shown ({:.3}); of the objects not asked about, {} of {} ({:.3}), against {:.3} of the hidden half",
+        asked_room.right,
+        asked_room.total,
+        asked_room.rate(),
+        with.right + kept.right,
+        with.total + kept.total,
+        (with.right + kept.right) as f64 / (with.total + kept.total).max(1) as f64,
+        asked_hidden.right,
+        asked_hidden.total,
+        asked_hidden.rate(),
+        with.rate()
+    );
+    (with, without, kept, asked_room)
 }
 
 fn names_scene(v: &Value, housekeep: bool) -> Scene {
     whereto::scenes::scene_with(v, "dev-set", housekeep).expect("a names-only scene")
 }
 
-/// The sorting rooms of `tests/learning/{file}`.
-fn sorting(file: &str, what: &str) -> (Tally, Tally) {
+/// The sorting rooms of `tests/learning/{file}`: (unseen objects with the examples,
+/// without them, every object of the room with the examples, and with as many objects
+/// asked for one at a time as `demo next` asks instead).
+fn sorting(file: &str, what: &str) -> (Tally, Tally, Tally, Tally) {
     let text = std::fs::read_to_string(format!("tests/learning/{file}")).expect(file);
     let data: Value = serde_json::from_str(&text).expect("a sorting file is JSON");
     let (mut with, mut without) = (Tally::default(), Tally::default());
+    let (mut room_shown, mut room_asked) = (Tally::default(), Tally::default());
     println!("\n  few-example sorting rooms ({what}): with / without");
     for room in data["rooms"].as_array().expect("rooms") {
         let scene = names_scene(&room["scene"], true);
@@ -266,6 +330,14 @@ fn sorting(file: &str, what: &str) -> (Tally, Tally) {
         println!("    {:<16} {}/{} / {}/{}", scene.id, w.0, w.1, wo.0, wo.1);
         with.add(w);
         without.add(wo);
+        let mut truth = unseen.clone();
+        truth.extend(examples.clone());
+        room_shown.add(score(&scene, &p, &truth));
+        room_asked.add(score(
+            &scene,
+            &asked(&scene, &truth, examples.len()).0,
+            &truth,
+        ));
     }
     println!(
         "    all: {:.3} / {:.3} ({} predictions)",
@@ -273,7 +345,13 @@ fn sorting(file: &str, what: &str) -> (Tally, Tally) {
         without.rate(),
         with.total
     );
-    (with, without)
+    println!(
+        "    the whole room: {:.3} with these examples, {:.3} with as many objects asked for one at a time (`demo next`) ({} objects)",
+        room_shown.rate(),
+        room_asked.rate(),
+        room_shown.total
+    );
+    (with, without, room_shown, room_asked)
 }
 
 /// A Housekeep room: (room, receptacles, [(category, most-voted receptacle)]).
@@ -441,17 +519,27 @@ fn development_set() {
         );
         return;
     }
-    let (p_with, p_without, p_kept) = personas();
-    let (s_with, s_without) = sorting("sorting.json", "names-only, telling names");
-    let (g_with, g_without) = sorting("sorting_generic.json", "names-only, plain names");
+    let (p_with, p_without, p_kept, p_asked) = personas();
+    let (s_with, s_without, mut room_shown, mut room_asked) =
+        sorting("sorting.json", "names-only, telling names");
+    let (g_with, g_without, g_shown, g_asked) =
+        sorting("sorting_generic.json", "names-only, plain names");
+    room_shown.add((g_shown.right, g_shown.total));
+    room_asked.add((g_asked.right, g_asked.total));
     // The sets written after the mechanisms, each held to "a demonstration helps".
     let written_last: Vec<(&str, Tally, Tally)> = WRITTEN_LAST
         .iter()
         .map(|&(file, what)| {
-            let (with, without) = sorting(file, what);
+            let (with, without, shown, asked) = sorting(file, what);
+            room_shown.add((shown.right, shown.total));
+            room_asked.add((asked.right, asked.total));
             (what, with, without)
         })
         .collect();
+    println!(
+        "\n  asking (`demo next`), every sorting room: {} of {} objects right with the examples the rooms were written with, {} with as many asked for",
+        room_shown.right, room_shown.total, room_asked.right
+    );
     let hk = housekeep();
 
     // A demonstration must help, whatever the backend.
@@ -471,6 +559,22 @@ fn development_set() {
     }
     // What the person showed is planned where they showed it (a few may not fit beside
     // the rest: a persona puts more on the side table than it holds).
+    // Asking for the objects whereto is least sure of, weighted by their reach, does
+    // better than a random half on the personas and about as well as examples written
+    // to show the rule on the sorting rooms (measured: MiniLM 0.850 against 0.800 and
+    // 0.884 against 0.889; lexical 0.800 against 0.783 and 0.801 against 0.815).
+    let random_room = (p_with.right + p_kept.right) as f64 / (p_with.total + p_kept.total) as f64;
+    assert!(
+        p_asked.rate() >= random_room - 0.02,
+        "personas: asked {:.3} vs a random half {random_room:.3}",
+        p_asked.rate()
+    );
+    assert!(
+        room_asked.rate() >= room_shown.rate() - 0.04,
+        "sorting rooms: asked {:.3} vs the written examples {:.3}",
+        room_asked.rate(),
+        room_shown.rate()
+    );
     assert!(
         p_kept.rate() >= 0.9,
         "personas: shown objects planned where shown {:.3}",

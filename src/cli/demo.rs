@@ -60,6 +60,10 @@ pub enum DemoCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Which objects to show whereto next: those whose place it is least sure of, weighted
+    /// by how much of the rest of the room each is like. With no demonstration yet it
+    /// says where to start; after each one, ask again.
+    Next(super::demo_next::NextArgs),
     /// Delete a demonstration (`whereto profile undo NAME` brings it back).
     Delete {
         /// The person.
@@ -87,6 +91,10 @@ fn parse_id(s: &str) -> Result<EventId, String> {
 
 /// Run `whereto demo …`.
 pub fn run(args: &DemoArgs, db: &Path) -> Result<()> {
+    if let DemoCommand::Next(next) = &args.command {
+        // It opens the store only for a person, and only to read.
+        return super::demo_next::run(next, db, &mut std::io::stdout().lock());
+    }
     let reads_only = matches!(
         args.command,
         DemoCommand::List { .. } | DemoCommand::Show { .. }
@@ -103,6 +111,7 @@ pub fn run(args: &DemoArgs, db: &Path) -> Result<()> {
         DemoCommand::List { user, scene, json } => list(&store, user, scene.as_deref(), *json, out),
         DemoCommand::Show { user, id, json } => show(&store, user, *id, *json, out),
         DemoCommand::Delete { user, id } => delete(&store, user, *id, out),
+        DemoCommand::Next(_) => Ok(()),
     };
     super::common::print_store_warnings(&store);
     result

@@ -246,6 +246,15 @@ fn print(r: &Report, out: &mut dyn Write) -> Result<()> {
     for p in &r.provenance {
         writeln!(out, "  {}", sanitize_line(p))?;
     }
+    let whose = r
+        .user
+        .as_deref()
+        .map_or_else(String::new, |u| format!(" --user {}", sanitize_line(u)));
+    writeln!(
+        out,
+        "\nwhat to show next, to teach it most: `whereto demo next --scene {}{whose}{}`",
+        r.scene_hint, r.demo_hint
+    )?;
     if let (Some(_), None) = (&r.inferred, &r.user) {
         writeln!(
             out,

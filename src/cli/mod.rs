@@ -5,6 +5,7 @@ pub mod chat;
 pub mod common;
 pub mod demo;
 pub mod demo_file;
+pub mod demo_next;
 pub mod embed_args;
 pub mod eval;
 pub mod explain;

@@ -4,8 +4,10 @@
 //! the weights under which their arrangement is closest to optimal. [`housekeep`] is the
 //! population evidence for rooms given as a list of names. [`rules`] conditions the
 //! objects not shown on the person's rules, as an LLM read them from the demonstration.
-//! [`wordnet`] is the kinship of names from WordNet's noun hierarchy.
+//! [`wordnet`] is the kinship of names from WordNet's noun hierarchy. [`ask`] says which
+//! objects the person would do best to show next.
 
+pub mod ask;
 pub mod colour;
 pub mod demo;
 pub mod generalise;
