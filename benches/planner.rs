@@ -232,6 +232,12 @@ fn learning(c: &mut Criterion) {
         b.iter(|| black_box(infer(&scene, &demos[0]).map(|i| i.confidence)))
     });
     let (learned, _) = personalize(&scene, &demos, Some(&sim));
+    // `demo next`: which of the 500 objects not shown to ask about (a margin each over
+    // 200 receptacles, a reach each over the other 499).
+    let shown: Vec<bool> = (0..n).map(|o| o < 500).collect();
+    g.bench_function("ask-next", |b| {
+        b.iter(|| black_box(whereto::learn::ask::questions(&learned, &shown, Some(&sim)).len()))
+    });
     let lp =
         Problem::new(&learned, Weights::uniform(), Constraints::default()).expect("satisfiable");
     let cfg = MctsConfig {

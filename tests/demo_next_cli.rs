@@ -161,6 +161,43 @@ fn a_persons_stored_demonstrations_count_and_a_room_fully_shown_asks_nothing() {
     );
     assert_eq!(v["objects_shown"], 2, "{v}");
     assert_eq!(v["user"], "ann");
+    // A file on top of the stored one is learned from as if both were files: the margins
+    // are those of the priors with everything shown.
+    let more = write(
+        dir.path(),
+        "more.json",
+        &json!({"placements": [{"object": "polo shirt", "receptacle": "drawer"}]}),
+    );
+    let stored_and_file = json_lexical(
+        &db,
+        &[
+            "demo",
+            "next",
+            "--scene",
+            s(&room),
+            "--user",
+            "ann",
+            "--demo",
+            s(&more),
+            "--json",
+        ],
+    );
+    let files = json_lexical(
+        &db,
+        &[
+            "demo",
+            "next",
+            "--scene",
+            s(&room),
+            "--demo",
+            s(&demo),
+            "--demo",
+            s(&more),
+            "--json",
+        ],
+    );
+    assert_eq!(stored_and_file["objects_shown"], 3);
+    assert_eq!(stored_and_file["next"], files["next"]);
 
     let all = write(
         dir.path(),

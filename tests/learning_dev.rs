@@ -26,6 +26,11 @@
 //!    compiled table pools these same votes over rooms). Skipped, saying so, when the
 //!    dataset is absent.
 //!
+//! Beside parts 1 and 2 it measures the asking of `whereto demo next`: as many objects
+//! shown as the part shows, but asked for one at a time (`Session::questions`, each
+//! answer learned from before the next question), scored over the whole room against a
+//! random half (personas) and against the rooms' written examples (sorting).
+//!
 //! The figures depend on the sentence-embedding backend in use (the local MiniLM when
 //! installed, else the lexical fallback), which is printed. The floors asserted are well
 //! below the measured figures: they catch a mechanism that stops working, not noise.
@@ -87,8 +92,10 @@ fn asked(
     k: usize,
 ) -> (Vec<usize>, BTreeMap<String, String>) {
     let mut s = Session::new(scene.clone(), Weights::uniform());
+    s.weights_origin = WeightsOrigin::Default;
     let mut shown = BTreeMap::new();
     for _ in 0..k {
+        // It learns from the answers so far before it asks.
         let Some(q) = s.questions(None).first().cloned() else {
             break;
         };
@@ -99,9 +106,8 @@ fn asked(
             .expect("every object asked about has a true place");
         shown.insert(name.clone(), place.clone());
         s.demonstrations = vec![demo_of(scene, &shown)];
-        s.weights_origin = WeightsOrigin::Default;
-        s.learn(None);
     }
+    s.learn(None);
     let out = s.plan(None).expect("a feasible plan");
     let placed = out
         .plan

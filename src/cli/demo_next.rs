@@ -175,7 +175,7 @@ fn print(r: &Report, args: &NextArgs, out: &mut dyn Write) -> Result<()> {
     let user = r
         .user
         .as_deref()
-        .map_or_else(|| "NAME".to_string(), sanitize_line);
+        .map_or_else(|| "NAME".to_string(), super::common::arg_for_hint);
     writeln!(
         out,
         "\nShow it where one or two of them go (`whereto demo add --user {user} --scene {} FILE`, or \"Show me\" in `whereto tui`), then ask again: each answer changes what whereto is unsure of.",

@@ -246,10 +246,9 @@ fn print(r: &Report, out: &mut dyn Write) -> Result<()> {
     for p in &r.provenance {
         writeln!(out, "  {}", sanitize_line(p))?;
     }
-    let whose = r
-        .user
-        .as_deref()
-        .map_or_else(String::new, |u| format!(" --user {}", sanitize_line(u)));
+    let whose = r.user.as_deref().map_or_else(String::new, |u| {
+        format!(" --user {}", super::common::arg_for_hint(u))
+    });
     writeln!(
         out,
         "\nwhat to show next, to teach it most: `whereto demo next --scene {}{whose}{}`",

@@ -9,12 +9,13 @@ use crate::store::Store;
 
 impl Session {
     /// The objects no demonstration of the session showed, most worth showing first
-    /// ([`whereto_core::learn::ask::questions`]). Learns first when there are
-    /// demonstrations and nothing was learned yet; the similarity of the room's objects
-    /// is computed once and kept (cached in `store` when there is one). Without it (no
-    /// embedding backend), the least sure object comes first, and a notice says why.
+    /// ([`whereto_core::learn::ask::questions`]). Learns from the session's
+    /// demonstrations first ([`Session::learn`], so that the margins are those of the
+    /// priors as they now are); the similarity of the room's objects is computed once
+    /// and kept (cached in `store` when there is one). Without it (no embedding backend),
+    /// the least sure object comes first, and a notice says why.
     pub fn questions(&mut self, store: Option<&Store>) -> Vec<Question> {
-        if !self.demonstrations.is_empty() && self.learned.is_none() {
+        if !self.demonstrations.is_empty() {
             self.learn(store);
         }
         let population = self
