@@ -42,6 +42,21 @@ fn next(v: &Value) -> &Vec<Value> {
     v["next"].as_array().expect("next is a list")
 }
 
+/// `whereto demo next --scene ROOM EXTRA…` with the lexical embeddings: its stdout.
+fn ask_text(db: &Path, room: &Path, extra: &[&str]) -> String {
+    let mut args = vec!["demo", "next", "--scene", s(room)];
+    args.extend_from_slice(extra);
+    stdout_lexical(db, &args)
+}
+
+/// [`ask_text`] with `--json`, read.
+fn ask(db: &Path, room: &Path, extra: &[&str]) -> Value {
+    let mut args = vec!["demo", "next", "--scene", s(room)];
+    args.extend_from_slice(extra);
+    args.push("--json");
+    json_lexical(db, &args)
+}
+
 #[test]
 fn it_lists_what_it_is_least_sure_of_and_never_what_was_shown() {
     let dir = tempfile::tempdir().expect("a temporary directory");
@@ -58,7 +73,7 @@ fn it_lists_what_it_is_least_sure_of_and_never_what_was_shown() {
         "boots",
     ];
 
-    let fresh = json_lexical(&db, &["demo", "next", "--scene", s(&room), "--json"]);
+    let fresh = ask(&db, &room, &[]);
     assert_eq!(fresh["objects"], 8);
     assert_eq!(fresh["objects_shown"], 0);
     let asked = next(&fresh);
@@ -85,20 +100,7 @@ fn it_lists_what_it_is_least_sure_of_and_never_what_was_shown() {
     }
 
     // What a demonstration file showed is not asked again, and counts as shown.
-    let after = json_lexical(
-        &db,
-        &[
-            "demo",
-            "next",
-            "--scene",
-            s(&room),
-            "--demo",
-            s(&demo),
-            "-n",
-            "8",
-            "--json",
-        ],
-    );
+    let after = ask(&db, &room, &["--demo", s(&demo), "-n", "8"]);
     assert_eq!(after["objects_shown"], 2);
     let asked: Vec<&str> = next(&after)
         .iter()
@@ -111,7 +113,7 @@ fn it_lists_what_it_is_least_sure_of_and_never_what_was_shown() {
     );
 
     // The words say what to do with it.
-    let text = stdout_lexical(&db, &["demo", "next", "--scene", s(&room), "-n", "2"]);
+    let text = ask_text(&db, &room, &["-n", "2"]);
     assert!(text.contains("(0 of 8 objects shown)"), "{text}");
     assert_eq!(
         text.lines().filter(|l| l.starts_with("  ")).count(),
@@ -147,18 +149,7 @@ fn a_persons_stored_demonstrations_count_and_a_room_fully_shown_asks_nothing() {
             s(&demo),
         ],
     );
-    let v = json_lexical(
-        &db,
-        &[
-            "demo",
-            "next",
-            "--scene",
-            s(&room),
-            "--user",
-            "ann",
-            "--json",
-        ],
-    );
+    let v = ask(&db, &room, &["--user", "ann"]);
     assert_eq!(v["objects_shown"], 2, "{v}");
     assert_eq!(v["user"], "ann");
     // A file on top of the stored one is learned from as if both were files: the margins
@@ -168,34 +159,8 @@ fn a_persons_stored_demonstrations_count_and_a_room_fully_shown_asks_nothing() {
         "more.json",
         &json!({"placements": [{"object": "polo shirt", "receptacle": "drawer"}]}),
     );
-    let stored_and_file = json_lexical(
-        &db,
-        &[
-            "demo",
-            "next",
-            "--scene",
-            s(&room),
-            "--user",
-            "ann",
-            "--demo",
-            s(&more),
-            "--json",
-        ],
-    );
-    let files = json_lexical(
-        &db,
-        &[
-            "demo",
-            "next",
-            "--scene",
-            s(&room),
-            "--demo",
-            s(&demo),
-            "--demo",
-            s(&more),
-            "--json",
-        ],
-    );
+    let stored_and_file = ask(&db, &room, &["--user", "ann", "--demo", s(&more)]);
+    let files = ask(&db, &room, &["--demo", s(&demo), "--demo", s(&more)]);
     assert_eq!(stored_and_file["objects_shown"], 3);
     assert_eq!(stored_and_file["next"], files["next"]);
 
@@ -211,34 +176,9 @@ fn a_persons_stored_demonstrations_count_and_a_room_fully_shown_asks_nothing() {
             {"object": "trainers", "receptacle": "shoe rack"},
             {"object": "boots", "receptacle": "shoe rack"}]}),
     );
-    let text = stdout_lexical(
-        &db,
-        &[
-            "demo",
-            "next",
-            "--scene",
-            s(&room),
-            "--user",
-            "ann",
-            "--demo",
-            s(&all),
-        ],
-    );
+    let text = ask_text(&db, &room, &["--user", "ann", "--demo", s(&all)]);
     assert!(text.contains("Nothing left to show"), "{text}");
-    let v = json_lexical(
-        &db,
-        &[
-            "demo",
-            "next",
-            "--scene",
-            s(&room),
-            "--user",
-            "ann",
-            "--demo",
-            s(&all),
-            "--json",
-        ],
-    );
+    let v = ask(&db, &room, &["--user", "ann", "--demo", s(&all)]);
     assert_eq!(v["objects_shown"], 8);
     assert!(next(&v).is_empty(), "{v}");
 }
