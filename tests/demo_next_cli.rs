@@ -85,6 +85,12 @@ fn it_lists_what_it_is_least_sure_of_and_never_what_was_shown() {
             "{q}"
         );
         assert_ne!(q["best"]["id"], q["runner_up"]["id"], "{q}");
+        let level = q["as_likely"].as_array().expect("as_likely is a list");
+        assert_eq!(
+            level.first(),
+            Some(&q["best"]),
+            "the best is as likely as itself: {q}"
+        );
         let (margin, reach, value) = (
             q["margin"].as_f64().expect("margin"),
             q["reach"].as_f64().expect("reach"),

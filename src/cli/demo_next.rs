@@ -128,6 +128,7 @@ fn to_json(r: &Report, args: &NextArgs) -> Value {
                 "object": {"id": o.id, "name": o.name},
                 "best": rec(q.best),
                 "runner_up": q.runner_up.and_then(rec),
+                "as_likely": q.level.iter().filter_map(|&r| rec(r)).collect::<Vec<_>>(),
                 "margin": q.margin,
                 "reach": q.reach,
                 "value": q.value,
@@ -160,15 +161,32 @@ fn print(r: &Report, args: &NextArgs, out: &mut dyn Write) -> Result<()> {
     };
     for (k, q) in r.questions.iter().take(usize::from(args.count)).enumerate() {
         let object = sanitize_line(&r.scene.objects[q.object].name);
-        let choice = match q.runner_up {
-            Some(other) => format!("{} or {}?", name(q.best), name(other)),
-            None => format!("only {} fits", name(q.best)),
+        let (choice, how_sure) = match (q.runner_up, q.level.as_slice()) {
+            (_, [first, middle @ .., last]) if !middle.is_empty() => (
+                format!(
+                    "{}{} or {}?",
+                    name(*first),
+                    middle
+                        .iter()
+                        .map(|&r| format!(", {}", name(r)))
+                        .collect::<String>(),
+                    name(*last)
+                ),
+                "as likely as each other".to_string(),
+            ),
+            (Some(other), _) => (
+                format!("{} or {}?", name(q.best), name(other)),
+                format!("margin {:.2}", q.margin),
+            ),
+            (None, _) => (
+                format!("only {} fits", name(q.best)),
+                "nothing to choose".to_string(),
+            ),
         };
         writeln!(
             out,
-            "  {}. {object}: {choice} (margin {:.2}; like the rest {:.2})",
+            "  {}. {object}: {choice} ({how_sure}; like the rest {:.2})",
             k + 1,
-            q.margin,
             q.reach
         )?;
     }

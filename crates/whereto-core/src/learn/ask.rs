@@ -29,6 +29,9 @@ pub struct Question {
     pub best: usize,
     /// The one they favour next (`None`: it fits only one).
     pub runner_up: Option<usize>,
+    /// Every receptacle the priors score as high as `best` (itself first, then in scene
+    /// order): a toss-up between three shelves is not one between two.
+    pub level: Vec<usize>,
     /// How far the priors prefer `best` to `runner_up`, in [0, 1].
     pub margin: f64,
     /// How like the other objects not shown yet it is, on average, in [0, 1].
@@ -53,6 +56,11 @@ pub fn questions(scene: &Scene, shown: &[bool], similarity: Option<&Similarity>)
             ranked.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
             let &(best, top) = ranked.first()?;
             let runner_up = ranked.get(1).copied();
+            let level = ranked
+                .iter()
+                .take_while(|(_, c)| top - c <= LEVEL)
+                .map(|(r, _)| *r)
+                .collect();
             let margin = runner_up.map_or(1.0, |(_, next)| (top - next).clamp(0.0, 1.0));
             let reach = match similarity {
                 Some(sim) => {
@@ -73,6 +81,7 @@ pub fn questions(scene: &Scene, shown: &[bool], similarity: Option<&Similarity>)
                 object: o,
                 best,
                 runner_up: runner_up.map(|(r, _)| r),
+                level,
                 margin,
                 reach,
                 value: (1.0 - margin) * reach,
@@ -82,6 +91,9 @@ pub fn questions(scene: &Scene, shown: &[bool], similarity: Option<&Similarity>)
     out.sort_by(|a, b| b.value.total_cmp(&a.value).then(a.object.cmp(&b.object)));
     out
 }
+
+/// Scores this close to the best count as level with it.
+const LEVEL: f64 = 1e-9;
 
 /// `x` in [0, 1] (0 when it is not a number).
 fn finite01(x: f64) -> f64 {
@@ -151,6 +163,8 @@ mod tests {
             (first.best, first.runner_up),
             (fitting[1][0], Some(fitting[1][1]))
         );
+        assert_eq!(first.level, vec![fitting[1][0]], "not level: {first:?}");
+        assert_eq!(q[1].level, fitting[0].to_vec(), "a toss-up: {q:?}");
         assert!((first.margin - 0.1).abs() < 1e-9, "{first:?}");
         assert!(
             (first.reach - 1.8 / (n - 1) as f64).abs() < 1e-6,
