@@ -394,7 +394,7 @@ impl Session {
                 inferred.confidence
             ));
         }
-        self.ensure_similarity(&population, store);
+        self.ensure_similarity(store);
         self.learned_with_usage = Some(stated.clone());
         let (mut scene, mut learned) = crate::learn::personalize_with(
             &population,

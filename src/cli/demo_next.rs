@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use whereto::constructs::Weights;
 use whereto::learn::ask::Question;
 use whereto::scene::Scene;
-use whereto::session::{Session, stored_demonstrations};
+use whereto::session::Session;
 use whereto::store::Store;
 use whereto::text::sanitize_line;
 
@@ -80,31 +80,19 @@ fn next(person: Option<(&Store, &str)>, args: &NextArgs) -> Result<Report> {
     let mut session = match person {
         Some((store, user)) => {
             store.require_user(user)?;
-            let state = store.state(user, Some(&scene.id))?;
-            let (demos, _) = stored_demonstrations(&scene, &state.demonstrations);
-            // Its notices say which stored demonstrations no longer fit the room.
-            let mut s = Session::for_user(scene.clone(), store, user)?;
-            s.demonstrations = demos;
-            s
+            // With the person's stored demonstrations of the room; its notices say which
+            // of them no longer fit.
+            Session::for_user(scene.clone(), store, user)?
         }
         None => Session::new(scene.clone(), Weights::uniform()),
     };
-    for path in &args.demos {
-        session
-            .demonstrations
-            .push(super::demo_file::read_demo_file(path, &scene)?);
-    }
+    super::demo_file::add_demos(&mut session, &args.demos)?;
     let questions = session.questions(person.map(|(store, _)| store));
-    let shown: std::collections::BTreeSet<usize> = session
-        .demonstrations
-        .iter()
-        .flat_map(|d| d.placements.iter().map(|p| p.object))
-        .collect();
     Ok(Report {
         scene,
         scene_hint: super::common::arg_for_hint(&args.scene),
         user: person.map(|(_, user)| user.to_string()),
-        shown: shown.len(),
+        shown: session.objects_shown().iter().filter(|&&s| s).count(),
         questions,
         notices: session.notices,
     })

@@ -4,7 +4,6 @@
 
 use super::Session;
 use crate::learn::ask::Question;
-use crate::scene::Scene;
 use crate::store::Store;
 
 impl Session {
@@ -18,30 +17,28 @@ impl Session {
         if !self.demonstrations.is_empty() {
             self.learn(store);
         }
-        let population = self
-            .population
-            .clone()
-            .unwrap_or_else(|| (**self.situation.base()).clone());
-        self.ensure_similarity(&population, store);
-        let scene = self.scene();
-        let mut shown = vec![false; scene.n_objects()];
-        for d in &self.demonstrations {
-            for p in &d.placements {
-                if let Some(s) = shown.get_mut(p.object) {
-                    *s = true;
-                }
-            }
-        }
-        crate::learn::ask::questions(scene, &shown, self.similarity.as_ref())
+        self.ensure_similarity(store);
+        let shown = self.objects_shown();
+        crate::learn::ask::questions(self.scene(), &shown, self.similarity.as_ref())
     }
 
-    /// The similarity of `population`'s objects, computed once per session (a notice
-    /// when there is no embedding backend: then the objects not shown learn nothing
-    /// from the ones shown).
-    pub(super) fn ensure_similarity(&mut self, population: &Scene, store: Option<&Store>) {
+    /// Whether some demonstration of the session shows each object.
+    pub fn objects_shown(&self) -> Vec<bool> {
+        crate::learn::Demonstration::merge(&self.demonstrations)
+            .receptacle_of(self.scene().n_objects())
+            .iter()
+            .map(Option::is_some)
+            .collect()
+    }
+
+    /// The similarity of the room's objects (by their population priors' descriptions),
+    /// computed once per session (a notice when there is no embedding backend: then the
+    /// objects not shown learn nothing from the ones shown).
+    pub(super) fn ensure_similarity(&mut self, store: Option<&Store>) {
         if self.similarity.is_some() {
             return;
         }
+        let population = self.population.as_ref().unwrap_or(self.situation.base());
         match crate::learning::similarity(population, store) {
             Ok((s, notices)) => {
                 self.similarity = Some(s);
