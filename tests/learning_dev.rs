@@ -36,7 +36,8 @@
 //! below the measured figures: they catch a mechanism that stops working, not noise.
 //! Run with `--nocapture` to see the tables. `WHERETO_DEV_FILES=a.json,b.json` measures
 //! only those sorting files of `tests/learning/` (a developer's quick look; it says that
-//! it skipped the rest and asserts nothing).
+//! it skipped the rest and asserts nothing); `WHERETO_DEV_PERSONAS=personas_blind.json`
+//! measures only that persona file, the same way.
 
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
@@ -241,9 +242,9 @@ fn map_of(v: &Value) -> BTreeMap<String, String> {
 /// The personas: (hidden objects with the demonstration, hidden without, shown objects
 /// planned where they were shown, and asked: every object when half of them were shown
 /// as `demo next` asks for them).
-fn personas() -> (Tally, Tally, Tally, Tally) {
-    let text = std::fs::read_to_string("tests/learning/personas.json").expect("personas.json");
-    let data: Value = serde_json::from_str(&text).expect("personas.json is JSON");
+fn personas(file: &str) -> (Tally, Tally, Tally, Tally) {
+    let text = std::fs::read_to_string(format!("tests/learning/{file}")).expect(file);
+    let data: Value = serde_json::from_str(&text).expect("a persona file is JSON");
     let (mut with, mut without, mut kept) = (Tally::default(), Tally::default(), Tally::default());
     let (mut asked_room, mut asked_hidden) = (Tally::default(), Tally::default());
     println!("\n  personal arrangements ({SPLITS} half/half splits each): with / without");
@@ -252,6 +253,13 @@ fn personas() -> (Tally, Tally, Tally, Tally) {
         let baseline = predict(&scene, None);
         for (person, arrangement) in data[room].as_object().expect("persons") {
             let full = map_of(arrangement);
+            // A truth the planner cannot reach would count against every method alike.
+            let (whole, _) = predict_detail(&scene, Some(&full));
+            assert_eq!(
+                score(&scene, &whole, &full),
+                (full.len(), full.len()),
+                "{file}: {person}'s whole arrangement, shown, is not planned as shown (does it fit?)"
+            );
             let names: Vec<String> = full.keys().cloned().collect();
             let (mut w, mut wo) = (Tally::default(), Tally::default());
             for split in 0..SPLITS {
@@ -513,6 +521,13 @@ const WRITTEN_LAST: [(&str, &str); 10] = [
 fn development_set() {
     let model = local_model();
     println!("\n  sentence embeddings: {}", backend());
+    if let Ok(file) = std::env::var("WHERETO_DEV_PERSONAS") {
+        personas(&file);
+        println!(
+            "  skipped: the rest of the development set and its assertions (WHERETO_DEV_PERSONAS)"
+        );
+        return;
+    }
     if let Ok(files) = std::env::var("WHERETO_DEV_FILES") {
         let mut all = Tally::default();
         for f in files.split(',').filter(|f| !f.is_empty()) {
@@ -525,7 +540,7 @@ fn development_set() {
         );
         return;
     }
-    let (p_with, p_without, p_kept, p_asked) = personas();
+    let (p_with, p_without, p_kept, p_asked) = personas("personas.json");
     let (s_with, s_without, mut room_shown, mut room_asked) =
         sorting("sorting.json", "names-only, telling names");
     let (g_with, g_without, g_shown, g_asked) =
