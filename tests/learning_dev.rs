@@ -47,6 +47,7 @@ use std::collections::BTreeMap;
 use whereto::constructs::Weights;
 use whereto::embed::{EmbedSettings, build_embedder};
 use whereto::learn::Demonstration;
+use whereto::planner::{Constraints, Problem};
 use whereto::scene::Scene;
 use whereto::session::{Session, WeightsOrigin};
 
@@ -176,11 +177,7 @@ fn show_detail(scene: &Scene, predicted: &[usize], truth: &BTreeMap<String, Stri
     }
     println!("      {what}");
     for (o, r) in truth {
-        let i = scene
-            .objects
-            .iter()
-            .position(|x| x.id == *o || x.name.eq_ignore_ascii_case(o))
-            .expect("an object");
+        let i = object_index(scene, o);
         let got = &scene.receptacles[predicted[i]];
         let ok = got.id == *r || got.name.eq_ignore_ascii_case(r);
         println!(
@@ -192,19 +189,29 @@ fn show_detail(scene: &Scene, predicted: &[usize], truth: &BTreeMap<String, Stri
 }
 
 /// Correct and total over `truth` (object name → receptacle name).
+/// The index of the object named `name` (id or name); a test set naming nothing in the
+/// scene is a broken test set.
+fn object_index(scene: &Scene, name: &str) -> usize {
+    scene
+        .objects
+        .iter()
+        .position(|x| x.id == name || x.name.eq_ignore_ascii_case(name))
+        .unwrap_or_else(|| panic!("no object {name} in {}", scene.id))
+}
+
+/// The index of the receptacle named `name` (id or name).
+fn receptacle_index(scene: &Scene, name: &str) -> usize {
+    scene
+        .receptacles
+        .iter()
+        .position(|x| x.id == name || x.name.eq_ignore_ascii_case(name))
+        .unwrap_or_else(|| panic!("no receptacle {name} in {}", scene.id))
+}
+
 fn score(scene: &Scene, predicted: &[usize], truth: &BTreeMap<String, String>) -> (usize, usize) {
     let mut right = 0;
     for (o, r) in truth {
-        let i = scene
-            .objects
-            .iter()
-            .position(|x| x.id == *o || x.name.eq_ignore_ascii_case(o))
-            .unwrap_or_else(|| panic!("no object {o} in {}", scene.id));
-        let want = scene
-            .receptacles
-            .iter()
-            .position(|x| x.id == *r || x.name.eq_ignore_ascii_case(r))
-            .unwrap_or_else(|| panic!("no receptacle {r} in {}", scene.id));
+        let (i, want) = (object_index(scene, o), receptacle_index(scene, r));
         right += usize::from(predicted[i] == want);
     }
     (right, truth.len())
@@ -253,13 +260,15 @@ fn personas(file: &str) -> (Tally, Tally, Tally, Tally) {
         let baseline = predict(&scene, None);
         for (person, arrangement) in data[room].as_object().expect("persons") {
             let full = map_of(arrangement);
-            // A truth the planner cannot reach would count against every method alike.
-            let (whole, _) = predict_detail(&scene, Some(&full));
-            assert_eq!(
-                score(&scene, &whole, &full),
-                (full.len(), full.len()),
-                "{file}: {person}'s whole arrangement, shown, is not planned as shown (does it fit?)"
-            );
+            // A truth no plan can reach would count against every method alike.
+            let pins = full
+                .iter()
+                .map(|(o, r)| (object_index(&scene, o), receptacle_index(&scene, r)))
+                .collect();
+            let all_pinned = Constraints { pins, bans: vec![] };
+            if let Err(e) = Problem::new(&scene, Weights::uniform(), all_pinned) {
+                panic!("{file}: {person}'s arrangement is not feasible: {e}");
+            }
             let names: Vec<String> = full.keys().cloned().collect();
             let (mut w, mut wo) = (Tally::default(), Tally::default());
             for split in 0..SPLITS {
