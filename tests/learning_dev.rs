@@ -5,8 +5,10 @@
 //! demonstration:
 //!
 //! 1. personal arrangements of the two reference scenes (`tests/learning/personas.json`,
-//!    written for this set): several seeded half/half splits per person; and how many of
-//!    the shown objects the plan puts where the person showed them;
+//!    written for this set, and `personas_blind.json`, eight more written blind a stop
+//!    later, measured once, then read; `personas_blind_two.json`, written after it, is
+//!    held out and not run here): several seeded half/half splits per person; and how
+//!    many of the shown objects the plan puts where the person showed them;
 //! 2. few-example sorting rooms given as names-only scenes: with receptacle names that
 //!    tell the rule (`tests/learning/sorting.json`: "paper bin", "shoe rack") and with
 //!    plain ones that do not (`tests/learning/sorting_generic.json`: "drawer", "left
@@ -254,7 +256,7 @@ fn personas(file: &str) -> (Tally, Tally, Tally, Tally) {
     let data: Value = serde_json::from_str(&text).expect("a persona file is JSON");
     let (mut with, mut without, mut kept) = (Tally::default(), Tally::default(), Tally::default());
     let (mut asked_room, mut asked_hidden) = (Tally::default(), Tally::default());
-    println!("\n  personal arrangements ({SPLITS} half/half splits each): with / without");
+    println!("\n  personal arrangements, {file} ({SPLITS} half/half splits each): with / without");
     for room in ["kitchen", "living_room"] {
         let scene = whereto::scenes::load_scene(room).expect("a reference scene");
         let baseline = predict(&scene, None);
@@ -550,6 +552,9 @@ fn development_set() {
         return;
     }
     let (p_with, p_without, p_kept, p_asked) = personas("personas.json");
+    // Written blind a stop later and measured once, then read: the demonstration did not
+    // help there (docs/learning.md), so it is held only to its shown objects.
+    let (_, _, blind_kept, _) = personas("personas_blind.json");
     let (s_with, s_without, mut room_shown, mut room_asked) =
         sorting("sorting.json", "names-only, telling names");
     let (g_with, g_without, g_shown, g_asked) =
@@ -587,8 +592,8 @@ fn development_set() {
             t[3].rate()
         );
     }
-    // What the person showed is planned where they showed it (a few may not fit beside
-    // the rest: a persona puts more on the side table than it holds).
+    // What the person showed is planned where they showed it (a few may move where the
+    // planner trades them off against the rest).
     // Asking for the objects whereto is least sure of, weighted by their reach, does
     // better than a random half on the personas and about as well as examples written
     // to show the rule on the sorting rooms (measured: MiniLM 0.850 against 0.800 and
@@ -605,11 +610,13 @@ fn development_set() {
         room_asked.rate(),
         room_shown.rate()
     );
-    assert!(
-        p_kept.rate() >= 0.9,
-        "personas: shown objects planned where shown {:.3}",
-        p_kept.rate()
-    );
+    for (what, kept) in [("personas", &p_kept), ("blind personas", &blind_kept)] {
+        assert!(
+            kept.rate() >= 0.9,
+            "{what}: shown objects planned where shown {:.3}",
+            kept.rate()
+        );
+    }
     // Floors well below the figures measured with each backend (the lexical sorting
     // floors sit above what it reached before the kinship of names in WordNet: 0.410
     // and 0.592).
