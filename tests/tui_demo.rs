@@ -8,13 +8,15 @@ mod tui_common;
 
 use crossterm::event::KeyCode;
 use ratatui::style::Color;
-use tui_common::{Harness, answer_for, harness_in_color};
+use tui_common::{Harness, answer_for, harness_in_color, harness_with};
+use whereto::constructs::Weights;
 use whereto::questionnaire::N_ITEMS;
 use whereto::session::{Session, Whose};
 use whereto::store::Source;
-use whereto::tui::SceneChoice;
 use whereto::tui::app::Who;
+use whereto::tui::runtime::ASKED_ORDER_NOTE;
 use whereto::tui::screens::Screen;
+use whereto::tui::{SceneChoice, ShowMeOrder};
 
 fn rooms() -> Vec<SceneChoice> {
     vec![
@@ -31,7 +33,10 @@ fn rooms() -> Vec<SceneChoice> {
 
 /// A person with their questionnaire done, on the rooms screen.
 fn at_rooms(color: bool) -> Harness {
-    let mut h = harness_in_color(Some("dora"), None, rooms(), color);
+    questionnaire_done(harness_in_color(Some("dora"), None, rooms(), color))
+}
+
+fn questionnaire_done(mut h: Harness) -> Harness {
     for _ in 0..N_ITEMS {
         let item = h.app.questionnaire().item().id;
         h.key(KeyCode::Char(answer_for(item)));
@@ -121,6 +126,78 @@ fn scripted_show_me_stores_a_demonstration_that_demo_list_shows() {
             && text.contains("shown in the TUI"),
         "{text}"
     );
+}
+
+/// The object ids in the order `whereto demo next` lists them for the kitchen after
+/// `shown` (the same `Session::questions`, the same embedding backend), then the rest.
+fn demo_next_order(shown: &[(&str, &str)]) -> Vec<String> {
+    let scene = whereto::scenes::load_scene("kitchen").unwrap();
+    let mut s = Session::new(scene.clone(), Weights::uniform());
+    if !shown.is_empty() {
+        let list: Vec<_> = shown
+            .iter()
+            .map(|(o, r)| serde_json::json!({"object": o, "receptacle": r}))
+            .collect();
+        let text = serde_json::json!({"scene": "kitchen", "placements": list}).to_string();
+        s.demonstrations
+            .push(whereto::learn::Demonstration::parse(&text, &scene, "test").unwrap());
+    }
+    let mut ids: Vec<String> = s
+        .questions(None)
+        .iter()
+        .map(|q| scene.objects[q.object].id.clone())
+        .collect();
+    for o in &scene.objects {
+        if !ids.contains(&o.id) {
+            ids.push(o.id.clone());
+        }
+    }
+    ids
+}
+
+#[test]
+fn show_me_asks_in_demo_next_order_and_f_finishes_early() {
+    let h = harness_with(Some("dora"), None, rooms(), false, None, ShowMeOrder::Asked);
+    let mut h = questionnaire_done(h);
+    h.key(KeyCode::Char('d'));
+    assert_eq!(h.app.screen(), Screen::ShowMe);
+    let asked = h.app.show_me().room().unwrap().object_ids.clone();
+    assert_eq!(asked, demo_next_order(&[]));
+    let note = &ASKED_ORDER_NOTE[..40];
+    assert!(h.screen(120, 40).contains(note), "{}", h.screen(120, 40));
+    let first = asked[0].clone();
+    // The first object into the fridge: what is still to come is asked in the order
+    // `demo next` gives after that answer.
+    h.key(KeyCode::Char('1'));
+    assert_eq!(h.app.show_me().pos(), 1);
+    let rest: Vec<String> = demo_next_order(&[(first.as_str(), "fridge_interior")])
+        .into_iter()
+        .filter(|id| *id != first)
+        .collect();
+    assert_eq!(h.app.show_me().room().unwrap().object_ids[1..], rest[..]);
+    // Then `f`: only what was shown is stored.
+    h.key(KeyCode::Char('f'));
+    assert!(h.app.show_me().done());
+    assert!(h.screen(80, 24).contains("1 of 10 put somewhere"));
+    h.key(KeyCode::Enter);
+    assert!(h.app.error.is_none(), "{:?}", h.app.error);
+    let demos = h.store().demos("dora", Some("kitchen")).unwrap();
+    assert_eq!(demos.len(), 1);
+    assert_eq!(demos[0].placements.len(), 1);
+    assert_eq!(demos[0].placements[0].object, first);
+    assert_eq!(demos[0].placements[0].receptacle, "fridge_interior");
+    // Asked again, it starts from what is still unshown; the shown one comes last, where
+    // it was put.
+    h.settle();
+    h.key(KeyCode::Char('d'));
+    assert_eq!(h.app.screen(), Screen::ShowMe);
+    let again = h.app.show_me().room().unwrap();
+    assert_eq!(
+        again.object_ids,
+        demo_next_order(&[(first.as_str(), "fridge_interior")])
+    );
+    assert_eq!(again.object_ids.last(), Some(&first));
+    assert_eq!(again.before.last(), Some(&Some(0)));
 }
 
 #[test]

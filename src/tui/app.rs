@@ -70,6 +70,13 @@ pub enum AppCommand {
         scene: String,
         placements: Vec<(String, String)>,
     },
+    /// "Show me" was answered: the order of the objects still to come, from the stored
+    /// demonstrations and what was shown so far; then [`App::on_ask_order`].
+    AskNext {
+        user: String,
+        scene: String,
+        placements: Vec<(String, String)>,
+    },
 }
 
 impl AppCommand {
@@ -95,6 +102,14 @@ impl AppCommand {
                 placements,
             } => format!(
                 "store a demonstration of {scene} for {user} ({} placements)",
+                placements.len()
+            ),
+            AppCommand::AskNext {
+                user,
+                scene,
+                placements,
+            } => format!(
+                "what to ask next in {scene} for {user} ({} shown so far)",
                 placements.len()
             ),
         }
@@ -319,6 +334,14 @@ impl App {
                 }],
                 None => Vec::new(),
             },
+            Action::ShowMeAnswered { scene, placements } => match self.user.clone() {
+                Some(user) => vec![AppCommand::AskNext {
+                    user,
+                    scene,
+                    placements,
+                }],
+                None => Vec::new(),
+            },
         }
     }
 
@@ -330,6 +353,11 @@ impl App {
         } else {
             self.apply(Action::ShowMe(scene))
         }
+    }
+
+    /// The order of "Show me"'s objects still to come (object ids, first to ask first).
+    pub fn on_ask_order(&mut self, ids: &[String]) {
+        self.show_me.reorder_rest(ids);
     }
 
     /// The room for "Show me" is loaded: show it.

@@ -32,7 +32,7 @@ pub mod worker;
 
 pub use app::{App, AppCommand, AppOptions};
 pub use model::{PlanView, WorkerMsg};
-pub use runtime::{DemoFiles, LoopEvent, Runtime, RuntimeOptions, TuiError, run};
+pub use runtime::{DemoFiles, LoopEvent, Runtime, RuntimeOptions, ShowMeOrder, TuiError, run};
 pub use screens::SceneChoice;
 pub use text::{sanitize_line, sanitize_text};
 pub use worker::{ChatOutput, ConversationFactory, ConversationPort};

@@ -58,6 +58,21 @@ pub struct DemoFiles {
     pub demos: Vec<crate::learn::Demonstration>,
 }
 
+/// The order "Show me" asks about the room's objects in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ShowMeOrder {
+    /// What whereto is least sure of first, those most like the rest first, as
+    /// `whereto demo next` lists them (from the stored demonstrations and `--demo`
+    /// files; reckoned once, when "Show me" opens); then what they already show.
+    #[default]
+    Asked,
+    /// The room's own order.
+    Room,
+}
+
+/// What "Show me" says about its order when it asks in [`ShowMeOrder::Asked`]'s.
+pub const ASKED_ORDER_NOTE: &str = "What whereto is least sure of comes first (as `whereto demo next` lists it): f finishes early.";
+
 /// Settings of a [`Runtime`].
 pub struct RuntimeOptions {
     /// The database file.
@@ -70,6 +85,8 @@ pub struct RuntimeOptions {
     pub conversation: ConversationFactory,
     /// `--demo` files for the `--scene` room.
     pub demo_files: Option<DemoFiles>,
+    /// The order "Show me" asks in.
+    pub show_me_order: ShowMeOrder,
 }
 
 impl RuntimeOptions {
@@ -80,6 +97,7 @@ impl RuntimeOptions {
             save_dir: PathBuf::from("."),
             conversation: Box::new(worker::default_conversation),
             demo_files: None,
+            show_me_order: ShowMeOrder::default(),
         }
     }
 }
@@ -92,6 +110,7 @@ pub struct Runtime {
     worker: worker::Worker,
     /// The `--demo` files, until the person stores a demonstration of their room.
     demo_files: Option<DemoFiles>,
+    show_me_order: ShowMeOrder,
 }
 
 impl Runtime {
@@ -108,6 +127,7 @@ impl Runtime {
             config: opts.config,
             worker,
             demo_files: opts.demo_files,
+            show_me_order: opts.show_me_order,
         })
     }
 
@@ -191,6 +211,15 @@ impl Runtime {
                 let shown = !stored.is_empty() || self.files_for(&scene).is_some();
                 Ok(app.on_skipped(scene, shown))
             }
+            AppCommand::AskNext {
+                user,
+                scene,
+                placements,
+            } => {
+                let ids = self.ask_next(&user, &scene, &placements)?;
+                app.on_ask_order(&ids);
+                Ok(Vec::new())
+            }
             AppCommand::StoreDemo {
                 user,
                 scene,
@@ -212,6 +241,31 @@ impl Runtime {
     /// stored demonstrations of it (then the `--demo` files) put things (a stored one
     /// that no longer fits is left out, and the person told).
     fn demo_room(&self, user: &str, scene_arg: &str) -> Result<DemoRoom, String> {
+        let (scene, demos, notices) = self.demos_of(user, scene_arg)?;
+        let before = crate::learn::Demonstration::merge(&demos).receptacle_of(scene.n_objects());
+        let mut room = DemoRoom::new(scene_arg, &scene, before);
+        room.notices = notices.iter().map(|n| sanitize_line(n)).collect();
+        if self.show_me_order == ShowMeOrder::Asked {
+            let order = self.asking_order(scene, demos);
+            room = room.in_order(&order, ASKED_ORDER_NOTE);
+        }
+        Ok(room)
+    }
+
+    /// The room, the person's stored demonstrations of it (then the `--demo` files), and
+    /// a notice for each stored one that no longer fits.
+    fn demos_of(
+        &self,
+        user: &str,
+        scene_arg: &str,
+    ) -> Result<
+        (
+            crate::scene::Scene,
+            Vec<crate::learn::Demonstration>,
+            Vec<String>,
+        ),
+        String,
+    > {
         let scene = crate::scenes::load_scene(scene_arg).map_err(|e| e.to_string())?;
         let state = self
             .store
@@ -222,10 +276,46 @@ impl Runtime {
         if let Some(files) = self.files_for(scene_arg) {
             demos.extend(files.iter().cloned());
         }
-        let before = crate::learn::Demonstration::merge(&demos).receptacle_of(scene.n_objects());
-        let mut room = DemoRoom::new(scene_arg, &scene, before);
-        room.notices = notices.iter().map(|n| sanitize_line(n)).collect();
-        Ok(room)
+        Ok((scene, demos, notices))
+    }
+
+    /// The objects in `whereto demo next`'s order after `demos` (object indices).
+    fn asking_order(
+        &self,
+        scene: crate::scene::Scene,
+        demos: Vec<crate::learn::Demonstration>,
+    ) -> Vec<usize> {
+        let mut session = Session::new(scene, crate::constructs::Weights::uniform());
+        session.demonstrations = demos;
+        session
+            .questions(Some(&self.store))
+            .iter()
+            .map(|q| q.object)
+            .collect()
+    }
+
+    /// The order of "Show me"'s objects still to come once the person showed
+    /// `placements` (object ids, first to ask first): after their stored demonstrations
+    /// and files, what they showed so far.
+    fn ask_next(
+        &self,
+        user: &str,
+        scene_arg: &str,
+        placements: &[(String, String)],
+    ) -> Result<Vec<String>, String> {
+        if self.show_me_order != ShowMeOrder::Asked {
+            return Ok(Vec::new());
+        }
+        let (scene, mut demos, _) = self.demos_of(user, scene_arg)?;
+        if !placements.is_empty() {
+            demos.push(demo_of_placements(&scene, placements)?);
+        }
+        let ids: Vec<String> = self
+            .asking_order(scene.clone(), demos)
+            .into_iter()
+            .filter_map(|i| scene.objects.get(i).map(|o| o.id.clone()))
+            .collect();
+        Ok(ids)
     }
 
     /// Store what the person showed as a demonstration of the scene (read against the
@@ -237,13 +327,7 @@ impl Runtime {
         placements: &[(String, String)],
     ) -> Result<(i64, usize), String> {
         let scene = crate::scenes::load_scene(scene_arg).map_err(|e| e.to_string())?;
-        let list: Vec<serde_json::Value> = placements
-            .iter()
-            .map(|(o, r)| serde_json::json!({"object": o, "receptacle": r}))
-            .collect();
-        let text = serde_json::json!({"scene": scene.id, "placements": list}).to_string();
-        let demo = crate::learn::Demonstration::parse(&text, &scene, DEMO_SOURCE)
-            .map_err(|e| format!("the room changed while you showed it: {e}"))?;
+        let demo = demo_of_placements(&scene, placements)?;
         let id = self
             .store
             .add_demo(
@@ -348,4 +432,19 @@ pub fn run<B: Backend>(
             }
         }
     }
+}
+
+/// What the person showed in "Show me" (object id, receptacle id pairs) as a
+/// demonstration of `scene`, read as a file would be.
+fn demo_of_placements(
+    scene: &crate::scene::Scene,
+    placements: &[(String, String)],
+) -> Result<crate::learn::Demonstration, String> {
+    let list: Vec<serde_json::Value> = placements
+        .iter()
+        .map(|(o, r)| serde_json::json!({"object": o, "receptacle": r}))
+        .collect();
+    let text = serde_json::json!({"scene": scene.id, "placements": list}).to_string();
+    crate::learn::Demonstration::parse(&text, scene, DEMO_SOURCE)
+        .map_err(|e| format!("the room changed while you showed it: {e}"))
 }

@@ -11,7 +11,7 @@ use std::time::Duration;
 use whereto::questionnaire::N_ITEMS;
 use whereto::store::Store;
 use whereto::tui::{
-    App, AppOptions, DemoFiles, LoopEvent, Runtime, RuntimeOptions, SceneChoice, ui,
+    App, AppOptions, DemoFiles, LoopEvent, Runtime, RuntimeOptions, SceneChoice, ShowMeOrder, ui,
 };
 
 pub struct Harness {
@@ -35,7 +35,9 @@ pub fn harness_in_color(
     harness_with_files(user, scene, scenes, color, None)
 }
 
-/// [`harness_in_color`], with `tui --scene S --demo FILE…`'s demonstrations.
+/// [`harness_in_color`], with `tui --scene S --demo FILE…`'s demonstrations. "Show me"
+/// asks in the room's order, so that scripted keys and snapshots do not depend on the
+/// embedding backend installed ([`harness_with`] chooses).
 pub fn harness_with_files(
     user: Option<&str>,
     scene: Option<&str>,
@@ -43,11 +45,24 @@ pub fn harness_with_files(
     color: bool,
     demo_files: Option<DemoFiles>,
 ) -> Harness {
+    harness_with(user, scene, scenes, color, demo_files, ShowMeOrder::Room)
+}
+
+/// [`harness_with_files`], with the order "Show me" asks in.
+pub fn harness_with(
+    user: Option<&str>,
+    scene: Option<&str>,
+    scenes: Vec<SceneChoice>,
+    color: bool,
+    demo_files: Option<DemoFiles>,
+    order: ShowMeOrder,
+) -> Harness {
     let dir = tempfile::tempdir().unwrap();
     let (tx, rx) = channel();
     let mut opts = RuntimeOptions::new(dir.path().join("whereto.db"));
     opts.save_dir = dir.path().to_path_buf();
     opts.demo_files = demo_files;
+    opts.show_me_order = order;
     let rt = Runtime::new(opts, tx).unwrap();
     let app = App::new(AppOptions {
         users: rt.users().unwrap(),

@@ -67,6 +67,12 @@ pub enum Action {
         scene: String,
         placements: Vec<(String, String)>,
     },
+    /// The person answered in "Show me" (asking in `demo next`'s order): reckon the order
+    /// of the objects still to come from what they showed so far (the same pairs).
+    ShowMeAnswered {
+        scene: String,
+        placements: Vec<(String, String)>,
+    },
 }
 
 /// What every screen may read.

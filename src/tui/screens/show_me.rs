@@ -1,8 +1,11 @@
 //! "Show me" — the study's Task 1: the person puts each object of the room, one at a
 //! time, where they would put it (↑↓ and Enter, or its number; `s` skips an object, ←
-//! goes back to the one before, Esc leaves without saving), seeing "n / N" as they go.
-//! At the end Enter stores what they showed as their demonstration of the room (the
-//! app asks the runtime to) and the plan is made again with it.
+//! goes back to the one before, `f` finishes early, Esc leaves without saving), seeing
+//! "n / N" as they go. The objects come in the order the room gives
+//! ([`DemoRoom::in_order`]: the runtime asks first about what whereto is least sure of,
+//! as `whereto demo next` lists them). At the end Enter stores what they showed as their
+//! demonstration of the room (the app asks the runtime to) and the plan is made again
+//! with it.
 
 use super::component::{Action, Component, Context, KeyHelp, Screen};
 use crate::scene::Scene;
@@ -35,6 +38,8 @@ pub struct DemoRoom {
     pub before: Vec<Option<usize>>,
     /// What to tell the person (a stored demonstration that no longer fits).
     pub notices: Vec<String>,
+    /// Why the objects come in this order, when it is not the room's own.
+    pub order_note: Option<String>,
 }
 
 impl DemoRoom {
@@ -66,7 +71,41 @@ impl DemoRoom {
                 .map(|i| before.get(i).copied().flatten().filter(|&r| r < n_r))
                 .collect(),
             notices: Vec::new(),
+            order_note: None,
         }
+    }
+
+    /// The same room with its objects in `order` (object indices), saying why in `note`.
+    /// Objects `order` leaves out follow in the room's order; an index out of range or
+    /// given twice is ignored, so every object comes exactly once.
+    pub fn in_order(mut self, order: &[usize], note: &str) -> DemoRoom {
+        let n = self.objects.len();
+        if [self.object_ids.len(), self.plural.len(), self.before.len()]
+            .iter()
+            .any(|&l| l != n)
+        {
+            return self;
+        }
+        let mut seen = vec![false; n];
+        let mut perm: Vec<usize> = Vec::with_capacity(n);
+        for i in order.iter().copied().chain(0..n) {
+            if i < n && !seen[i] {
+                seen[i] = true;
+                perm.push(i);
+            }
+        }
+        if perm.iter().copied().eq(0..n) {
+            return self;
+        }
+        fn pick<T: Clone>(v: &[T], perm: &[usize]) -> Vec<T> {
+            perm.iter().filter_map(|&i| v.get(i).cloned()).collect()
+        }
+        self.object_ids = pick(&self.object_ids, &perm);
+        self.objects = pick(&self.objects, &perm);
+        self.plural = pick(&self.plural, &perm);
+        self.before = pick(&self.before, &perm);
+        self.order_note = Some(sanitize_line(note));
+        self
     }
 }
 
@@ -94,7 +133,11 @@ impl ShowMeScreen {
     pub fn open(room: DemoRoom, back_to: Screen) -> ShowMeScreen {
         let n = room.objects.len();
         let mut s = ShowMeScreen {
-            status: room.notices.first().cloned(),
+            status: room
+                .notices
+                .first()
+                .cloned()
+                .or_else(|| room.order_note.clone()),
             room: Some(room),
             pos: 0,
             choices: vec![None; n],
@@ -228,7 +271,75 @@ impl ShowMeScreen {
         }
     }
 
+    /// The objects not yet seen, from the one on show on, put in the order of `ids`
+    /// (object ids; those it leaves out keep their order, after the rest). What was
+    /// already seen stays where it is.
+    pub fn reorder_rest(&mut self, ids: &[String]) {
+        let Some(room) = self.room.as_mut() else {
+            return;
+        };
+        let n = room.objects.len();
+        if [
+            room.object_ids.len(),
+            room.plural.len(),
+            room.before.len(),
+            self.choices.len(),
+            self.seen.len(),
+        ]
+        .iter()
+        .any(|&l| l != n)
+        {
+            return;
+        }
+        let slots: Vec<usize> = (self.pos..n).filter(|&p| !self.seen[p]).collect();
+        let rank = |p: &usize| {
+            ids.iter()
+                .position(|id| *id == room.object_ids[*p])
+                .unwrap_or(usize::MAX)
+        };
+        let mut order = slots.clone();
+        order.sort_by_key(rank);
+        if order == slots {
+            return;
+        }
+        fn permute<T: Clone>(v: &mut [T], slots: &[usize], order: &[usize]) {
+            let taken: Vec<T> = order.iter().map(|&p| v[p].clone()).collect();
+            for (&p, x) in slots.iter().zip(taken) {
+                v[p] = x;
+            }
+        }
+        permute(&mut room.object_ids, &slots, &order);
+        permute(&mut room.objects, &slots, &order);
+        permute(&mut room.plural, &slots, &order);
+        permute(&mut room.before, &slots, &order);
+        permute(&mut self.choices, &slots, &order);
+        if !self.done() {
+            self.cursor = self.start_cursor(self.pos);
+        }
+    }
+
+    /// After a choice in `demo next`'s order: ask the runtime to order what is still to
+    /// come by what was shown so far.
+    fn answered(&self) -> Action {
+        match &self.room {
+            Some(room) if room.order_note.is_some() && !self.done() => Action::ShowMeAnswered {
+                scene: room.scene.clone(),
+                placements: self.placements(),
+            },
+            _ => Action::None,
+        }
+    }
+
     fn key_choosing(&mut self, key: KeyEvent) -> Action {
+        let pos = self.pos;
+        let action = self.key_choosing_at(key);
+        if action == Action::None && self.pos > pos {
+            return self.answered();
+        }
+        action
+    }
+
+    fn key_choosing_at(&mut self, key: KeyEvent) -> Action {
         let n_r = self.n_receptacles();
         match key.code {
             KeyCode::Up | KeyCode::Char('k') => self.cursor = self.cursor.saturating_sub(1),
@@ -250,6 +361,8 @@ impl ShowMeScreen {
                 }
             }
             KeyCode::Char('s') | KeyCode::Char(' ') => self.choose(None),
+            // Finish early: the objects not yet shown are left out of the demonstration.
+            KeyCode::Char('f') => self.goto(self.n_objects()),
             KeyCode::Backspace if !self.digits.is_empty() => {
                 self.digits.pop();
             }
@@ -418,7 +531,7 @@ impl Component for ShowMeScreen {
             " Enter: store and plan again   ←: back   Esc: leave without saving".to_string()
         } else {
             format!(
-                " Enter or 1–{}: put it there   s: skip   ←: back   Esc: leave without saving",
+                " Enter or 1–{}: put it there   s: skip   f: finish   ←: back   Esc: discard",
                 room.receptacles.len().max(1)
             )
         };
@@ -452,6 +565,7 @@ impl Component for ShowMeScreen {
                 ("Enter", "put here"),
                 ("0-9", "number"),
                 ("s", "skip"),
+                ("f", "finish"),
                 ("←", "back"),
                 ("Esc", "discard"),
             ]
@@ -468,113 +582,4 @@ impl Component for ShowMeScreen {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::tui::theme::Theme;
-    use crossterm::event::KeyModifiers;
-
-    fn room(n_objects: usize, n_receptacles: usize) -> DemoRoom {
-        DemoRoom {
-            scene: "room.json".into(),
-            scene_id: "room".into(),
-            scene_name: "Room".into(),
-            object_ids: (0..n_objects).map(|i| format!("o{i}")).collect(),
-            objects: (0..n_objects).map(|i| format!("object {i}")).collect(),
-            plural: vec![false; n_objects],
-            receptacle_ids: (0..n_receptacles).map(|j| format!("r{j}")).collect(),
-            receptacles: (0..n_receptacles).map(|j| format!("place {j}")).collect(),
-            before: vec![None; n_objects],
-            notices: Vec::new(),
-        }
-    }
-
-    fn press(s: &mut ShowMeScreen, code: KeyCode) -> Action {
-        let cx = Context {
-            user: Some("u"),
-            weights: None,
-            scene_fixed: false,
-            theme: Theme { color: false },
-        };
-        s.on_key(KeyEvent::new(code, KeyModifiers::NONE), &cx)
-    }
-
-    #[test]
-    fn numbers_of_two_digits_wait_for_the_second_or_enter() {
-        let mut s = ShowMeScreen::open(room(4, 12), Screen::Plan);
-        // "1" could be 1, 10, 11 or 12: it waits.
-        press(&mut s, KeyCode::Char('1'));
-        assert_eq!((s.pos(), s.cursor()), (0, 0));
-        press(&mut s, KeyCode::Char('2'));
-        assert_eq!(s.choices()[0], Some(11));
-        // "3" cannot grow (30 > 12): chosen at once.
-        press(&mut s, KeyCode::Char('3'));
-        assert_eq!(s.choices()[1], Some(2));
-        // "1" then Enter is 1.
-        press(&mut s, KeyCode::Char('1'));
-        press(&mut s, KeyCode::Enter);
-        assert_eq!(s.choices()[2], Some(0));
-        // "0" and "13" are no receptacle.
-        press(&mut s, KeyCode::Char('0'));
-        assert!(s.status().is_some_and(|m| m.contains("from 1 to 12")));
-        press(&mut s, KeyCode::Char('1'));
-        press(&mut s, KeyCode::Char('3'));
-        assert_eq!(s.pos(), 3, "nothing chosen");
-        // Backspace takes back a digit before it goes back an object.
-        press(&mut s, KeyCode::Char('1'));
-        press(&mut s, KeyCode::Backspace);
-        assert_eq!(s.pos(), 3);
-        press(&mut s, KeyCode::Backspace);
-        assert_eq!(s.pos(), 2);
-        assert_eq!(s.cursor(), 0, "the highlight is on its choice");
-    }
-
-    #[test]
-    fn skip_back_and_the_end() {
-        let mut r = room(3, 3);
-        r.before = vec![None, Some(2), None];
-        let mut s = ShowMeScreen::open(r, Screen::Scenes);
-        press(&mut s, KeyCode::Char('s'));
-        assert_eq!(
-            s.cursor(),
-            2,
-            "starts where the stored demonstration put it"
-        );
-        press(&mut s, KeyCode::Enter);
-        press(&mut s, KeyCode::Char(' '));
-        assert!(s.done());
-        assert_eq!(s.choices(), [None, Some(2), None]);
-        // Enter stores the one placement.
-        assert_eq!(
-            press(&mut s, KeyCode::Enter),
-            Action::StoreDemo {
-                scene: "room.json".into(),
-                placements: vec![("o1".into(), "r2".into())],
-            }
-        );
-        press(&mut s, KeyCode::Left);
-        assert_eq!(s.pos(), 2);
-        press(&mut s, KeyCode::Up);
-        assert_eq!(
-            press(&mut s, KeyCode::Esc),
-            Action::Goto(Screen::Scenes),
-            "Esc leaves without saving"
-        );
-    }
-
-    #[test]
-    fn nothing_shown_stores_nothing() {
-        let mut s = ShowMeScreen::open(room(2, 2), Screen::Scenes);
-        press(&mut s, KeyCode::Char('s'));
-        press(&mut s, KeyCode::Char('s'));
-        assert_eq!(press(&mut s, KeyCode::Enter), Action::None);
-        assert!(s.status().is_some_and(|m| m.contains("nothing to store")));
-    }
-
-    #[test]
-    fn an_empty_room_goes_back() {
-        let mut s = ShowMeScreen::open(room(0, 2), Screen::Plan);
-        assert!(s.done());
-        assert_eq!(press(&mut s, KeyCode::Enter), Action::None);
-        assert_eq!(press(&mut s, KeyCode::Esc), Action::Goto(Screen::Plan));
-    }
-}
+mod tests;
