@@ -38,7 +38,8 @@ pub struct DemoRoom {
     pub before: Vec<Option<usize>>,
     /// What to tell the person (a stored demonstration that no longer fits).
     pub notices: Vec<String>,
-    /// Why the objects come in this order, when it is not the room's own.
+    /// Why the objects come in this order, when they are asked in `demo next`'s (then
+    /// each answer asks the runtime for the order of the rest).
     pub order_note: Option<String>,
 }
 
@@ -94,6 +95,9 @@ impl DemoRoom {
                 perm.push(i);
             }
         }
+        // The note even when the order is the room's own: it says what is asked first,
+        // and that each answer asks again.
+        self.order_note = Some(sanitize_line(note));
         if perm.iter().copied().eq(0..n) {
             return self;
         }
@@ -104,7 +108,6 @@ impl DemoRoom {
         self.objects = pick(&self.objects, &perm);
         self.plural = pick(&self.plural, &perm);
         self.before = pick(&self.before, &perm);
-        self.order_note = Some(sanitize_line(note));
         self
     }
 }

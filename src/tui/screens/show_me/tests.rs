@@ -119,9 +119,10 @@ fn a_room_in_order_asks_in_that_order_and_stores_by_id() {
             placements: vec![("o2".into(), "r1".into())],
         }
     );
-    // The room's own order is no order to explain.
+    // The room's own order, when it is the one asked in, still asks again after answers.
     let same = room(3, 2).in_order(&[0, 1, 2], "why");
-    assert_eq!(same.order_note, None);
+    assert_eq!(same.object_ids, ["o0", "o1", "o2"]);
+    assert_eq!(same.order_note.as_deref(), Some("why"));
 }
 
 #[test]
@@ -143,9 +144,9 @@ fn an_empty_room_goes_back() {
 
 #[test]
 fn the_rest_is_reordered_and_what_was_seen_stays() {
-    let r = room(4, 2).in_order(&[0, 1, 2, 3], "x");
-    // The room's own order is no order to explain, so nothing asks again.
-    assert_eq!(r.order_note, None);
+    // Asked in the room's order (no order note), an answer asks nothing.
+    let mut plain = ShowMeScreen::open(room(2, 2), Screen::Scenes);
+    assert_eq!(press(&mut plain, KeyCode::Enter), Action::None);
     let r = room(4, 2).in_order(&[1, 0], "least sure first");
     let mut s = ShowMeScreen::open(r, Screen::Scenes);
     assert_eq!(s.room().unwrap().object_ids, ["o1", "o0", "o2", "o3"]);
