@@ -103,10 +103,9 @@ fn asked(
         let Some(q) = s.questions(None).first().cloned() else {
             break;
         };
-        let object = &scene.objects[q.object];
         let (name, place) = truth
             .iter()
-            .find(|(o, _)| object.id == **o || object.name.eq_ignore_ascii_case(o))
+            .find(|(o, _)| object_index(scene, o) == q.object)
             .expect("every object asked about has a true place");
         shown.insert(name.clone(), place.clone());
         s.demonstrations = vec![demo_of(scene, &shown)];
@@ -181,7 +180,7 @@ fn show_detail(scene: &Scene, predicted: &[usize], truth: &BTreeMap<String, Stri
     for (o, r) in truth {
         let i = object_index(scene, o);
         let got = &scene.receptacles[predicted[i]];
-        let ok = got.id == *r || got.name.eq_ignore_ascii_case(r);
+        let ok = predicted[i] == receptacle_index(scene, r);
         println!(
             "        {} {o:<24} -> {:<24} (truth {r})",
             if ok { " " } else { "x" },
@@ -190,7 +189,6 @@ fn show_detail(scene: &Scene, predicted: &[usize], truth: &BTreeMap<String, Stri
     }
 }
 
-/// Correct and total over `truth` (object name → receptacle name).
 /// The index of the object named `name` (id or name); a test set naming nothing in the
 /// scene is a broken test set.
 fn object_index(scene: &Scene, name: &str) -> usize {
@@ -210,6 +208,7 @@ fn receptacle_index(scene: &Scene, name: &str) -> usize {
         .unwrap_or_else(|| panic!("no receptacle {name} in {}", scene.id))
 }
 
+/// Correct and total over `truth` (object name → receptacle name).
 fn score(scene: &Scene, predicted: &[usize], truth: &BTreeMap<String, String>) -> (usize, usize) {
     let mut right = 0;
     for (o, r) in truth {
