@@ -111,6 +111,16 @@ pub struct Runtime {
     /// The `--demo` files, until the person stores a demonstration of their room.
     demo_files: Option<DemoFiles>,
     show_me_order: ShowMeOrder,
+    /// While "Show me" asks in `demo next`'s order: the session it asks with.
+    asking: Option<Asking>,
+}
+
+/// The session "Show me" asks with, for the room `scene_arg`, and the demonstrations
+/// stored before it opened (then the `--demo` files).
+struct Asking {
+    scene_arg: String,
+    session: Session,
+    before: Vec<crate::learn::Demonstration>,
 }
 
 impl Runtime {
@@ -128,6 +138,7 @@ impl Runtime {
             worker,
             demo_files: opts.demo_files,
             show_me_order: opts.show_me_order,
+            asking: None,
         })
     }
 
@@ -212,11 +223,9 @@ impl Runtime {
                 Ok(app.on_skipped(scene, shown))
             }
             AppCommand::AskNext {
-                user,
-                scene,
-                placements,
+                scene, placements, ..
             } => {
-                let ids = self.ask_next(&user, &scene, &placements)?;
+                let ids = self.ask_next(&scene, &placements)?;
                 app.on_ask_order(&ids);
                 Ok(Vec::new())
             }
@@ -226,6 +235,7 @@ impl Runtime {
                 placements,
             } => {
                 let (id, n) = self.store_demo(&user, &scene, &placements)?;
+                self.asking = None;
                 log::line(&format!("stored demonstration #{id} of {scene} for {user}"));
                 if self.files_for(&scene).is_some() {
                     // "Show me" started from the files: what the person stored is theirs.
@@ -239,33 +249,9 @@ impl Runtime {
 
     /// The room for "Show me": its objects and receptacles, and where the person's
     /// stored demonstrations of it (then the `--demo` files) put things (a stored one
-    /// that no longer fits is left out, and the person told).
-    fn demo_room(&self, user: &str, scene_arg: &str) -> Result<DemoRoom, String> {
-        let (scene, demos, notices) = self.demos_of(user, scene_arg)?;
-        let before = crate::learn::Demonstration::merge(&demos).receptacle_of(scene.n_objects());
-        let mut room = DemoRoom::new(scene_arg, &scene, before);
-        room.notices = notices.iter().map(|n| sanitize_line(n)).collect();
-        if self.show_me_order == ShowMeOrder::Asked {
-            let order = self.asking_order(scene, demos);
-            room = room.in_order(&order, ASKED_ORDER_NOTE);
-        }
-        Ok(room)
-    }
-
-    /// The room, the person's stored demonstrations of it (then the `--demo` files), and
-    /// a notice for each stored one that no longer fits.
-    fn demos_of(
-        &self,
-        user: &str,
-        scene_arg: &str,
-    ) -> Result<
-        (
-            crate::scene::Scene,
-            Vec<crate::learn::Demonstration>,
-            Vec<String>,
-        ),
-        String,
-    > {
+    /// that no longer fits is left out, and the person told). Asking in `demo next`'s
+    /// order, the session it asks with is kept for the answers ([`Runtime::ask_next`]).
+    fn demo_room(&mut self, user: &str, scene_arg: &str) -> Result<DemoRoom, String> {
         let scene = crate::scenes::load_scene(scene_arg).map_err(|e| e.to_string())?;
         let state = self
             .store
@@ -276,46 +262,54 @@ impl Runtime {
         if let Some(files) = self.files_for(scene_arg) {
             demos.extend(files.iter().cloned());
         }
-        Ok((scene, demos, notices))
-    }
-
-    /// The objects in `whereto demo next`'s order after `demos` (object indices).
-    fn asking_order(
-        &self,
-        scene: crate::scene::Scene,
-        demos: Vec<crate::learn::Demonstration>,
-    ) -> Vec<usize> {
-        let mut session = Session::new(scene, crate::constructs::Weights::uniform());
-        session.demonstrations = demos;
-        session
-            .questions(Some(&self.store))
-            .iter()
-            .map(|q| q.object)
-            .collect()
+        let before = crate::learn::Demonstration::merge(&demos).receptacle_of(scene.n_objects());
+        let mut room = DemoRoom::new(scene_arg, &scene, before);
+        room.notices = notices.iter().map(|n| sanitize_line(n)).collect();
+        self.asking = None;
+        if self.show_me_order == ShowMeOrder::Asked {
+            let mut session = Session::new(scene, crate::constructs::Weights::uniform());
+            session.demonstrations = demos.clone();
+            let order: Vec<usize> = session
+                .questions(Some(&self.store))
+                .iter()
+                .map(|q| q.object)
+                .collect();
+            room = room.in_order(&order, ASKED_ORDER_NOTE);
+            self.asking = Some(Asking {
+                scene_arg: scene_arg.to_string(),
+                session,
+                before: demos,
+            });
+        }
+        Ok(room)
     }
 
     /// The order of "Show me"'s objects still to come once the person showed
     /// `placements` (object ids, first to ask first): after their stored demonstrations
-    /// and files, what they showed so far.
+    /// and files, what they showed so far. The session of [`Runtime::demo_room`] asks
+    /// (its room's similarity computed once); none, no order.
     fn ask_next(
-        &self,
-        user: &str,
+        &mut self,
         scene_arg: &str,
         placements: &[(String, String)],
     ) -> Result<Vec<String>, String> {
-        if self.show_me_order != ShowMeOrder::Asked {
+        let Some(asking) = self.asking.as_mut().filter(|a| a.scene_arg == scene_arg) else {
             return Ok(Vec::new());
-        }
-        let (scene, mut demos, _) = self.demos_of(user, scene_arg)?;
+        };
+        let mut demos = asking.before.clone();
         if !placements.is_empty() {
-            demos.push(demo_of_placements(&scene, placements)?);
+            demos.push(demo_of_placements(
+                asking.session.priors_scene(),
+                placements,
+            )?);
         }
-        let ids: Vec<String> = self
-            .asking_order(scene.clone(), demos)
-            .into_iter()
-            .filter_map(|i| scene.objects.get(i).map(|o| o.id.clone()))
-            .collect();
-        Ok(ids)
+        asking.session.demonstrations = demos;
+        let questions = asking.session.questions(Some(&self.store));
+        let objects = &asking.session.priors_scene().objects;
+        Ok(questions
+            .iter()
+            .filter_map(|q| objects.get(q.object).map(|o| o.id.clone()))
+            .collect())
     }
 
     /// Store what the person showed as a demonstration of the scene (read against the
