@@ -225,10 +225,15 @@ impl ChatDriver {
                     continue;
                 }
                 Effect::Record(event) => {
+                    let demonstrated = matches!(event.change, Change::DemoAdd { .. });
                     if let Err(e) = self.record(event) {
                         out.push(ChatOutput::Text(format!(
                             "warning: this change could not be saved: {e}"
                         )));
+                    } else if demonstrated {
+                        // A rule about several objects is a demonstration the person
+                        // stated: learn from it before the replan that follows.
+                        self.relearn_from_store();
                     }
                     continue;
                 }
@@ -289,13 +294,12 @@ impl ChatDriver {
             .state(&k.user, Some(&scope))
             .map_err(|e| e.to_string())?;
         // An undone demonstration (or deletion of one) changes what was learned: read the
-        // person's demonstrations again and learn from them anew.
-        if self.session.user.is_some()
-            && matches!(
-                event.change,
-                Change::DemoAdd { .. } | Change::DemoDelete { .. }
-            )
-        {
+        // person's demonstrations again and learn from them anew (a guest's too: a rule
+        // stated in the chat is one).
+        if matches!(
+            event.change,
+            Change::DemoAdd { .. } | Change::DemoDelete { .. }
+        ) {
             let shown = self.session.weights();
             let notices = self
                 .session
@@ -329,6 +333,27 @@ impl ChatDriver {
             ),
             preferences,
         }))
+    }
+
+    /// Read the person's stored demonstrations of the room again and learn from them,
+    /// keeping the weights in force (the conversation owns them; "use what you learned"
+    /// adopts the ones learned anew).
+    fn relearn_from_store(&mut self) {
+        let k = &self.keeper;
+        let scope = self.session.priors_scene().id.clone();
+        match k.store.state(&k.user, Some(&scope)) {
+            Ok(state) => {
+                let shown = self.session.weights();
+                let notices = self
+                    .session
+                    .refresh_demonstrations(&state.demonstrations, Some(&k.store));
+                self.log.extend(notices);
+                self.session.situation.set_weights(shown);
+            }
+            Err(e) => self.told.push(format!(
+                "the demonstrations could not be read again ({e}); the plan learns from them next time"
+            )),
+        }
     }
 
     /// The weights learned from the session's demonstrations, or why there are none.

@@ -660,16 +660,25 @@ pub fn stored_demonstrations(
     let mut demos = Vec::with_capacity(stored.len());
     let mut notices = Vec::new();
     for d in stored {
+        // A rule stated in the chat ("keep all the fruit in the bowl") is a demonstration
+        // the person said rather than showed, and explanations say so.
+        let said = d.source == crate::profile::Source::Conversation;
+        let kind = if said { "said" } else { "stored" };
         let source = match &d.words {
             Some(w) => format!(
-                "stored #{} ({})",
+                "{kind} #{} ({})",
                 d.id,
                 crate::text::sanitize_snippet(w, 80)
             ),
-            None => format!("stored #{}", d.id),
+            None => format!("{kind} #{}", d.id),
         };
         match crate::learn::Demonstration::parse(&d.to_json().to_string(), scene, &source) {
-            Ok(demo) => demos.push(demo),
+            Ok(mut demo) => {
+                for p in &mut demo.placements {
+                    p.said = said;
+                }
+                demos.push(demo);
+            }
             Err(e) => notices.push(format!(
                 "a stored demonstration no longer fits {} and was left out ({e}); `whereto demo delete` removes it",
                 scene.id

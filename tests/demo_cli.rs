@@ -737,7 +737,7 @@ fn a_person_who_only_demonstrated_plans_with_the_weights_it_implies() {
         "one notice of the inferred weights: {out}"
     );
     assert!(
-        out.contains("Undid: the demonstration of the room."),
+        out.contains("Undid: the demonstration of the room ("),
         "{out}"
     );
     assert!(

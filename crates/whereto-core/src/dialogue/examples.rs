@@ -11,6 +11,7 @@ pub const EXAMPLES: &[&str] = &[
     "I use the tea towel every day",
     "keep the kettle on the island",
     "keep the apples with the bananas",
+    "keep all the fruit in the bowl",
     "never put the cleaner in the upper cupboards",
     "why is the kettle on the countertop?",
     "why not the drawers?",

@@ -51,6 +51,13 @@ pub enum Intent {
     Unpin {
         object: usize,
     },
+    /// "Keep all the fruit in the bowl": a rule about several objects at once (a tag or a
+    /// name they share), taken as a demonstration the person states rather than shows —
+    /// the objects named are put there, and the objects not named learn from them.
+    PlaceGroup {
+        objects: Vec<usize>,
+        receptacle: usize,
+    },
     /// "Put the popcorn with the crisps": pin `object` to the receptacle `with` is in,
     /// in the plan as it stands.
     PinWith {

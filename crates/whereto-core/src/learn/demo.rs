@@ -18,6 +18,29 @@ pub struct Placement {
     pub receptacle: usize,
     /// Where exactly, when the person said (room frame, metres).
     pub position: Option<Vector3<f64>>,
+    /// The person said it goes there (a rule stated in the chat, "keep all the fruit in
+    /// the bowl") rather than putting it there; explanations say so.
+    pub said: bool,
+}
+
+/// How the person told where a shown thing goes, for explanations: "you put it" (a
+/// demonstration), or "you said it goes" (`said`: a rule stated in the chat). `subject`
+/// is "it", "them" or a name such as "the bananas".
+pub fn you_put(said: bool, subject: &str, plural: bool) -> String {
+    if !said {
+        return format!("you put {subject}");
+    }
+    let subject = if subject == "them" { "they" } else { subject };
+    format!("you said {subject} {}", if plural { "go" } else { "goes" })
+}
+
+/// "which you put there", or "which you said go there" for a rule stated in the chat.
+pub fn which_you_put_there(said: bool, plural: bool) -> &'static str {
+    match (said, plural) {
+        (false, _) => "which you put there",
+        (true, true) => "which you said go there",
+        (true, false) => "which you said goes there",
+    }
 }
 
 /// A person's (partial) arrangement of one room.
@@ -206,6 +229,7 @@ impl Demonstration {
                 object,
                 receptacle,
                 position,
+                said: false,
             });
         }
         Ok(Demonstration {
@@ -261,6 +285,7 @@ impl Demonstration {
                 object: arrangement[i].0,
                 receptacle: arrangement[i].1,
                 position: None,
+                said: false,
             })
             .collect();
         let held = (0..n)

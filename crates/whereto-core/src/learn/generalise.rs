@@ -48,7 +48,9 @@
 //! Measured on the development set (`tests/learning_dev.rs`), not tuned to any held-out
 //! set; the constants are round numbers, chosen once.
 
+use super::demo::{which_you_put_there, you_put};
 use crate::constructs::habitual_term;
+use crate::explain::is_plural;
 use crate::scene::Scene;
 use crate::scene::names_derived::sigma_from_cosine;
 use nalgebra::Vector3;
@@ -140,13 +142,21 @@ pub fn evidence_of_likeness(c: f64, typical: f64) -> f64 {
     crate::scene::names_derived::likeness_above(c, typical)
 }
 
-/// "like the frying pan, which you put there", and what kind of thing the two both are
-/// when WordNet's kinship is what made them alike (": both are kinds of pan").
-pub fn like(base: &Scene, similarity: Option<&Similarity>, o: usize, j: usize) -> String {
+/// "like the frying pan, which you put there" (`said`: "which you said goes there"), and
+/// what kind of thing the two both are when WordNet's kinship is what made them alike
+/// (": both are kinds of pan").
+pub fn like(
+    base: &Scene,
+    similarity: Option<&Similarity>,
+    o: usize,
+    j: usize,
+    said: bool,
+) -> String {
     let name = &base.objects[j].name;
+    let which = which_you_put_there(said, is_plural(&base.objects[j]));
     match similarity.and_then(|s| s.kind_shared(o, j)) {
-        Some(kind) => format!("like the {name}, which you put there: both are kinds of {kind}"),
-        None => format!("like the {name}, which you put there"),
+        Some(kind) => format!("like the {name}, {which}: both are kinds of {kind}"),
+        None => format!("like the {name}, {which}"),
     }
 }
 
@@ -166,12 +176,14 @@ pub fn analogy_reason(a: f64, by_names: bool) -> &'static str {
 }
 
 /// Condition the f1 and f4 priors of the objects not shown (`shown[o] == None`) on the
-/// shown ones; `points[j]`: where shown object j was put. Returns how many objects
-/// changed, and the colour rule when the examples had one to weigh.
+/// shown ones; `points[j]`: where shown object j was put; `said[j]`: the person said it
+/// goes there rather than putting it there (for the explanations' words). Returns how
+/// many objects changed, and the colour rule when the examples had one to weigh.
 pub fn condition_unshown(
     scene: &mut Scene,
     base: &Scene,
     shown: &[Option<usize>],
+    said: &[bool],
     points: &[Option<Vector3<f64>>],
     similarity: Option<&Similarity>,
 ) -> (usize, Option<ColourRule>) {
@@ -182,6 +194,11 @@ pub fn condition_unshown(
     let names: Vec<&str> = base.objects.iter().map(|x| x.name.as_str()).collect();
     let receptacles: Vec<&str> = base.receptacles.iter().map(|r| r.name.as_str()).collect();
     let by_colour = ColourRule::learn(&names, &receptacles, shown, m_r, similarity);
+    let told = |j: usize| said.get(j).copied().unwrap_or(false);
+    let named_put = |j: usize| {
+        let name = format!("the {}", base.objects[j].name);
+        you_put(told(j), &name, is_plural(&base.objects[j]))
+    };
     let mut changed = 0;
     for o in (0..n).filter(|&o| shown[o].is_none()) {
         // Per receptacle: the evidence of the likest shown object put there (S_r, read
@@ -293,22 +310,19 @@ pub fn condition_unshown(
             (Some((rule, j)), _) => Some((
                 j,
                 format!(
-                    "like the {}, which you put there: you sort by {}",
+                    "like the {}, {}: you sort by {}",
                     base.objects[j].name,
+                    which_you_put_there(told(j), is_plural(&base.objects[j])),
                     rule.sorted_by()
                 ),
             )),
-            (None, Some(j)) => Some((j, like(base, similarity, o, j))),
+            (None, Some(j)) => Some((j, like(base, similarity, o, j, told(j)))),
             (None, None) => analog[r_hat].1.map(|j| {
                 let a = analog[r_hat].2;
                 let by_names = base.commonsense_from_names.contains(&(o, r_hat));
                 (
                     j,
-                    format!(
-                        "where you put the {}; {}",
-                        base.objects[j].name,
-                        analogy_reason(a, by_names)
-                    ),
+                    format!("where {}; {}", named_put(j), analogy_reason(a, by_names)),
                 )
             }),
         };
@@ -317,8 +331,7 @@ pub fn condition_unshown(
             if let Some(v) = points[j] {
                 let obj = &mut scene.objects[o];
                 obj.spatial_prior = Some(v);
-                obj.spatial_anchor =
-                    Some(format!("spot where you put the {}", base.objects[j].name));
+                obj.spatial_anchor = Some(format!("spot where {}", named_put(j)));
             }
         }
     }
@@ -538,7 +551,7 @@ mod tests {
         let shown: Vec<Option<usize>> = (0..n).map(|o| (o < 2).then_some(o + 1)).collect();
         let sim = only_alike(n, 0, 1, 0.0);
         let mut scene = base.clone();
-        condition_unshown(&mut scene, &base, &shown, &vec![None; n], Some(&sim));
+        condition_unshown(&mut scene, &base, &shown, &[], &vec![None; n], Some(&sim));
         for o in 2..n {
             for r in 0..m {
                 assert_eq!(scene.commonsense_score(o, r), base.commonsense_score(o, r));

@@ -27,8 +27,10 @@
 //! anchor), so explanations cite the demonstration when it decided.
 
 use super::demo::Demonstration;
+use super::demo::you_put;
 use super::generalise::receptacle_point;
 use super::similarity::Similarity;
+use crate::explain::is_plural;
 use crate::scene::names_derived::sigma_from_cosine;
 use crate::scene::{Affinity, Scene};
 use nalgebra::Vector3;
@@ -89,6 +91,11 @@ pub fn personalize_with(
     let n = base.n_objects();
     let merged = Demonstration::merge(demos);
     let shown = merged.receptacle_of(n);
+    // Which shown objects the person said go there rather than put there.
+    let mut said = vec![false; n];
+    for p in merged.placements.iter().filter(|p| p.object < n) {
+        said[p.object] = p.said;
+    }
     // How many demonstrations put each object where the last one that placed it did: a
     // later placement elsewhere replaces an earlier one (the thing was moved), so the
     // earlier is no evidence for where it is now.
@@ -130,12 +137,13 @@ pub fn personalize_with(
         };
         o.spatial_prior = Some(v);
         let (it, its) = pronouns(&base.objects[p.object]);
+        let put = you_put(p.said, it, is_plural(&base.objects[p.object]));
         // Explanations measure from v*: call it where the person put the thing only
         // when it is (to the centimetres shown), else say what the blend is.
         o.spatial_anchor = Some(if (v - point).norm() < SAME_SPOT {
-            format!("spot where you put {it}")
+            format!("spot where {put}")
         } else {
-            format!("spot between where you put {it} and {its} usual one")
+            format!("spot between where {put} and {its} usual one")
         });
     }
     if !unfit.is_empty() {
@@ -166,10 +174,10 @@ pub fn personalize_with(
             scene.set_commonsense(p.object, r, (k * mine + kappa_c * c) / (k + kappa_c));
         }
         let (it, _) = pronouns(&base.objects[p.object]);
-        scene.commonsense_notes.insert(
-            (p.object, p.receptacle),
-            format!("this is where you put {it}"),
-        );
+        let put = you_put(p.said, it, is_plural(&base.objects[p.object]));
+        scene
+            .commonsense_notes
+            .insert((p.object, p.receptacle), format!("this is where {put}"));
         scene.commonsense_learned.insert(p.object);
     }
     provenance.push(format!(
@@ -197,7 +205,12 @@ pub fn personalize_with(
             let pop = sigma.get(&(i, j)).copied().unwrap_or(0.0);
             let s = (m * s_shown + KAPPA_AFFINITY * pop) / (m + KAPPA_AFFINITY);
             sigma.insert((i, j), s);
-            reasons.insert((i, j), "you put them together".into());
+            let together = if said[i] || said[j] {
+                "you keep them together"
+            } else {
+                "you put them together"
+            };
+            reasons.insert((i, j), together.into());
         }
     }
     let mut similar = 0;
@@ -220,7 +233,7 @@ pub fn personalize_with(
                 let pop = sigma.get(&key).copied().unwrap_or(0.0);
                 if pop >= 0.0 && s > pop {
                     sigma.insert(key, s);
-                    reasons.insert(key, super::generalise::like(base, Some(sim), i, j));
+                    reasons.insert(key, super::generalise::like(base, Some(sim), i, j, said[j]));
                     similar += 1;
                 }
             }
@@ -239,7 +252,7 @@ pub fn personalize_with(
 
     // f1 and f4 of the objects not shown, conditioned on the similar shown ones.
     let (changed, colour) =
-        super::generalise::condition_unshown(&mut scene, base, &shown, &points, similarity);
+        super::generalise::condition_unshown(&mut scene, base, &shown, &said, &points, similarity);
     provenance.push(format!(
         "commonsense of {changed} object(s) not shown: blended toward where the shown objects most like them went (likeness read against the room's, the receptacles as prototypes, analogies), kappa {}; v* moved to the spot of the shown object that speaks for the best receptacle",
         super::generalise::KAPPA_COMMONSENSE

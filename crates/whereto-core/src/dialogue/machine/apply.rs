@@ -69,6 +69,10 @@ impl Conversation {
             }
             Intent::PinWith { object, with } => self.pin_with(s, object, with, &words, from_llm),
             Intent::Unpin { object } => self.unpin(s, object, &words),
+            Intent::PlaceGroup {
+                objects,
+                receptacle,
+            } => self.place_group(s, &objects, receptacle, &words),
             Intent::Ban { object, receptacle } => self.ban(s, object, receptacle, &words, from_llm),
             Intent::Unban { object, receptacle } => self.unban(s, object, receptacle, &words),
             Intent::WhyHere { object } => self.why_here(s, object),

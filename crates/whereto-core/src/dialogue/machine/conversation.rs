@@ -64,6 +64,8 @@ fn quick(intent: &Intent) -> bool {
             | Intent::WhatMatters
             | Intent::WhatChanged
             | Intent::UseLearned
+            // The LLM's intents name one object; a rule about several is the grammar's.
+            | Intent::PlaceGroup { .. }
     )
 }
 

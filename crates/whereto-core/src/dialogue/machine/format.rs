@@ -106,7 +106,14 @@ pub fn describe_change(scene: &Scene, change: &Change, words: Option<&str>) -> S
         Change::QuestionnaireRestart => "restart of the questionnaire".into(),
         Change::Undo => "undo".into(),
         Change::Imported { .. } => "profile import".into(),
-        Change::DemoAdd { .. } => "demonstration of the room".into(),
+        Change::DemoAdd { placements, .. } => match words {
+            Some(w) => format!(
+                "demonstration of the room ({} object{}: \"{w}\")",
+                placements.len(),
+                if placements.len() == 1 { "" } else { "s" }
+            ),
+            None => "demonstration of the room".into(),
+        },
         Change::DemoDelete { .. } => "deletion of a demonstration".into(),
     }
 }

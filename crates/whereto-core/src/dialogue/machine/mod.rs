@@ -20,6 +20,7 @@ mod changes;
 mod conversation;
 mod events;
 mod format;
+mod group;
 
 pub use changes::{reweight, set_weight};
 pub use conversation::{Conversation, State};

@@ -15,6 +15,7 @@
 mod commands;
 mod compare;
 mod constructs;
+mod groups;
 mod placement;
 mod questions;
 mod reading;

@@ -4,6 +4,7 @@
 //! anywhere").
 
 use super::constructs::mentions;
+use super::groups::{group_of, place_group, which_or_all};
 use super::reading_types::{Context, Reading, refuse_with};
 use super::spans::{Found, content, object_of, split_prep, split_with, with_object, with_pair};
 use super::words::{find, starts};
@@ -310,15 +311,16 @@ fn only_there(w: &[&str], cx: &Context) -> Option<Reading> {
 /// "legos NOT on the mantel", "not on the metal rack" (the object last talked about): a
 /// rule said without a verb.
 fn verbless(w: &[&str], cx: &Context) -> Option<Reading> {
+    // "always, every time" adds nothing; "every shirt" names a group.
+    let every_time = |k: usize| w.get(k + 1) == Some(&"time");
     let w: Vec<&str> = w
         .iter()
-        .copied()
-        .filter(|t| {
-            !matches!(
-                *t,
-                "always" | "please" | "thanks" | "every" | "time" | "ever" | ","
-            )
+        .enumerate()
+        .filter(|&(k, t)| {
+            !(matches!(*t, "always" | "please" | "thanks" | "time" | "ever" | ",")
+                || (*t == "every" && every_time(k)))
         })
+        .map(|(_, t)| *t)
         .collect();
     // "Never the blanket on the mantelpiece", "not the puzzle box on the mantel": a ban.
     if let Some(first) = w.first()
@@ -391,8 +393,13 @@ fn verbless(w: &[&str], cx: &Context) -> Option<Reading> {
             _ => None,
         };
     }
-    // Only a plain "<object> <prep> <place>": every word of the object part names it.
-    if x.len() > 5 {
+    // Only a plain "<object> <prep> <place>": every word of the object part names it
+    // (a list of them: "the kettle and the tea towel").
+    if x.iter()
+        .filter(|t| !matches!(**t, "the" | "and" | "all" | "my"))
+        .count()
+        > 5
+    {
         return None;
     }
     rule(cx, &x, y, kind)
@@ -452,6 +459,7 @@ pub(super) const GENERIC: &[&str] = &[
 /// are not about an object at all ("things should be near their point of use", "put
 /// commonsense at 10%"), so that re-weighting can read them.
 fn rule(cx: &Context, x: &[&str], y: &[&str], kind: Rule) -> Option<Reading> {
+    let said = x;
     let x = content(x);
     // The place ends at a comma ("on the couch, full stop").
     let y = y.split(|t| *t == ",").next().unwrap_or(y);
@@ -494,6 +502,12 @@ fn rule(cx: &Context, x: &[&str], y: &[&str], kind: Rule) -> Option<Reading> {
     {
         return None;
     }
+    // "Keep all the fruit in the bowl", "the apples and the bananas on the rack".
+    if kind == Rule::Pin
+        && let Some(group) = group_of(cx, said)
+    {
+        return Some(place_group(cx, group, &y));
+    }
     // "Put the popcorn with the crisps": where an object is named instead of a place,
     // a pin keeps one with the other.
     if kind == Rule::Pin
@@ -505,6 +519,13 @@ fn rule(cx: &Context, x: &[&str], y: &[&str], kind: Rule) -> Option<Reading> {
             object,
             with,
         }));
+    }
+    // "The fruit goes in the bowl": which fruit — or all of it?
+    if kind == Rule::Pin
+        && let Found::Either(os) = object_of(cx, &x)
+        && let Found::One(r) = super::spans::place_of(cx, &y)
+    {
+        return Some(which_or_all(cx, &x, &os, r));
     }
     Some(with_pair(cx, &x, &y, &|object, receptacle| match kind {
         Rule::Pin => Intent::Pin { object, receptacle },

@@ -225,7 +225,12 @@ fn name(cx: &Context, kind: Kind, k: usize) -> String {
 }
 
 /// "Which do you mean: the bag of potatoes or the reusable shopping bags?"
-fn which(cx: &Context, kind: Kind, ks: &[usize], build: &dyn Fn(usize) -> Intent) -> Reading {
+pub(super) fn which(
+    cx: &Context,
+    kind: Kind,
+    ks: &[usize],
+    build: &dyn Fn(usize) -> Intent,
+) -> Reading {
     let names: Vec<String> = ks.iter().map(|&k| name(cx, kind, k)).collect();
     let listed = match names.as_slice() {
         [a, b] => format!("the {a} or the {b}"),

@@ -1,0 +1,266 @@
+//! A rule about several objects ("keep all the fruit in the bowl"): recorded as one
+//! demonstration the person states — a `demo_add` event with their words — so that undo
+//! takes it back whole, `whereto demo list` shows it, and the learning reads it as it
+//! reads what was shown: the objects named go there, and those not named learn from them
+//! by likeness. Before it is recorded, it must be plannable with every object named in
+//! that receptacle and the pins and bans in force.
+
+use super::conversation::{Conversation, print};
+use super::events::Effect;
+use super::format::{at_place, object_name};
+use crate::planner::Problem;
+use crate::profile::{Change, DemoPlacement};
+use crate::scene::Scene;
+use crate::situation::Situation;
+
+impl Conversation {
+    /// Record "these objects go in `receptacle`" as a stated demonstration, or say why not.
+    pub(super) fn place_group(
+        &mut self,
+        s: &mut Situation,
+        objects: &[usize],
+        receptacle: usize,
+        words: &str,
+    ) -> Vec<Effect> {
+        let scene = s.scene();
+        if receptacle >= scene.n_receptacles() {
+            return vec![print("I don't know that place. Nothing changed.")];
+        }
+        let mut objects: Vec<usize> = objects
+            .iter()
+            .copied()
+            .filter(|&o| o < scene.n_objects())
+            .collect();
+        objects.sort_unstable();
+        objects.dedup();
+        let at = at_place(scene, receptacle);
+        let c = s.constraints();
+        // What a pin or ban already settles, or what does not fit, stays out (and is said).
+        let why_not = |o: usize| -> Option<String> {
+            let name = object_name(scene, o);
+            let stays = if crate::explain::is_plural(&scene.objects[o]) {
+                "stay"
+            } else {
+                "stays"
+            };
+            match c.pinned(o) {
+                Some(r) if r != receptacle => Some(format!(
+                    "the {name} {stays} pinned {} (say 'unpin the {name}' first)",
+                    at_place(scene, r)
+                )),
+                _ if c.banned(o, receptacle) => Some(format!(
+                    "you banned the {name} from there (say 'the {name} may go {at}' first)"
+                )),
+                _ if !scene.fits_in(o, receptacle) => Some(format!("the {name} does not fit {at}")),
+                _ => None,
+            }
+        };
+        let (objects, left_out): (Vec<usize>, Vec<String>) =
+            objects
+                .iter()
+                .fold((Vec::new(), Vec::new()), |(mut ok, mut out), &o| {
+                    match why_not(o) {
+                        Some(why) => out.push(why),
+                        None => ok.push(o),
+                    }
+                    (ok, out)
+                });
+        let told = if left_out.is_empty() {
+            String::new()
+        } else {
+            format!(" Left out: {}.", left_out.join("; "))
+        };
+        if objects.is_empty() {
+            return vec![print(format!(
+                "None of them can go {at}: {}. Nothing changed.",
+                left_out.join("; ")
+            ))];
+        }
+        let mut all_there = c.clone();
+        all_there
+            .pins
+            .extend(objects.iter().map(|&o| (o, receptacle)));
+        if let Err(e) = Problem::new(scene, s.weights(), all_there) {
+            return vec![print(format!(
+                "I can't put {} {at}: {e}. Nothing changed.",
+                listed(scene, &objects)
+            ))];
+        }
+        self.last_object = objects.last().copied();
+        let change = Change::DemoAdd {
+            scene: s.base().id.clone(),
+            placements: objects
+                .iter()
+                .map(|&o| DemoPlacement {
+                    object: scene.objects[o].id.clone(),
+                    receptacle: scene.receptacles[receptacle].id.clone(),
+                    position: None,
+                })
+                .collect(),
+        };
+        let done = format!(
+            "Noted: {} {} {at}.{told} I'll learn from that as from things you showed me, and what you didn't name learns from them by likeness.",
+            listed(scene, &objects),
+            if objects.len() == 1 && !crate::explain::is_plural(&scene.objects[objects[0]]) {
+                "goes"
+            } else {
+                "go"
+            },
+        );
+        let what = format!("put {} {at}", listed(scene, &objects));
+        self.commit(s, change, words, done, &what)
+    }
+}
+
+/// "the apples, the bananas and the cracker box".
+fn listed(scene: &Scene, objects: &[usize]) -> String {
+    let names: Vec<String> = objects
+        .iter()
+        .map(|&o| format!("the {}", object_name(scene, o)))
+        .collect();
+    match names.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} and {last}", rest.join(", ")),
+        Some((last, _)) => last.clone(),
+        None => String::new(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::dialogue::machine::Conversation;
+    use crate::dialogue::{Effect, Event};
+    use crate::profile::Change;
+    use crate::situation::Situation;
+
+    fn kitchen() -> Situation {
+        let scene = crate::scene::loaded_reference("kitchen");
+        let prefs = crate::profile::Preferences::new(crate::constructs::Weights::uniform());
+        Situation::new(std::sync::Arc::new(scene), prefs)
+            .expect("the kitchen applies")
+            .0
+    }
+
+    fn say(c: &mut Conversation, s: &mut Situation, line: &str) -> Vec<Effect> {
+        c.handle(s, Event::Line(line.into()))
+    }
+
+    fn printed(effects: &[Effect]) -> String {
+        effects
+            .iter()
+            .filter_map(|e| match e {
+                Effect::Print(t) => Some(t.as_str()),
+                _ => None,
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+    }
+
+    fn demo_of(effects: &[Effect]) -> Option<Vec<(String, String)>> {
+        effects.iter().find_map(|e| match e {
+            Effect::Record(ev) => match &ev.change {
+                Change::DemoAdd { placements, .. } => Some(
+                    placements
+                        .iter()
+                        .map(|p| (p.object.clone(), p.receptacle.clone()))
+                        .collect(),
+                ),
+                _ => None,
+            },
+            _ => None,
+        })
+    }
+
+    #[test]
+    fn a_rule_about_a_tag_is_one_stated_demonstration() {
+        let (mut c, mut s) = (Conversation::new(false), kitchen());
+        let out = say(&mut c, &mut s, "keep all the fruit in the bowl");
+        let demo = demo_of(&out).expect("a demonstration is recorded");
+        let rec = "bowl_on_kitchen_island".to_string();
+        assert_eq!(
+            demo,
+            vec![("apples".into(), rec.clone()), ("bananas".into(), rec)]
+        );
+        assert!(out.contains(&Effect::Replan), "{out:?}");
+        let text = printed(&out);
+        assert!(
+            text.contains("Noted: the apples and the bananas go in the fruit bowl"),
+            "{text}"
+        );
+        // Scoped to the room, with the person's words.
+        let Some(Effect::Record(ev)) = out.iter().find(|e| matches!(e, Effect::Record(_))) else {
+            panic!("no record in {out:?}")
+        };
+        assert_eq!(ev.scope.as_deref(), Some("kitchen"));
+        assert_eq!(ev.words.as_deref(), Some("keep all the fruit in the bowl"));
+    }
+
+    #[test]
+    fn lists_and_exceptions_name_exactly_their_objects() {
+        let (mut c, mut s) = (Conversation::new(false), kitchen());
+        let out = say(
+            &mut c,
+            &mut s,
+            "all the food except the potatoes goes on the rack",
+        );
+        let demo = demo_of(&out).expect("recorded");
+        let objects: Vec<&str> = demo.iter().map(|(o, _)| o.as_str()).collect();
+        assert_eq!(objects, ["apples", "bananas", "cracker_box", "spice_jar"]);
+        assert!(demo.iter().all(|(_, r)| r == "black_metal_rack"));
+        let out = say(
+            &mut c,
+            &mut s,
+            "the kettle and the tea towel on the countertop",
+        );
+        let objects: Vec<String> = demo_of(&out)
+            .unwrap_or_else(|| panic!("{out:?}"))
+            .into_iter()
+            .map(|p| p.0)
+            .collect();
+        assert_eq!(objects, ["electric_kettle", "tea_towel"]);
+    }
+
+    #[test]
+    fn which_one_offers_all_of_them() {
+        let (mut c, mut s) = (Conversation::new(false), kitchen());
+        let out = say(&mut c, &mut s, "the fruit goes in the fridge");
+        let text = printed(&out);
+        assert!(text.contains("Or both?"), "{text}");
+        assert!(demo_of(&out).is_none());
+        let out = say(&mut c, &mut s, "both");
+        let demo = demo_of(&out).expect("both were recorded");
+        assert_eq!(demo.len(), 2, "{demo:?}");
+        // One of them is still a pin, as before.
+        let out = say(&mut c, &mut s, "the fruit goes in the fridge");
+        let _ = out;
+        let out = say(&mut c, &mut s, "the bananas");
+        assert!(
+            out.iter().any(
+                |e| matches!(e, Effect::Record(ev) if matches!(ev.change, Change::Pin { .. }))
+            ),
+            "{out:?}"
+        );
+    }
+
+    #[test]
+    fn what_cannot_be_planned_changes_nothing() {
+        let (mut c, mut s) = (Conversation::new(false), kitchen());
+        // Pinned elsewhere: left out, and said.
+        let out = say(&mut c, &mut s, "keep the apples on the countertop");
+        assert!(out.iter().any(|e| matches!(e, Effect::Record(_))));
+        let out = say(&mut c, &mut s, "keep all the fruit in the fridge");
+        let text = printed(&out);
+        assert!(
+            text.contains("the apples stay pinned on the countertop"),
+            "{text}"
+        );
+        assert_eq!(demo_of(&out).expect("bananas recorded").len(), 1);
+        // Every object in one small receptacle: refused whole.
+        let out = say(&mut c, &mut s, "keep all the food on the oven handle bar");
+        assert!(demo_of(&out).is_none(), "{out:?}");
+        assert!(
+            printed(&out).contains("Nothing changed"),
+            "{}",
+            printed(&out)
+        );
+    }
+}

@@ -1,0 +1,212 @@
+//! Rules about several objects at once: "keep all the fruit in the bowl", "every shirt
+//! goes in the drawer", "the apples and the bananas on the rack", "all the food except
+//! the potatoes in the fridge". A group is named by a word its members share — in their
+//! names ("the shirts") or their tags ("the fruit") — or by a list. Nothing is guessed
+//! from similarity: a group is exactly the objects whose words match, and the person is
+//! told which they are before anything is planned.
+
+use super::reading_types::{Choice, Context, NotUnderstood, Reading, refuse_with};
+use super::spans::{FILLER, Found, find, which, with_place};
+use super::words::join;
+use crate::dialogue::intent::Intent;
+use crate::dialogue::names::{Kind, content_words, word_eq};
+
+/// Words that make a span about every object it names.
+const QUANTIFIERS: &[&str] = &["all", "every", "each", "both", "whole"];
+
+/// Words that take objects out of a group ("all the food except the potatoes").
+const EXCEPT: &[&[&str]] = &[
+    &["except", "for"],
+    &["except"],
+    &["apart", "from"],
+    &["other", "than"],
+    &["but"],
+    &["besides"],
+];
+
+/// Words that name no object in a group's span ("all the food *stuff*").
+const NO_NAME: &[&str] = &[
+    "stuff", "things", "thing", "items", "item", "objects", "kinds",
+];
+
+/// What a group's span names.
+#[derive(Debug)]
+pub(super) enum Group {
+    /// The objects, in scene order, without repeats.
+    Objects(Vec<usize>),
+    Refuse(NotUnderstood),
+}
+
+/// The objects `w` names together, or `None` when `w` is not about several objects (no
+/// "all"/"every"/"both", no list, no exception): the one-object rules read it then.
+pub(super) fn group_of(cx: &Context, w: &[&str]) -> Option<Group> {
+    let w: Vec<&str> = w.iter().copied().filter(|t| !FILLER.contains(t)).collect();
+    let (named, except) = split_except(&w);
+    let items = parts(named);
+    let quantified = named.iter().any(|t| QUANTIFIERS.contains(t));
+    if !quantified && items.len() < 2 && except.is_none() {
+        return None;
+    }
+    let mut objects = Vec::new();
+    for part in &items {
+        match part_objects(cx, part, quantified) {
+            Some(Ok(os)) => objects.extend(os),
+            Some(Err(e)) => return Some(Group::Refuse(e)),
+            None => return None,
+        }
+    }
+    if let Some(except) = except {
+        for part in parts(except) {
+            match part_objects(cx, &part, true) {
+                Some(Ok(os)) => objects.retain(|o| !os.contains(o)),
+                Some(Err(e)) => return Some(Group::Refuse(e)),
+                None => {
+                    return Some(Group::Refuse(refuse_with(
+                        format!("which objects are the exception in '{}'?", join(&part)),
+                        &["keep all the food except the potatoes in the fridge"],
+                    )));
+                }
+            }
+        }
+    }
+    objects.sort_unstable();
+    objects.dedup();
+    if objects.is_empty() {
+        return Some(Group::Refuse(refuse_with(
+            "that leaves no object to place",
+            &["keep all the fruit in the bowl"],
+        )));
+    }
+    Some(Group::Objects(objects))
+}
+
+/// The reading of a group rule with the place `y`: one object is a pin as ever, several
+/// are a [`Intent::PlaceGroup`].
+pub(super) fn place_group(cx: &Context, group: Group, y: &[&str]) -> Reading {
+    match group {
+        Group::Refuse(e) => Reading::Refuse(e),
+        Group::Objects(os) => match os.as_slice() {
+            [o] => with_place(cx, y, &|receptacle| Intent::Pin {
+                object: *o,
+                receptacle,
+            }),
+            _ => with_place(cx, y, &|receptacle| Intent::PlaceGroup {
+                objects: os.clone(),
+                receptacle,
+            }),
+        },
+    }
+}
+
+/// "Which object do you mean: the apples or the bananas?" for a pin, with one more
+/// choice — all of them — when the words may mean a group: a plural ("the shirts") or a
+/// word none of their names holds as it is ("the fruit"), not "the bag" of two bags.
+pub(super) fn which_or_all(
+    cx: &Context,
+    x: &[&str],
+    objects: &[usize],
+    receptacle: usize,
+) -> Reading {
+    let mut reading = which(cx, Kind::Object, objects, &|object| Intent::Pin {
+        object,
+        receptacle,
+    });
+    let words = naming_words(x);
+    let singular = objects.iter().any(|&o| {
+        let own = content_words(&cx.scene.objects[o].name);
+        words.iter().all(|w| own.contains(w))
+    });
+    if let Reading::Ask(q) = &mut reading
+        && !singular
+    {
+        let all = if objects.len() == 2 {
+            "both"
+        } else {
+            "all of them"
+        };
+        q.text = format!("{} Or {all}?", q.text);
+        q.choices.push(Choice {
+            label: all.into(),
+            keys: vec!["all".into(), "both".into(), "every".into(), "each".into()],
+            intent: Intent::PlaceGroup {
+                objects: objects.to_vec(),
+                receptacle,
+            },
+        });
+    }
+    reading
+}
+
+/// The span before an exception word, and the span after it.
+fn split_except<'a, 'b>(w: &'b [&'a str]) -> (&'b [&'a str], Option<&'b [&'a str]>) {
+    for k in 0..w.len() {
+        for pat in EXCEPT {
+            if w[k..].starts_with(pat) {
+                return (&w[..k], Some(&w[k + pat.len()..]));
+            }
+        }
+    }
+    (w, None)
+}
+
+/// The items of a list ("the apples, the bananas and the crackers").
+fn parts<'a>(w: &[&'a str]) -> Vec<Vec<&'a str>> {
+    w.split(|t| matches!(*t, "and" | "," | "&" | "plus"))
+        .map(<[&str]>::to_vec)
+        .filter(|p| !content_words(&join(p)).is_empty())
+        .collect()
+}
+
+/// The words of a part that must each match a member's name or tags.
+fn naming_words(part: &[&str]) -> Vec<String> {
+    content_words(&join(part))
+        .into_iter()
+        .filter(|t| !QUANTIFIERS.contains(&t.as_str()) && !NO_NAME.contains(&t.as_str()))
+        .collect()
+}
+
+/// The objects of one part: with "all" (or a plural, or a tag), every object whose
+/// words hold each of the part's words; else the one object it names. `None`: the part
+/// names no words at all ("all of it"). A part that names nothing is a refusal with the
+/// nearest names.
+fn part_objects(
+    cx: &Context,
+    part: &[&str],
+    quantified: bool,
+) -> Option<Result<Vec<usize>, NotUnderstood>> {
+    let words = naming_words(part);
+    if words.is_empty() {
+        return None;
+    }
+    let members = members(cx, &words);
+    let found = find(cx, Kind::Object, part);
+    Some(match found {
+        Found::One(o) if !quantified || members.is_empty() => Ok(vec![o]),
+        _ if !members.is_empty() => Ok(members),
+        Found::One(o) => Ok(vec![o]),
+        Found::Either(_) => Err(refuse_with(
+            format!(
+                "I'm not sure which objects '{}' means; name them, e.g. 'the apples and the bananas'",
+                join(part)
+            ),
+            &["keep the apples and the bananas in the bowl"],
+        )),
+        Found::No(e) => Err(e),
+    })
+}
+
+/// Every object each of whose `words` is a word of its name or id, or one of its tags.
+fn members(cx: &Context, words: &[String]) -> Vec<usize> {
+    cx.scene
+        .objects
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| {
+            let mut own = content_words(&o.name);
+            own.extend(content_words(&o.id.replace('_', " ")));
+            own.extend(o.tags.iter().map(|t| t.to_lowercase()));
+            words.iter().all(|w| own.iter().any(|x| word_eq(w, x)))
+        })
+        .map(|(k, _)| k)
+        .collect()
+}

@@ -1,0 +1,143 @@
+//! Rules about several objects said in the chat ("keep all the fruit in the bowl", "the
+//! sneakers and the boots on the shoe rack"), through the binary and the real SQLite
+//! file: one stated demonstration with the person's words, learned from at once (what
+//! was not named follows by likeness), cited as said, listed by `demo list`, used by
+//! `plan --user`, and taken back whole by undo. Everything runs in temporary directories.
+
+mod common;
+
+use common::{new_user, placement, run_lexical, whereto};
+use serde_json::Value;
+use std::path::Path;
+
+fn plan_json(db: &Path, args: &[&str]) -> Value {
+    let out = whereto(db)
+        .env("WHERETO_EMBED", "lexical")
+        .args(args)
+        .arg("--json")
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("plan --json is JSON")
+}
+
+fn demos(db: &Path, user: &str) -> Vec<Value> {
+    let out = whereto(db)
+        .args(["demo", "list", "--user", user, "--json"])
+        .output()
+        .expect("runs");
+    assert!(out.status.success());
+    serde_json::from_slice(&out.stdout).expect("demo list --json is JSON")
+}
+
+#[test]
+fn a_group_rule_is_one_stated_demonstration_learned_cited_and_undone_whole() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    new_user(&db, "ann");
+    let (success, out, err) = run_lexical(
+        &db,
+        &["chat", "--user", "ann", "--scene", "kitchen"],
+        "keep all the food except the potatoes on the rack\nwhy is the spice jar on the rack?\nquit\n",
+    );
+    assert!(success, "{err}");
+    assert!(
+        out.contains("Noted: the apples, the bananas, the cracker box and the spice jar go on the black metal rack."),
+        "{out}"
+    );
+    assert!(
+        out.contains("where you said it goes"),
+        "cited as said: {out}"
+    );
+    assert!(!out.contains("where you put it"), "{out}");
+
+    // Stored once, scoped to the kitchen, with the person's words.
+    let list = demos(&db, "ann");
+    assert_eq!(list.len(), 1, "{list:?}");
+    assert_eq!(list[0]["scene"], "kitchen");
+    assert_eq!(list[0]["placements"], 4);
+    assert_eq!(
+        list[0]["words"],
+        "keep all the food except the potatoes on the rack"
+    );
+
+    // Every later plan of the person learns from it.
+    let p = plan_json(&db, &["plan", "--user", "ann", "--scene", "kitchen"]);
+    for id in ["apples", "bananas", "cracker_box", "spice_jar"] {
+        assert_eq!(
+            placement(&p, id)["receptacle"],
+            "black_metal_rack",
+            "{id}: {p}"
+        );
+    }
+    assert_eq!(p["demonstration"]["objects"], 4, "{p}");
+
+    // Undo in a later chat takes the whole rule back, and the plan learns again.
+    let (success, out, err) = run_lexical(
+        &db,
+        &["chat", "--user", "ann", "--scene", "kitchen"],
+        "undo\nquit\n",
+    );
+    assert!(success, "{err}");
+    assert!(
+        out.contains("Undid: the demonstration of the room (4 objects: \"keep all the food except the potatoes on the rack\")."),
+        "{out}"
+    );
+    assert!(demos(&db, "ann").is_empty());
+    let p = plan_json(&db, &["plan", "--user", "ann", "--scene", "kitchen"]);
+    assert!(p["demonstration"].is_null(), "{p}");
+}
+
+#[test]
+fn what_is_not_named_learns_from_the_rule_in_a_room_of_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    let room = dir.path().join("laundry.json");
+    std::fs::write(
+        &room,
+        r#"{"id": "laundry", "name": "Laundry corner",
+            "receptacles": ["basket", "drawer", "closet", "shoe rack"],
+            "objects": ["yellow shirt", "white shirt", "dark shirt", "blue shirt", "running shoes", "tennis shoes", "boots"]}"#,
+    )
+    .unwrap();
+    let room = room.to_str().unwrap();
+    let (success, out, err) = run_lexical(
+        &db,
+        &["chat", "--scene", room, "--profile", "habitual-dominant"],
+        "the yellow shirt and the white shirt go in the closet\nkeep the running shoes and the tennis shoes on the shoe rack\nwhy is the dark shirt there?\nwhy are the boots there?\nquit\n",
+    );
+    assert!(success, "{err}");
+    assert!(
+        out.contains("Noted: the yellow shirt and the white shirt go in the closet."),
+        "{out}"
+    );
+    // A guest's chat keeps its rules in memory, and learns from them all the same.
+    assert!(out.contains("Dark shirt → closet"), "{out}");
+    assert!(
+        out.contains("like the yellow shirt, which you said goes there")
+            || out.contains("like the white shirt, which you said goes there")
+            || out.contains("where you said the yellow shirt goes")
+            || out.contains("where you said the white shirt goes"),
+        "{out}"
+    );
+    assert!(out.contains("Boots → shoe rack"), "{out}");
+}
+
+#[test]
+fn a_group_rule_that_cannot_be_planned_stores_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    new_user(&db, "bo");
+    let (success, out, err) = run_lexical(
+        &db,
+        &["chat", "--user", "bo", "--scene", "kitchen"],
+        "keep all the food on the oven handle bar\nquit\n",
+    );
+    assert!(success, "{err}");
+    assert!(out.contains("Nothing changed"), "{out}");
+    assert!(demos(&db, "bo").is_empty());
+}
