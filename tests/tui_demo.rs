@@ -170,6 +170,19 @@ fn show_me_asks_in_demo_next_order_and_f_finishes_early() {
     // `demo next` gives after that answer.
     h.key(KeyCode::Char('1'));
     assert_eq!(h.app.show_me().pos(), 1);
+    // The ranking runs on its own thread: until it comes back the screen says so, and a
+    // choice waits rather than landing on an object that may still change.
+    assert!(h.app.ranking() && h.app.busy());
+    assert!(
+        h.screen(80, 24).contains("Choosing what to ask next"),
+        "{}",
+        h.screen(80, 24)
+    );
+    h.key(KeyCode::Char('2'));
+    assert_eq!(h.app.show_me().pos(), 1, "no choice while ranking");
+    h.settle();
+    assert!(!h.app.ranking());
+    assert!(!h.screen(80, 24).contains("Choosing what to ask next"));
     let rest: Vec<String> = demo_next_order(&[(first.as_str(), "fridge_interior")])
         .into_iter()
         .filter(|id| *id != first)
@@ -198,6 +211,28 @@ fn show_me_asks_in_demo_next_order_and_f_finishes_early() {
     );
     assert_eq!(again.object_ids.last(), Some(&first));
     assert_eq!(again.before.last(), Some(&Some(0)));
+}
+
+#[test]
+fn a_ranking_for_a_show_me_that_was_left_is_dropped() {
+    let h = harness_with(Some("dora"), None, rooms(), false, None, ShowMeOrder::Asked);
+    let mut h = questionnaire_done(h);
+    h.key(KeyCode::Char('d'));
+    let asked = h.app.show_me().room().unwrap().object_ids.clone();
+    h.key(KeyCode::Char('1'));
+    assert!(h.app.ranking());
+    // Esc still works while it ranks; the answer to that "what next?" comes back for a
+    // "Show me" that is gone, and must not reorder the one opened after it.
+    h.key(KeyCode::Esc);
+    assert_eq!(h.app.screen(), Screen::Scenes);
+    assert!(!h.app.busy());
+    h.key(KeyCode::Char('d'));
+    assert_eq!(h.app.screen(), Screen::ShowMe);
+    std::thread::sleep(std::time::Duration::from_millis(200));
+    h.settle();
+    assert_eq!(h.app.show_me().room().unwrap().object_ids, asked);
+    assert_eq!(h.app.show_me().pos(), 0);
+    assert!(!h.app.ranking());
 }
 
 #[test]

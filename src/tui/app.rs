@@ -71,11 +71,13 @@ pub enum AppCommand {
         placements: Vec<(String, String)>,
     },
     /// "Show me" was answered: the order of the objects still to come, from the stored
-    /// demonstrations and what was shown so far; then [`App::on_ask_order`].
+    /// demonstrations and what was shown so far, ranked on the asker's thread; it comes
+    /// back as a [`WorkerMsg::AskOrder`] answering `serial`.
     AskNext {
         user: String,
         scene: String,
         placements: Vec<(String, String)>,
+        serial: u64,
     },
 }
 
@@ -108,6 +110,7 @@ impl AppCommand {
                 user,
                 scene,
                 placements,
+                ..
             } => format!(
                 "what to ask next in {scene} for {user} ({} shown so far)",
                 placements.len()
@@ -143,6 +146,10 @@ pub struct App {
     show_me: ShowMeScreen,
     /// The screen "Show me" was opened from (it goes back there).
     show_me_from: Screen,
+    /// The number of the latest "what next?" asked, and of the last asked before "Show
+    /// me" opened (answers to those are for a room no longer on show).
+    ask_serial: u64,
+    ask_floor: u64,
 }
 
 impl App {
@@ -164,6 +171,8 @@ impl App {
             plan: PlanScreen::default(),
             show_me: ShowMeScreen::default(),
             show_me_from: Screen::Scenes,
+            ask_serial: 0,
+            ask_floor: 0,
         }
     }
 
@@ -201,8 +210,13 @@ impl App {
         self.plan.plan()
     }
     /// Whether the worker is busy (planning, or answering in the chat).
+    /// Whether a plan is being made, or "Show me" waits for what to ask next.
     pub fn busy(&self) -> bool {
-        self.plan.busy()
+        self.plan.busy() || self.ranking()
+    }
+    /// Whether "Show me" waits for what to ask next.
+    pub fn ranking(&self) -> bool {
+        self.screen == Screen::ShowMe && self.show_me.ranking()
     }
     /// Whether `--scene` fixed the room (no scene screen).
     pub fn scene_fixed(&self) -> bool {
@@ -335,12 +349,19 @@ impl App {
                 None => Vec::new(),
             },
             Action::ShowMeAnswered { scene, placements } => match self.user.clone() {
-                Some(user) => vec![AppCommand::AskNext {
-                    user,
-                    scene,
-                    placements,
-                }],
-                None => Vec::new(),
+                Some(user) => {
+                    self.ask_serial += 1;
+                    vec![AppCommand::AskNext {
+                        user,
+                        scene,
+                        placements,
+                        serial: self.ask_serial,
+                    }]
+                }
+                None => {
+                    self.show_me.set_ranking(false);
+                    Vec::new()
+                }
             },
         }
     }
@@ -356,12 +377,32 @@ impl App {
     }
 
     /// The order of "Show me"'s objects still to come (object ids, first to ask first).
-    pub fn on_ask_order(&mut self, ids: &[String]) {
-        self.show_me.reorder_rest(ids);
+    ///
+    /// `serial` numbers the request it answers: an answer for a room no longer on show
+    /// (asked before "Show me" opened again) is dropped, and one overtaken by a later
+    /// answer re-ranks and keeps waiting for the later one.
+    pub fn on_ask_order(&mut self, serial: u64, scene: &str, order: Result<Vec<String>, String>) {
+        let on_show = self.screen == Screen::ShowMe
+            && serial > self.ask_floor
+            && self.show_me.room().is_some_and(|r| r.scene == scene);
+        if !on_show {
+            return;
+        }
+        match order {
+            Ok(ids) => self.show_me.reorder_rest(&ids),
+            Err(e) => {
+                self.show_me.set_ranking(false);
+                self.error = Some(sanitize_line(&format!(
+                    "could not choose what to ask next ({e}); the rest come in the room's order"
+                )));
+            }
+        }
+        self.show_me.set_ranking(serial < self.ask_serial);
     }
 
     /// The room for "Show me" is loaded: show it.
     pub fn on_show_me(&mut self, room: DemoRoom) {
+        self.ask_floor = self.ask_serial;
         self.show_me = ShowMeScreen::open(room, self.show_me_from);
         self.screen = Screen::ShowMe;
     }
@@ -437,6 +478,11 @@ impl App {
             WorkerMsg::Failed(e) => self.error = Some(sanitize_line(&e)),
             WorkerMsg::Quit => self.quit = true,
             WorkerMsg::Crashed(e) => self.fatal = Some(e),
+            WorkerMsg::AskOrder {
+                serial,
+                scene,
+                order,
+            } => self.on_ask_order(serial, &scene, order),
             other => self.plan.on_worker(other),
         }
         Vec::new()
@@ -445,6 +491,8 @@ impl App {
     /// A command failed before it reached the worker (or a store operation failed).
     pub fn on_error(&mut self, msg: &str) {
         self.error = Some(sanitize_line(msg));
+        // A "what next?" that failed to go out is answered by nothing: stop waiting.
+        self.show_me.set_ranking(false);
     }
 
     /// The keys of the screen on show, for the help bar.

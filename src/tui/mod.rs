@@ -11,6 +11,7 @@
 //!   [`app::AppCommand`]s; results come back through `on_*` methods. No IO.
 //! - [`ui::draw`]: the frame around the screen (title, help bar, error pop-up);
 //! - [`worker`]: the thread that plans and converses ([`worker::ConversationPort`]);
+//! - [`asker`]: the thread that ranks what "Show me" asks next;
 //! - [`runtime`]: carries the commands out and runs the loop, generic over the ratatui
 //!   `Backend` so tests draw into a `TestBackend`; [`term`] sets the terminal up and
 //!   restores it.
@@ -19,6 +20,7 @@
 //! own ([`crate::session::Session`], [`crate::explain`], [`crate::dialogue`]).
 
 pub mod app;
+pub mod asker;
 pub mod input;
 pub mod log;
 pub mod model;

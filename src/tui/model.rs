@@ -133,6 +133,13 @@ pub enum WorkerMsg {
     Done,
     /// The worker thread panicked.
     Crashed(String),
+    /// From the [`super::asker`] thread: the order of what "Show me" asks next in `scene`
+    /// (object ids, first to ask first), answering the request numbered `serial`.
+    AskOrder {
+        serial: u64,
+        scene: String,
+        order: Result<Vec<String>, String>,
+    },
 }
 
 /// The default file name for a saved plan: `whereto-plan-<scene>-<timestamp>.json`.

@@ -4,6 +4,7 @@
 //! draw into a `TestBackend` and feed keys through the same channel the terminal uses.
 
 use super::app::{App, AppCommand};
+use super::asker::{Asker, Asking, demo_of_placements};
 use super::log;
 use super::model::WorkerMsg;
 use super::screens::show_me::DemoRoom;
@@ -21,8 +22,7 @@ use std::sync::Arc;
 use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender};
 use std::time::Duration;
 
-/// How a demonstration made in "Show me" is named (its `words` in the store).
-pub const DEMO_SOURCE: &str = "shown in the TUI";
+pub use super::asker::DEMO_SOURCE;
 
 /// Errors of the terminal interface.
 #[derive(Debug, thiserror::Error)]
@@ -63,7 +63,7 @@ pub struct DemoFiles {
 pub enum ShowMeOrder {
     /// What whereto is least sure of first, those most like the rest first, as
     /// `whereto demo next` lists them (from the stored demonstrations and `--demo`
-    /// files; reckoned once, when "Show me" opens); then what they already show.
+    /// files, ranked again after every answer); then what they already show.
     #[default]
     Asked,
     /// The room's own order.
@@ -111,16 +111,8 @@ pub struct Runtime {
     /// The `--demo` files, until the person stores a demonstration of their room.
     demo_files: Option<DemoFiles>,
     show_me_order: ShowMeOrder,
-    /// While "Show me" asks in `demo next`'s order: the session it asks with.
-    asking: Option<Asking>,
-}
-
-/// The session "Show me" asks with, for the room `scene_arg`, and the demonstrations
-/// stored before it opened (then the `--demo` files).
-struct Asking {
-    scene_arg: String,
-    session: Session,
-    before: Vec<crate::learn::Demonstration>,
+    /// Ranks what "Show me" asks next, on its own thread.
+    asker: Asker,
 }
 
 impl Runtime {
@@ -130,6 +122,7 @@ impl Runtime {
         let send: MsgSink = Arc::new(move |m| {
             let _ = events.send(LoopEvent::Worker(m));
         });
+        let asker = Asker::spawn(opts.db.clone(), send.clone());
         let worker = worker::Worker::spawn(send, opts.conversation, opts.db.clone(), opts.save_dir);
         Ok(Runtime {
             store,
@@ -138,7 +131,7 @@ impl Runtime {
             worker,
             demo_files: opts.demo_files,
             show_me_order: opts.show_me_order,
-            asking: None,
+            asker,
         })
     }
 
@@ -223,10 +216,12 @@ impl Runtime {
                 Ok(app.on_skipped(scene, shown))
             }
             AppCommand::AskNext {
-                scene, placements, ..
+                scene,
+                placements,
+                serial,
+                ..
             } => {
-                let ids = self.ask_next(&scene, &placements)?;
-                app.on_ask_order(&ids);
+                self.asker.next(serial, &scene, placements)?;
                 Ok(Vec::new())
             }
             AppCommand::StoreDemo {
@@ -235,7 +230,7 @@ impl Runtime {
                 placements,
             } => {
                 let (id, n) = self.store_demo(&user, &scene, &placements)?;
-                self.asking = None;
+                self.asker.close();
                 log::line(&format!("stored demonstration #{id} of {scene} for {user}"));
                 if self.files_for(&scene).is_some() {
                     // "Show me" started from the files: what the person stored is theirs.
@@ -250,7 +245,7 @@ impl Runtime {
     /// The room for "Show me": its objects and receptacles, and where the person's
     /// stored demonstrations of it (then the `--demo` files) put things (a stored one
     /// that no longer fits is left out, and the person told). Asking in `demo next`'s
-    /// order, the session it asks with is kept for the answers ([`Runtime::ask_next`]).
+    /// order, the session it asks with goes to the [`Asker`] for the answers.
     fn demo_room(&mut self, user: &str, scene_arg: &str) -> Result<DemoRoom, String> {
         let scene = crate::scenes::load_scene(scene_arg).map_err(|e| e.to_string())?;
         let state = self
@@ -265,7 +260,7 @@ impl Runtime {
         let before = crate::learn::Demonstration::merge(&demos).receptacle_of(scene.n_objects());
         let mut room = DemoRoom::new(scene_arg, &scene, before);
         room.notices = notices.iter().map(|n| sanitize_line(n)).collect();
-        self.asking = None;
+        self.asker.close();
         if self.show_me_order == ShowMeOrder::Asked {
             let mut session = Session::new(scene, crate::constructs::Weights::uniform());
             session.demonstrations = demos.clone();
@@ -275,41 +270,13 @@ impl Runtime {
                 .map(|q| q.object)
                 .collect();
             room = room.in_order(&order, ASKED_ORDER_NOTE);
-            self.asking = Some(Asking {
+            self.asker.open(Asking {
                 scene_arg: scene_arg.to_string(),
                 session,
                 before: demos,
             });
         }
         Ok(room)
-    }
-
-    /// The order of "Show me"'s objects still to come once the person showed
-    /// `placements` (object ids, first to ask first): after their stored demonstrations
-    /// and files, what they showed so far. The session of [`Runtime::demo_room`] asks
-    /// (its room's similarity computed once); none, no order.
-    fn ask_next(
-        &mut self,
-        scene_arg: &str,
-        placements: &[(String, String)],
-    ) -> Result<Vec<String>, String> {
-        let Some(asking) = self.asking.as_mut().filter(|a| a.scene_arg == scene_arg) else {
-            return Ok(Vec::new());
-        };
-        let mut demos = asking.before.clone();
-        if !placements.is_empty() {
-            demos.push(demo_of_placements(
-                asking.session.priors_scene(),
-                placements,
-            )?);
-        }
-        asking.session.demonstrations = demos;
-        let questions = asking.session.questions(Some(&self.store));
-        let objects = &asking.session.priors_scene().objects;
-        Ok(questions
-            .iter()
-            .filter_map(|q| objects.get(q.object).map(|o| o.id.clone()))
-            .collect())
     }
 
     /// Store what the person showed as a demonstration of the scene (read against the
@@ -391,6 +358,9 @@ impl Runtime {
     }
 }
 
+/// How long the loop waits for "Show me"'s next object before drawing "choosing…".
+const RANKING_GRACE: Duration = Duration::from_millis(80);
+
 /// The loop: draw, wait for an event (keys, resizes, worker messages), update, until the
 /// app quits. Generic over the backend so tests can use ratatui's `TestBackend`.
 pub fn run<B: Backend>(
@@ -418,27 +388,21 @@ pub fn run<B: Backend>(
             Err(RecvTimeoutError::Disconnected) => return Ok(()),
         };
         runtime.handle(app, ev);
-        // Take whatever else is already queued before drawing again.
+        // Take whatever else is already queued before drawing again. After an answer in
+        // "Show me", give the ranking of what comes next a moment to arrive first, so
+        // that in a room of a few dozen things the next object simply appears; in a
+        // whole home the screen says it is choosing, and Esc, ← and f still work.
+        let mut grace = app.ranking();
         while !app.quit {
-            match events.try_recv() {
-                Ok(ev) => runtime.handle(app, ev),
-                Err(_) => break,
+            let next = if std::mem::take(&mut grace) {
+                events.recv_timeout(RANKING_GRACE).ok()
+            } else {
+                events.try_recv().ok()
+            };
+            match next {
+                Some(ev) => runtime.handle(app, ev),
+                None => break,
             }
         }
     }
-}
-
-/// What the person showed in "Show me" (object id, receptacle id pairs) as a
-/// demonstration of `scene`, read as a file would be.
-fn demo_of_placements(
-    scene: &crate::scene::Scene,
-    placements: &[(String, String)],
-) -> Result<crate::learn::Demonstration, String> {
-    let list: Vec<serde_json::Value> = placements
-        .iter()
-        .map(|(o, r)| serde_json::json!({"object": o, "receptacle": r}))
-        .collect();
-    let text = serde_json::json!({"scene": scene.id, "placements": list}).to_string();
-    crate::learn::Demonstration::parse(&text, scene, DEMO_SOURCE)
-        .map_err(|e| format!("the room changed while you showed it: {e}"))
 }

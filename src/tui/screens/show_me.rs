@@ -129,6 +129,9 @@ pub struct ShowMeScreen {
     /// Where Esc (and storing) goes back to.
     back_to: Option<Screen>,
     status: Option<String>,
+    /// Waiting for what to ask next after an answer (the objects still to come are
+    /// being ranked): choices wait; Esc, ← and f do not.
+    ranking: bool,
 }
 
 impl ShowMeScreen {
@@ -148,6 +151,7 @@ impl ShowMeScreen {
             cursor: 0,
             digits: String::new(),
             back_to: Some(back_to),
+            ranking: false,
         };
         s.cursor = s.start_cursor(0);
         s
@@ -155,6 +159,14 @@ impl ShowMeScreen {
 
     pub fn room(&self) -> Option<&DemoRoom> {
         self.room.as_ref()
+    }
+    /// Whether it waits for what to ask next.
+    pub fn ranking(&self) -> bool {
+        self.ranking
+    }
+    /// Wait (or stop waiting) for what to ask next.
+    pub fn set_ranking(&mut self, on: bool) {
+        self.ranking = on;
     }
     /// The object on show (the number of objects once all had their turn).
     pub fn pos(&self) -> usize {
@@ -323,17 +335,29 @@ impl ShowMeScreen {
 
     /// After a choice in `demo next`'s order: ask the runtime to order what is still to
     /// come by what was shown so far.
-    fn answered(&self) -> Action {
+    fn answered(&mut self) -> Action {
         match &self.room {
-            Some(room) if room.order_note.is_some() && !self.done() => Action::ShowMeAnswered {
-                scene: room.scene.clone(),
-                placements: self.placements(),
-            },
+            Some(room) if room.order_note.is_some() && !self.done() => {
+                self.ranking = true;
+                Action::ShowMeAnswered {
+                    scene: room.scene.clone(),
+                    placements: self.placements(),
+                }
+            }
             _ => Action::None,
         }
     }
 
     fn key_choosing(&mut self, key: KeyEvent) -> Action {
+        // While what comes next is being ranked, the object on show may still change.
+        if self.ranking
+            && !matches!(
+                key.code,
+                KeyCode::Esc | KeyCode::Left | KeyCode::Backspace | KeyCode::Char('f')
+            )
+        {
+            return Action::None;
+        }
         let pos = self.pos;
         let action = self.key_choosing_at(key);
         if action == Action::None && self.pos > pos {
@@ -453,6 +477,8 @@ impl Component for ShowMeScreen {
                 n - placed,
                 room.scene_name
             )
+        } else if self.ranking {
+            "Choosing what to ask next…".to_string()
         } else {
             let object = room.objects.get(self.pos).map_or("", String::as_str);
             let verb = if room.plural.get(self.pos).copied().unwrap_or(false) {

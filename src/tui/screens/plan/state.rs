@@ -314,7 +314,11 @@ impl PlanScreen {
                     self.progress = None;
                 }
             }
-            WorkerMsg::Failed(_) | WorkerMsg::Quit | WorkerMsg::Crashed(_) => {}
+            // The app's own (it handles them before the plan screen sees anything).
+            WorkerMsg::Failed(_)
+            | WorkerMsg::Quit
+            | WorkerMsg::Crashed(_)
+            | WorkerMsg::AskOrder { .. } => {}
         }
     }
 

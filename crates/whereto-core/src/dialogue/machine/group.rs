@@ -217,6 +217,30 @@ mod tests {
             .map(|p| p.0)
             .collect();
         assert_eq!(objects, ["electric_kettle", "tea_towel"]);
+        // An exception said after the place belongs to the group.
+        let out = say(
+            &mut c,
+            &mut s,
+            "keep all the produce in the fridge except the potatoes",
+        );
+        let objects: Vec<String> = demo_of(&out)
+            .unwrap_or_else(|| panic!("{out:?}"))
+            .into_iter()
+            .map(|p| p.0)
+            .collect();
+        assert_eq!(objects, ["apples", "bananas"]);
+        // Words after "but" that name no object leave a one-object pin as it was.
+        let out = say(
+            &mut c,
+            &mut s,
+            "keep the kettle on the island but only when I cook",
+        );
+        assert!(
+            out.iter().any(
+                |e| matches!(e, Effect::Record(ev) if matches!(ev.change, Change::Pin { .. }))
+            ),
+            "{out:?}"
+        );
     }
 
     #[test]

@@ -137,16 +137,23 @@ pub(super) fn which_or_all(
     reading
 }
 
+/// Where an exception begins in `w` ("except", "apart from", …).
+pub(super) fn except_at(w: &[&str]) -> Option<usize> {
+    (0..w.len()).find(|&k| EXCEPT.iter().any(|pat| w[k..].starts_with(pat)))
+}
+
 /// The span before an exception word, and the span after it.
 fn split_except<'a, 'b>(w: &'b [&'a str]) -> (&'b [&'a str], Option<&'b [&'a str]>) {
-    for k in 0..w.len() {
-        for pat in EXCEPT {
-            if w[k..].starts_with(pat) {
-                return (&w[..k], Some(&w[k + pat.len()..]));
-            }
+    match except_at(w) {
+        Some(k) => {
+            let len = EXCEPT
+                .iter()
+                .find(|pat| w[k..].starts_with(pat))
+                .map_or(1, |pat| pat.len());
+            (&w[..k], Some(&w[k + len..]))
         }
+        None => (w, None),
     }
-    (w, None)
 }
 
 /// The items of a list ("the apples, the bananas and the crackers").

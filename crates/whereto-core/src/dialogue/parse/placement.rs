@@ -4,7 +4,7 @@
 //! anywhere").
 
 use super::constructs::mentions;
-use super::groups::{group_of, place_group, which_or_all};
+use super::groups::{Group, except_at, group_of, place_group, which_or_all};
 use super::reading_types::{Context, Reading, refuse_with};
 use super::spans::{Found, content, object_of, split_prep, split_with, with_object, with_pair};
 use super::words::{find, starts};
@@ -503,10 +503,17 @@ fn rule(cx: &Context, x: &[&str], y: &[&str], kind: Rule) -> Option<Reading> {
         return None;
     }
     // "Keep all the fruit in the bowl", "the apples and the bananas on the rack".
-    if kind == Rule::Pin
-        && let Some(group) = group_of(cx, said)
-    {
-        return Some(place_group(cx, group, &y));
+    // "Keep all the fruit in the bowl"; an exception said after the place ("… in the
+    // fridge except the potatoes") belongs to the group when it names objects.
+    if kind == Rule::Pin {
+        if let Some(k) = except_at(&y)
+            && let Some(group @ Group::Objects(_)) = group_of(cx, &[said, &y[k..]].concat())
+        {
+            return Some(place_group(cx, group, &y[..k]));
+        }
+        if let Some(group) = group_of(cx, said) {
+            return Some(place_group(cx, group, &y));
+        }
     }
     // "Put the popcorn with the crisps": where an object is named instead of a place,
     // a pin keeps one with the other.
