@@ -1,8 +1,9 @@
 //! Rules about several objects said in the chat ("keep all the fruit in the bowl", "the
-//! sneakers and the boots on the shoe rack"), through the binary and the real SQLite
-//! file: one stated demonstration with the person's words, learned from at once (what
-//! was not named follows by likeness), cited as said, listed by `demo list`, used by
-//! `plan --user`, and taken back whole by undo. Everything runs in temporary directories.
+//! sneakers and the boots on the shoe rack", "all the clothes in the closet"), through
+//! the binary and the real SQLite file: one stated demonstration with the person's
+//! words, learned from at once (what was not named follows by likeness), cited as said,
+//! listed by `demo list`, used by `plan --user`, and taken back whole by undo.
+//! Everything runs in temporary directories.
 
 mod common;
 
@@ -125,6 +126,42 @@ fn what_is_not_named_learns_from_the_rule_in_a_room_of_names() {
         "{out}"
     );
     assert!(out.contains("Boots → shoe rack"), "{out}");
+}
+
+#[test]
+fn a_kind_wordnet_knows_names_a_group_in_a_room_of_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    let room = dir.path().join("hall.json");
+    std::fs::write(
+        &room,
+        r#"{"id": "hall", "name": "Hall",
+            "receptacles": ["closet", "shoe rack", "drawer"],
+            "objects": ["white shirt", "jeans", "socks", "sneakers", "boots", "hammer"]}"#,
+    )
+    .unwrap();
+    let (success, out, err) = run_lexical(
+        &db,
+        &[
+            "chat",
+            "--scene",
+            room.to_str().unwrap(),
+            "--profile",
+            "habitual-dominant",
+        ],
+        "keep all the clothes except the socks in the closet\nall the footwear on the shoe rack\nquit\n",
+    );
+    assert!(success, "{err}");
+    // No tags, no shared words: WordNet's hierarchy says what is clothing and footwear.
+    assert!(
+        out.contains("Noted: the white shirt and the jeans go in the closet."),
+        "{out}"
+    );
+    assert!(
+        out.contains("Noted: the socks, the sneakers and the boots go on the shoe rack."),
+        "{out}"
+    );
+    assert!(!out.contains("the hammer go"), "{out}");
 }
 
 #[test]

@@ -317,6 +317,37 @@ impl WordNet {
         Self::combine(reading, |l| (&senses[l], &PRIOR))
     }
 
+    /// Whether the thing `name` names is a kind of what `kind` names, by WordNet's
+    /// hierarchy: "apples" of "fruit", "dark purple shirt" of "clothing", "boots" of
+    /// "footwear" (and not of "shoes"). The name is read by its head as for its features
+    /// ("dark purple shirt" → shirt; "bag of potatoes" → bag: a container is not what it
+    /// holds, and a fruit bowl is not fruit), in any of its first senses (WordNet's first
+    /// "hammer" is a gun's); `kind` must be a noun of the table as a whole ("kitchen
+    /// utensil", "clothing"), also in any of its first senses.
+    pub fn is_kind_of(&self, name: &str, kind: &str) -> bool {
+        let kind_words = crate::text::words(kind);
+        let Some((0, kind_lemma)) = self.head(&kind_words) else {
+            return false;
+        };
+        let Some(kinds) = self.lemmas.get(kind_lemma) else {
+            return false;
+        };
+        let kinds: Vec<u32> = kinds.iter().take(PRIOR.len()).copied().collect();
+        let mut words = crate::text::words(name);
+        if let Some(k) = words.iter().position(|w| w == "of") {
+            words.truncate(k);
+        }
+        let Some((_, head)) = self.head(&words) else {
+            return false;
+        };
+        self.lemmas.get(head).is_some_and(|senses| {
+            senses
+                .iter()
+                .take(PRIOR.len())
+                .any(|&s| self.ancestors(s).iter().any(|a| kinds.contains(a)))
+        })
+    }
+
     /// The first lemma of the most specific hypernym two names share ("pan" for "wok"
     /// and "frying pan"): what makes them kin, for a reason.
     pub fn shared(&self, a: &Features, b: &Features) -> Option<&str> {
@@ -520,6 +551,36 @@ mod tests {
         assert!(w.features("video games").is_none());
         assert!(w.features("tax return").is_none());
         assert_eq!(lemma("game").as_deref(), Some("game"));
+    }
+
+    #[test]
+    fn kinds_follow_the_hierarchy_by_the_head() {
+        let w = wordnet();
+        for (name, kind) in [
+            ("apples", "fruit"),
+            ("bananas", "fruit"),
+            ("dark purple shirt", "clothing"),
+            ("jeans", "clothing"),
+            ("boots", "footwear"),
+            ("sneakers", "shoes"),
+            ("hammer", "tools"),
+            ("bag of potatoes", "bags"),
+        ] {
+            assert!(
+                w.is_kind_of(name, kind),
+                "{name} should be a kind of {kind}"
+            );
+        }
+        for (name, kind) in [
+            ("boots", "shoes"),
+            ("fruit bowl", "fruit"),
+            ("bag of potatoes", "food"),
+            ("hammer", "clothes"),
+            ("apples", "cleaning stuff"),
+            ("apples", "kitchen fruit"),
+        ] {
+            assert!(!w.is_kind_of(name, kind), "{name} is no kind of {kind}");
+        }
     }
 
     #[test]

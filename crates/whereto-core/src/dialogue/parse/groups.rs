@@ -1,9 +1,10 @@
 //! Rules about several objects at once: "keep all the fruit in the bowl", "every shirt
 //! goes in the drawer", "the apples and the bananas on the rack", "all the food except
 //! the potatoes in the fridge". A group is named by a word its members share — in their
-//! names ("the shirts") or their tags ("the fruit") — or by a list. Nothing is guessed
-//! from similarity: a group is exactly the objects whose words match, and the person is
-//! told which they are before anything is planned.
+//! names ("the shirts") or their tags ("the fruit") — by a kind WordNet files them under
+//! ("all the clothing": shirts and jeans; "the footwear": shoes and boots), or by a list.
+//! Nothing is guessed from similarity: a group is exactly the objects whose words or
+//! kinds match, and the person is told which they are before anything is planned.
 
 use super::reading_types::{Choice, Context, NotUnderstood, Reading, refuse_with};
 use super::spans::{FILLER, Found, find, which, with_place};
@@ -202,8 +203,20 @@ fn part_objects(
     })
 }
 
-/// Every object each of whose `words` is a word of its name or id, or one of its tags.
+/// Words for a kind that WordNet files under a narrower sense than people mean: its
+/// "clothes" is apparel, a sibling of the garments under "clothing".
+const KIND_WORDS: &[(&str, &str)] = &[("clothes", "clothing")];
+
+/// Every object each of whose `words` is a word of its name or id, or one of its tags;
+/// or, when the words name a kind in WordNet ("the fruit", "all the clothing", "the
+/// tools"), every object whose name is of that kind ([`crate::learn::wordnet`]).
 fn members(cx: &Context, words: &[String]) -> Vec<usize> {
+    let kind = words.join(" ");
+    let kind = KIND_WORDS
+        .iter()
+        .find(|(w, _)| *w == kind)
+        .map_or(kind.as_str(), |(_, k)| k);
+    let wordnet = crate::learn::wordnet::wordnet();
     cx.scene
         .objects
         .iter()
@@ -213,6 +226,7 @@ fn members(cx: &Context, words: &[String]) -> Vec<usize> {
             own.extend(content_words(&o.id.replace('_', " ")));
             own.extend(o.tags.iter().map(|t| t.to_lowercase()));
             words.iter().all(|w| own.iter().any(|x| word_eq(w, x)))
+                || wordnet.is_kind_of(&o.name, kind)
         })
         .map(|(k, _)| k)
         .collect()

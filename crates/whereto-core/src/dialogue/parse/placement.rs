@@ -463,7 +463,9 @@ fn rule(cx: &Context, x: &[&str], y: &[&str], kind: Rule) -> Option<Reading> {
     let x = content(x);
     // The place ends at a comma ("on the couch, full stop").
     let y = y.split(|t| *t == ",").next().unwrap_or(y);
-    if matches!(object_of(cx, &x), Found::No(_)) {
+    // A group only some kind names ("all the containers") is about objects after all.
+    let a_group = kind == Rule::Pin && matches!(group_of(cx, said), Some(Group::Objects(_)));
+    if !a_group && matches!(object_of(cx, &x), Found::No(_)) {
         let all: Vec<&str> = x.iter().chain(y).copied().collect();
         let mut used = vec![false; all.len()];
         if x.iter().any(|t| GENERIC.contains(t)) || !mentions(&all, &mut used).is_empty() {
