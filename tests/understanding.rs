@@ -113,6 +113,13 @@ fn matches(expect: &str, got: &Intent, scene: &Scene, last: Option<usize>) -> bo
         }
         (["unpin", a], Intent::Unpin { object }) => *object == o(a),
         (["with", a, b], Intent::PinWith { object, with }) => *object == o(a) && *with == o(b),
+        (
+            ["group", list, b],
+            Intent::PlaceGroup {
+                objects,
+                receptacle,
+            },
+        ) => *objects == list.split(',').map(o).collect::<Vec<_>>() && *receptacle == r(b),
         (["why", a], Intent::WhyHere { object }) => *object == o(a),
         (["whynot", a, b], Intent::WhyNot { object, receptacle }) => {
             // No object named means the one last talked about.
