@@ -12,6 +12,9 @@ pub const INTENT_PROMPT: &str = include_str!("../../../../prompts/intent.md");
 /// Largest usage frequency accepted, in uses per week (100 a day).
 pub const MAX_PER_WEEK: f64 = 700.0;
 
+/// Most objects an LLM's `place_group` may name.
+pub const MAX_GROUP: usize = 200;
+
 /// Which way a weight moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Direction {
@@ -130,6 +133,7 @@ pub const INTENT_NAMES: &[&str] = &[
     "unpin",
     "ban",
     "unban",
+    "place_group",
     "why_here",
     "why_not",
     "show_weights",
@@ -170,6 +174,10 @@ pub fn intent_schema() -> Value {
             "value": {"type": "number", "minimum": 0, "maximum": 1},
             "object": {"type": "string", "description": "object id or name"},
             "receptacle": {"type": "string", "description": "receptacle id or name"},
+            "objects": {
+                "type": "array", "minItems": 2, "maxItems": MAX_GROUP,
+                "items": {"type": "string", "description": "object id or name"}
+            },
             "per_week": {"type": "number", "minimum": 0, "maximum": MAX_PER_WEEK},
             "reason": {"type": "string", "description": "for intent=unknown: why"}
         }
@@ -251,7 +259,11 @@ fn construct_field(v: &Value, key: &str) -> Result<Construct, String> {
 
 /// Resolve an id exactly, else a name fuzzily.
 fn entity_field(v: &Value, key: &str, kind: Kind, scene: &Scene) -> Result<usize, String> {
-    let s = str_field(v, key)?;
+    entity_named(str_field(v, key)?, kind, scene)
+}
+
+/// The entity of `kind` an id names exactly, else a name fuzzily.
+fn entity_named(s: &str, kind: Kind, scene: &Scene) -> Result<usize, String> {
     let exact = match kind {
         Kind::Object => scene.object_index(s),
         Kind::Receptacle => scene.receptacle_index(s),
@@ -349,6 +361,38 @@ pub fn parse_intent_json(v: &Value, scene: &Scene, words: &str) -> Result<Intent
             object: object("object")?,
             receptacle: receptacle()?,
         },
+        "place_group" => {
+            let items = field(v, "objects")
+                .and_then(Value::as_array)
+                .ok_or("\"objects\" must be an array of object ids or names")?;
+            if items.is_empty() || items.len() > MAX_GROUP {
+                return Err(format!("\"objects\" must have 1 to {MAX_GROUP} items"));
+            }
+            let mut objects = items
+                .iter()
+                .enumerate()
+                .map(|(k, item)| {
+                    let text = item
+                        .as_str()
+                        .ok_or_else(|| format!("objects[{k}] must be a string"))?;
+                    entity_named(text, Kind::Object, scene)
+                        .map_err(|e| format!("objects[{k}]: {e}"))
+                })
+                .collect::<Result<Vec<usize>, String>>()?;
+            objects.sort_unstable();
+            objects.dedup();
+            let receptacle = receptacle()?;
+            match objects.as_slice() {
+                [object] => Intent::Pin {
+                    object: *object,
+                    receptacle,
+                },
+                _ => Intent::PlaceGroup {
+                    objects,
+                    receptacle,
+                },
+            }
+        }
         "why_here" => Intent::WhyHere {
             object: object("object")?,
         },

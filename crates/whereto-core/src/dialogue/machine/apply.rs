@@ -72,7 +72,7 @@ impl Conversation {
             Intent::PlaceGroup {
                 objects,
                 receptacle,
-            } => self.place_group(s, &objects, receptacle, &words),
+            } => self.place_group(s, &objects, receptacle, &words, from_llm),
             Intent::Ban { object, receptacle } => self.ban(s, object, receptacle, &words, from_llm),
             Intent::Unban { object, receptacle } => self.unban(s, object, receptacle, &words),
             Intent::WhyHere { object } => self.why_here(s, object),
@@ -116,7 +116,7 @@ impl Conversation {
     }
 
     /// Commit now, or first ask when the LLM proposed something the person must confirm.
-    fn commit_or_ask(
+    pub(super) fn commit_or_ask(
         &mut self,
         s: &mut Situation,
         change: Change,

@@ -14,13 +14,15 @@ use crate::scene::Scene;
 use crate::situation::Situation;
 
 impl Conversation {
-    /// Record "these objects go in `receptacle`" as a stated demonstration, or say why not.
+    /// Record "these objects go in `receptacle`" as a stated demonstration, or say why not;
+    /// `from_llm`: the LLM read it, so the person confirms it first.
     pub(super) fn place_group(
         &mut self,
         s: &mut Situation,
         objects: &[usize],
         receptacle: usize,
         words: &str,
+        from_llm: bool,
     ) -> Vec<Effect> {
         let scene = s.scene();
         if receptacle >= scene.n_receptacles() {
@@ -108,7 +110,13 @@ impl Conversation {
             },
         );
         let what = format!("put {} {at}", listed(scene, &objects));
-        self.commit(s, change, words, done, &what)
+        let question = from_llm.then(|| {
+            format!(
+                "Put {} {at}, and learn from it as from something you showed me?",
+                listed(scene, &objects)
+            )
+        });
+        self.commit_or_ask(s, change, words, done, what, question)
     }
 }
 
@@ -263,6 +271,51 @@ mod tests {
             ),
             "{out:?}"
         );
+    }
+
+    #[test]
+    fn an_llm_group_is_confirmed_first_and_checked_like_any_reply() {
+        use crate::dialogue::parse_intent_json;
+        use serde_json::json;
+        let (mut c, mut s) = (Conversation::new(true), kitchen());
+        let out = say(&mut c, &mut s, "stash the fruit up top");
+        assert!(
+            out.iter().any(|e| matches!(e, Effect::AskLlm { .. })),
+            "{out:?}"
+        );
+        let reply = json!({"intent": "place_group", "objects": ["bananas", "Apples", "apples"],
+                           "receptacle": "upper_cupboards"});
+        let out = c.handle(&mut s, Event::IntentFromLlm(Ok(reply)));
+        let text = printed(&out);
+        assert!(
+            text.contains(
+                "Put the apples and the bananas in the upper cupboards, and learn from it"
+            ),
+            "{text}"
+        );
+        assert!(demo_of(&out).is_none(), "nothing before the yes");
+        let out = say(&mut c, &mut s, "yes");
+        assert_eq!(demo_of(&out).map(|d| d.len()), Some(2), "{out:?}");
+
+        // The reply is untrusted: each item must be an object of the room.
+        let scene = s.base().clone();
+        let bad = |v: serde_json::Value| parse_intent_json(&v, &scene, "x").unwrap_err();
+        let e = bad(json!({"intent": "place_group", "objects": [3], "receptacle": "drawers"}));
+        assert!(e.contains("objects[0] must be a string"), "{e}");
+        let e = bad(
+            json!({"intent": "place_group", "objects": ["apples", "unicorn horn"],
+                           "receptacle": "drawers"}),
+        );
+        assert!(e.starts_with("objects[1]"), "{e}");
+        let many: Vec<&str> = vec!["apples"; 201];
+        let e = bad(json!({"intent": "place_group", "objects": many, "receptacle": "drawers"}));
+        assert!(e.contains("1 to 200"), "{e}");
+        // One object is a pin.
+        let one = json!({"intent": "place_group", "objects": ["apples"], "receptacle": "drawers"});
+        assert!(matches!(
+            parse_intent_json(&one, &scene, "x"),
+            Ok(crate::dialogue::Intent::Pin { .. })
+        ));
     }
 
     #[test]
