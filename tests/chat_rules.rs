@@ -165,6 +165,93 @@ fn a_kind_wordnet_knows_names_a_group_in_a_room_of_names() {
 }
 
 #[test]
+fn a_ban_of_a_group_is_one_event_that_survives_a_profile_file_and_undoes_whole() {
+    let dir = tempfile::tempdir().unwrap();
+    let db = dir.path().join("w.db");
+    new_user(&db, "cy");
+    let (success, out, err) = run_lexical(
+        &db,
+        &["chat", "--user", "cy", "--scene", "kitchen"],
+        "never put any food in the upper cupboards\nthe spice jar may go in the upper cupboards\nquit\n",
+    );
+    assert!(success, "{err}");
+    assert!(
+        out.contains("Banned: the apples, the bag of potatoes, the bananas, the cracker box and the spice jar never go in the upper cupboards."),
+        "{out}"
+    );
+    let p = plan_json(&db, &["plan", "--user", "cy", "--scene", "kitchen"]);
+    for id in ["apples", "bag_of_potatoes", "bananas", "cracker_box"] {
+        assert_ne!(
+            placement(&p, id)["receptacle"],
+            "upper_cupboards",
+            "{id}: {p}"
+        );
+    }
+    // A profile file carries the one event, and another store reads it back.
+    let file = dir.path().join("cy.json");
+    let out = whereto(&db)
+        .args(["profile", "export", "cy", "--out"])
+        .arg(&file)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let doc: Value = serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    let bans: Vec<&Value> = doc["events"]
+        .as_array()
+        .expect("events")
+        .iter()
+        .filter(|e| e["kind"] == "ban_all")
+        .collect();
+    assert_eq!(bans.len(), 1, "{doc}");
+    assert_eq!(
+        bans[0]["payload"]["objects"].as_array().map(Vec::len),
+        Some(5)
+    );
+    let other = dir.path().join("other.db");
+    let out = whereto(&other)
+        .args(["profile", "import"])
+        .arg(&file)
+        .output()
+        .expect("runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let q = plan_json(&other, &["plan", "--user", "cy", "--scene", "kitchen"]);
+    assert_eq!(
+        p["placements"], q["placements"],
+        "the same plan from the imported file"
+    );
+    // Two undos: the unban, then the whole ban.
+    let (success, out, err) = run_lexical(
+        &db,
+        &["chat", "--user", "cy", "--scene", "kitchen"],
+        "undo\nundo\nquit\n",
+    );
+    assert!(success, "{err}");
+    assert!(
+        out.contains("Undid: the ban of the apples, the bag of potatoes, the bananas, the cracker box and the spice jar from the upper cupboards."),
+        "{out}"
+    );
+    let history = whereto(&db)
+        .args(["profile", "history", "cy"])
+        .output()
+        .expect("runs");
+    let history = String::from_utf8_lossy(&history.stdout);
+    assert!(
+        history.contains(
+            "banned apples, bag_of_potatoes, bananas, cracker_box, spice_jar from upper_cupboards"
+        ),
+        "{history}"
+    );
+}
+
+#[test]
 fn a_group_rule_that_cannot_be_planned_stores_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let db = dir.path().join("w.db");

@@ -120,6 +120,13 @@ fn matches(expect: &str, got: &Intent, scene: &Scene, last: Option<usize>) -> bo
                 receptacle,
             },
         ) => *objects == list.split(',').map(o).collect::<Vec<_>>() && *receptacle == r(b),
+        (
+            ["bangroup", list, b],
+            Intent::BanGroup {
+                objects,
+                receptacle,
+            },
+        ) => *objects == list.split(',').map(o).collect::<Vec<_>>() && *receptacle == r(b),
         (["why", a], Intent::WhyHere { object }) => *object == o(a),
         (["whynot", a, b], Intent::WhyNot { object, receptacle }) => {
             // No object named means the one last talked about.

@@ -61,6 +61,12 @@ pub enum Intent {
         objects: Vec<usize>,
         receptacle: usize,
     },
+    /// "Never put any food in the lower cabinet": a ban of several objects at once, as
+    /// one change.
+    BanGroup {
+        objects: Vec<usize>,
+        receptacle: usize,
+    },
     /// "Put the popcorn with the crisps": pin `object` to the receptacle `with` is in,
     /// in the plan as it stands.
     PinWith {

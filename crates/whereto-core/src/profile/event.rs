@@ -80,6 +80,13 @@ pub enum Change {
     Ban { object: String, receptacle: String },
     /// `unban {object, receptacle}`: lift a ban.
     Unban { object: String, receptacle: String },
+    /// `ban_all {objects, receptacle}`: none of the objects goes there ("never put any
+    /// food in the lower cabinet"): one change, undone whole; each ban may be lifted
+    /// alone by an `unban`.
+    BanAll {
+        objects: Vec<String>,
+        receptacle: String,
+    },
     /// `undo {}`: reverts the event in the row's `undoes` column (chosen by the store:
     /// the latest not-yet-undone undoable event of the user). Not itself undoable.
     Undo,
@@ -118,7 +125,7 @@ fn bad(field: &str, message: impl Into<String>) -> ChangeError {
 
 impl Change {
     /// Every kind, as stored in the `kind` column.
-    pub const KINDS: [&'static str; 13] = [
+    pub const KINDS: [&'static str; 14] = [
         "answer",
         "questionnaire_restart",
         "weights_set",
@@ -128,6 +135,7 @@ impl Change {
         "unpin",
         "ban",
         "unban",
+        "ban_all",
         "undo",
         "imported",
         "demo_add",
@@ -146,6 +154,7 @@ impl Change {
             Change::Unpin { .. } => "unpin",
             Change::Ban { .. } => "ban",
             Change::Unban { .. } => "unban",
+            Change::BanAll { .. } => "ban_all",
             Change::Undo => "undo",
             Change::Imported { .. } => "imported",
             Change::DemoAdd { .. } => "demo_add",
@@ -171,6 +180,10 @@ impl Change {
                 json!({"object": object, "receptacle": receptacle})
             }
             Change::Unpin { object } => json!({"object": object}),
+            Change::BanAll {
+                objects,
+                receptacle,
+            } => json!({"objects": objects, "receptacle": receptacle}),
             Change::Imported {
                 description,
                 events,
@@ -213,6 +226,7 @@ impl Change {
                 object: text(payload, "object")?,
                 receptacle: text(payload, "receptacle")?,
             },
+            "ban_all" => parse_ban_all(payload)?,
             "undo" => Change::Undo,
             "imported" => parse_imported(payload)?,
             "demo_add" => {
@@ -255,6 +269,10 @@ impl Change {
             Change::Unban { object, receptacle } => {
                 format!("lifted ban of {object} from {receptacle}")
             }
+            Change::BanAll {
+                objects,
+                receptacle,
+            } => format!("banned {} from {receptacle}", objects.join(", ")),
             Change::Undo => "undo".into(),
             Change::Imported {
                 description,
@@ -292,6 +310,38 @@ fn parse_answer(payload: &Value) -> Result<Change, ChangeError> {
         })?;
     let value = likert_value(&payload["value"]).map_err(|m| bad("value", m))?;
     Ok(Change::Answer { item, value })
+}
+
+/// Most objects one `ban_all` names.
+pub const MAX_BAN_ALL: usize = 5000;
+
+fn parse_ban_all(payload: &Value) -> Result<Change, ChangeError> {
+    let list = payload["objects"]
+        .as_array()
+        .ok_or_else(|| bad("objects", "must be a list of object ids"))?;
+    if list.is_empty() || list.len() > MAX_BAN_ALL {
+        return Err(bad(
+            "objects",
+            format!("{} objects; 1 to {MAX_BAN_ALL}", list.len()),
+        ));
+    }
+    let mut objects: Vec<String> = Vec::with_capacity(list.len());
+    for (k, item) in list.iter().enumerate() {
+        let field = format!("objects[{k}]");
+        let id = match item.as_str() {
+            Some(s) if crate::text::is_valid_id(s) => s.to_string(),
+            Some(s) if !s.trim().is_empty() => return Err(bad(&field, crate::text::id_problem(s))),
+            _ => return Err(bad(&field, "must be a non-empty string")),
+        };
+        if objects.contains(&id) {
+            return Err(bad(&field, format!("'{id}' is named twice")));
+        }
+        objects.push(id);
+    }
+    Ok(Change::BanAll {
+        objects,
+        receptacle: text(payload, "receptacle")?,
+    })
 }
 
 fn parse_imported(payload: &Value) -> Result<Change, ChangeError> {
@@ -463,6 +513,10 @@ mod tests {
         });
         roundtrip(Change::Unpin {
             object: "mug".into(),
+        });
+        roundtrip(Change::BanAll {
+            objects: vec!["apples".into(), "bananas".into()],
+            receptacle: "lower_cabinet".into(),
         });
         roundtrip(Change::Ban {
             object: "mug".into(),

@@ -37,6 +37,14 @@ impl Facts {
             Change::Unban { object, receptacle } => {
                 self.bans.remove(&(object.clone(), receptacle.clone()));
             }
+            Change::BanAll {
+                objects,
+                receptacle,
+            } => {
+                for object in objects {
+                    self.bans.insert((object.clone(), receptacle.clone()));
+                }
+            }
             Change::Answer { .. }
             | Change::QuestionnaireRestart
             | Change::WeightsSet { .. }

@@ -73,6 +73,10 @@ impl Conversation {
                 objects,
                 receptacle,
             } => self.place_group(s, &objects, receptacle, &words, from_llm),
+            Intent::BanGroup {
+                objects,
+                receptacle,
+            } => self.ban_group(s, &objects, receptacle, &words, from_llm),
             Intent::Ban { object, receptacle } => self.ban(s, object, receptacle, &words, from_llm),
             Intent::Unban { object, receptacle } => self.unban(s, object, receptacle, &words),
             Intent::WhyHere { object } => self.why_here(s, object),

@@ -66,6 +66,7 @@ fn quick(intent: &Intent) -> bool {
             | Intent::UseLearned
             // The LLM's intents name one object; a rule about several is the grammar's.
             | Intent::PlaceGroup { .. }
+            | Intent::BanGroup { .. }
     )
 }
 

@@ -59,6 +59,16 @@ pub fn at_place(scene: &Scene, r: usize) -> String {
     }
 }
 
+/// "the apples, the bananas and the cracker box".
+pub fn listed(names: &[String]) -> String {
+    let names: Vec<String> = names.iter().map(|n| format!("the {n}")).collect();
+    match names.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} and {last}", rest.join(", ")),
+        Some((last, _)) => last.clone(),
+        None => String::new(),
+    }
+}
+
 /// The name of the object with this id, falling back to the id itself.
 fn object_named<'a>(scene: &'a Scene, id: &'a str) -> &'a str {
     scene
@@ -94,6 +104,13 @@ pub fn describe_change(scene: &Scene, change: &Change, words: Option<&str>) -> S
         }
         Change::Unban { object, receptacle } => {
             format!("lifted ban of the {} from the {}", o(object), r(receptacle))
+        }
+        Change::BanAll {
+            objects,
+            receptacle,
+        } => {
+            let names: Vec<String> = objects.iter().map(|id| o(id)).collect();
+            format!("ban of {} from the {}", listed(&names), r(receptacle))
         }
         Change::Answer { item, value } => {
             let text = ITEMS

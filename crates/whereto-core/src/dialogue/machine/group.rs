@@ -120,17 +120,79 @@ impl Conversation {
     }
 }
 
+impl Conversation {
+    /// Record "none of these objects goes in `receptacle`" as one change, or say why not;
+    /// `from_llm`: the person confirms it first.
+    pub(super) fn ban_group(
+        &mut self,
+        s: &mut Situation,
+        objects: &[usize],
+        receptacle: usize,
+        words: &str,
+        from_llm: bool,
+    ) -> Vec<Effect> {
+        let scene = s.scene();
+        if receptacle >= scene.n_receptacles() {
+            return vec![print("I don't know that place. Nothing changed.")];
+        }
+        let mut objects: Vec<usize> = objects
+            .iter()
+            .copied()
+            .filter(|&o| o < scene.n_objects())
+            .collect();
+        objects.sort_unstable();
+        objects.dedup();
+        let at = at_place(scene, receptacle);
+        let c = s.constraints();
+        let (pinned, objects): (Vec<usize>, Vec<usize>) = objects
+            .into_iter()
+            .partition(|&o| c.pinned(o) == Some(receptacle));
+        let (already, objects): (Vec<usize>, Vec<usize>) =
+            objects.into_iter().partition(|&o| c.banned(o, receptacle));
+        let mut told = String::new();
+        if !pinned.is_empty() {
+            told.push_str(&format!(
+                " Left out: {} {} pinned there (say 'unpin' first).",
+                listed(scene, &pinned),
+                if pinned.len() == 1 && !crate::explain::is_plural(&scene.objects[pinned[0]]) {
+                    "is"
+                } else {
+                    "are"
+                }
+            ));
+        }
+        if !already.is_empty() {
+            told.push_str(&format!(" Already kept out: {}.", listed(scene, &already)));
+        }
+        if objects.is_empty() {
+            return vec![print(format!(
+                "Nothing new to keep out of {}.{told}",
+                at.split_once(' ').map_or(at.as_str(), |(_, rest)| rest)
+            ))];
+        }
+        self.last_object = objects.last().copied();
+        let change = Change::BanAll {
+            objects: objects
+                .iter()
+                .map(|&o| scene.objects[o].id.clone())
+                .collect(),
+            receptacle: scene.receptacles[receptacle].id.clone(),
+        };
+        let names = listed(scene, &objects);
+        let done = format!("Banned: {names} never go {at}.{told}");
+        let what = format!("keep {names} out of there");
+        let question = from_llm.then(|| format!("Never put {names} {at}?"));
+        self.commit_or_ask(s, change, words, done, what, question)
+    }
+}
+
 /// "the apples, the bananas and the cracker box".
 fn listed(scene: &Scene, objects: &[usize]) -> String {
     let names: Vec<String> = objects
         .iter()
-        .map(|&o| format!("the {}", object_name(scene, o)))
+        .map(|&o| object_name(scene, o).to_string())
         .collect();
-    match names.split_last() {
-        Some((last, rest)) if !rest.is_empty() => format!("{} and {last}", rest.join(", ")),
-        Some((last, _)) => last.clone(),
-        None => String::new(),
-    }
+    super::format::listed(&names)
 }
 
 #[cfg(test)]
@@ -252,6 +314,24 @@ mod tests {
     }
 
     #[test]
+    fn a_plural_that_several_share_only_in_the_singular_is_all_of_them() {
+        let scene = crate::scene::loaded_reference("living_room");
+        let prefs = crate::profile::Preferences::new(crate::constructs::Weights::uniform());
+        let mut s = Situation::new(std::sync::Arc::new(scene), prefs)
+            .expect("the living room applies")
+            .0;
+        let mut c = Conversation::new(false);
+        // "toys" is the plural of the legos' and the puzzle box's tag.
+        let out = say(&mut c, &mut s, "the toys go in the bottom cupboard units");
+        let objects: Vec<String> = demo_of(&out)
+            .unwrap_or_else(|| panic!("{out:?}"))
+            .into_iter()
+            .map(|p| p.0)
+            .collect();
+        assert_eq!(objects, ["legos", "puzzle_box"]);
+    }
+
+    #[test]
     fn which_one_offers_all_of_them() {
         let (mut c, mut s) = (Conversation::new(false), kitchen());
         let out = say(&mut c, &mut s, "the fruit goes in the fridge");
@@ -316,6 +396,52 @@ mod tests {
             parse_intent_json(&one, &scene, "x"),
             Ok(crate::dialogue::Intent::Pin { .. })
         ));
+    }
+
+    #[test]
+    fn a_ban_of_a_group_is_one_change_and_leaves_out_what_is_pinned_there() {
+        let (mut c, mut s) = (Conversation::new(false), kitchen());
+        say(&mut c, &mut s, "keep the spice jar in the lower cabinet");
+        let out = say(&mut c, &mut s, "never put any food in the lower cabinet");
+        let recorded: Vec<&Change> = out
+            .iter()
+            .filter_map(|e| match e {
+                Effect::Record(ev) => Some(&ev.change),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(
+            recorded,
+            [&Change::BanAll {
+                objects: vec![
+                    "apples".into(),
+                    "bag_of_potatoes".into(),
+                    "bananas".into(),
+                    "cracker_box".into()
+                ],
+                receptacle: "lower_cabinet".into(),
+            }]
+        );
+        let text = printed(&out);
+        assert!(
+            text.contains("Banned: the apples, the bag of potatoes, the bananas and the cracker box never go in the lower cabinet. Left out: the spice jar is pinned there"),
+            "{text}"
+        );
+        let lower = s
+            .scene()
+            .receptacle_index("lower_cabinet")
+            .expect("lower cabinet");
+        let bananas = s.scene().object_index("bananas").expect("bananas");
+        assert!(s.constraints().banned(bananas, lower));
+        // Said again: nothing new.
+        let out = say(&mut c, &mut s, "don't put the fruit in the lower cabinet");
+        let text = printed(&out);
+        assert!(text.contains("Or both?"), "{text}");
+        let out = say(&mut c, &mut s, "both");
+        assert!(
+            printed(&out).contains("Nothing new to keep out of the lower cabinet"),
+            "{out:?}"
+        );
     }
 
     #[test]

@@ -13,7 +13,7 @@ use crate::dialogue::intent::Intent;
 use crate::dialogue::names::{Kind, content_words, word_eq};
 
 /// Words that make a span about every object it names.
-const QUANTIFIERS: &[&str] = &["all", "every", "each", "both", "whole"];
+const QUANTIFIERS: &[&str] = &["all", "every", "each", "both", "whole", "any"];
 
 /// Words that take objects out of a group ("all the food except the potatoes").
 const EXCEPT: &[&[&str]] = &[
@@ -44,7 +44,8 @@ pub(super) fn group_of(cx: &Context, w: &[&str]) -> Option<Group> {
     let w: Vec<&str> = w.iter().copied().filter(|t| !FILLER.contains(t)).collect();
     let (named, except) = split_except(&w);
     let items = parts(named);
-    let quantified = named.iter().any(|t| QUANTIFIERS.contains(t));
+    let quantified = named.iter().any(|t| QUANTIFIERS.contains(t))
+        || matches!(items.as_slice(), [one] if plural_of_several(cx, one));
     if !quantified && items.len() < 2 && except.is_none() {
         return None;
     }
@@ -81,36 +82,50 @@ pub(super) fn group_of(cx: &Context, w: &[&str]) -> Option<Group> {
     Some(Group::Objects(objects))
 }
 
-/// The reading of a group rule with the place `y`: one object is a pin as ever, several
-/// are a [`Intent::PlaceGroup`].
-pub(super) fn place_group(cx: &Context, group: Group, y: &[&str]) -> Reading {
+/// The reading of a group rule with the place `y`: one object is a pin (`ban`: a ban)
+/// as ever, several are a [`Intent::PlaceGroup`] (an [`Intent::BanGroup`]).
+pub(super) fn place_group(cx: &Context, group: Group, y: &[&str], ban: bool) -> Reading {
     match group {
         Group::Refuse(e) => Reading::Refuse(e),
-        Group::Objects(os) => match os.as_slice() {
-            [o] => with_place(cx, y, &|receptacle| Intent::Pin {
-                object: *o,
-                receptacle,
-            }),
-            _ => with_place(cx, y, &|receptacle| Intent::PlaceGroup {
-                objects: os.clone(),
-                receptacle,
-            }),
+        Group::Objects(os) => with_place(cx, y, &|receptacle| rule_of(&os, receptacle, ban)),
+    }
+}
+
+/// The intent of putting `objects` in `receptacle` (`ban`: keeping them out).
+fn rule_of(objects: &[usize], receptacle: usize, ban: bool) -> Intent {
+    match (objects, ban) {
+        ([object], false) => Intent::Pin {
+            object: *object,
+            receptacle,
+        },
+        ([object], true) => Intent::Ban {
+            object: *object,
+            receptacle,
+        },
+        (_, false) => Intent::PlaceGroup {
+            objects: objects.to_vec(),
+            receptacle,
+        },
+        (_, true) => Intent::BanGroup {
+            objects: objects.to_vec(),
+            receptacle,
         },
     }
 }
 
-/// "Which object do you mean: the apples or the bananas?" for a pin, with one more
-/// choice — all of them — when the words may mean a group: a plural ("the shirts") or a
-/// word none of their names holds as it is ("the fruit"), not "the bag" of two bags.
+/// "Which object do you mean: the apples or the bananas?" for a pin (`ban`: a ban), with
+/// one more choice — all of them — when the words may mean a group: a plural ("the
+/// shirts") or a word none of their names holds as it is ("the fruit"), not "the bag"
+/// of two bags.
 pub(super) fn which_or_all(
     cx: &Context,
     x: &[&str],
     objects: &[usize],
     receptacle: usize,
+    ban: bool,
 ) -> Reading {
-    let mut reading = which(cx, Kind::Object, objects, &|object| Intent::Pin {
-        object,
-        receptacle,
+    let mut reading = which(cx, Kind::Object, objects, &|object| {
+        rule_of(&[object], receptacle, ban)
     });
     let words = naming_words(x);
     let singular = objects.iter().any(|&o| {
@@ -129,10 +144,7 @@ pub(super) fn which_or_all(
         q.choices.push(Choice {
             label: all.into(),
             keys: vec!["all".into(), "both".into(), "every".into(), "each".into()],
-            intent: Intent::PlaceGroup {
-                objects: objects.to_vec(),
-                receptacle,
-            },
+            intent: rule_of(objects, receptacle, ban),
         });
     }
     reading
@@ -163,6 +175,25 @@ fn parts<'a>(w: &[&'a str]) -> Vec<Vec<&'a str>> {
         .map(<[&str]>::to_vec)
         .filter(|p| !content_words(&join(p)).is_empty())
         .collect()
+}
+
+/// Whether `part` is a plural that several objects share only in the singular: "the
+/// toys" (legos and a puzzle box, tagged "toy"), "the shirts" (a yellow shirt and a white
+/// one) — all of them, as "all the toys" would be; not "the bags" where one object is
+/// "reusable shopping bags", nor "the fruit".
+fn plural_of_several(cx: &Context, part: &[&str]) -> bool {
+    let words = naming_words(part);
+    let members = members(cx, &words);
+    members.len() >= 2
+        && !words.is_empty()
+        && words.iter().all(|w| {
+            w.ends_with('s')
+                && members.iter().all(|&o| {
+                    let x = &cx.scene.objects[o];
+                    !content_words(&x.name).contains(w)
+                        && !x.tags.iter().any(|t| t.to_lowercase() == *w)
+                })
+        })
 }
 
 /// The words of a part that must each match a member's name or tags.

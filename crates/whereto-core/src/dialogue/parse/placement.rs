@@ -464,7 +464,8 @@ fn rule(cx: &Context, x: &[&str], y: &[&str], kind: Rule) -> Option<Reading> {
     // The place ends at a comma ("on the couch, full stop").
     let y = y.split(|t| *t == ",").next().unwrap_or(y);
     // A group only some kind names ("all the containers") is about objects after all.
-    let a_group = kind == Rule::Pin && matches!(group_of(cx, said), Some(Group::Objects(_)));
+    let grouped = matches!(kind, Rule::Pin | Rule::Ban);
+    let a_group = grouped && matches!(group_of(cx, said), Some(Group::Objects(_)));
     if !a_group && matches!(object_of(cx, &x), Found::No(_)) {
         let all: Vec<&str> = x.iter().chain(y).copied().collect();
         let mut used = vec![false; all.len()];
@@ -504,17 +505,18 @@ fn rule(cx: &Context, x: &[&str], y: &[&str], kind: Rule) -> Option<Reading> {
     {
         return None;
     }
-    // "Keep all the fruit in the bowl", "the apples and the bananas on the rack".
-    // "Keep all the fruit in the bowl"; an exception said after the place ("… in the
-    // fridge except the potatoes") belongs to the group when it names objects.
-    if kind == Rule::Pin {
+    // "Keep all the fruit in the bowl", "never put any food in the lower cabinet"; an
+    // exception said after the place ("… in the fridge except the potatoes") belongs to
+    // the group when it names objects.
+    if grouped {
+        let ban = kind == Rule::Ban;
         if let Some(k) = except_at(&y)
             && let Some(group @ Group::Objects(_)) = group_of(cx, &[said, &y[k..]].concat())
         {
-            return Some(place_group(cx, group, &y[..k]));
+            return Some(place_group(cx, group, &y[..k], ban));
         }
         if let Some(group) = group_of(cx, said) {
-            return Some(place_group(cx, group, &y));
+            return Some(place_group(cx, group, &y, ban));
         }
     }
     // "Put the popcorn with the crisps": where an object is named instead of a place,
@@ -530,11 +532,11 @@ fn rule(cx: &Context, x: &[&str], y: &[&str], kind: Rule) -> Option<Reading> {
         }));
     }
     // "The fruit goes in the bowl": which fruit — or all of it?
-    if kind == Rule::Pin
+    if grouped
         && let Found::Either(os) = object_of(cx, &x)
         && let Found::One(r) = super::spans::place_of(cx, &y)
     {
-        return Some(which_or_all(cx, &x, &os, r));
+        return Some(which_or_all(cx, &x, &os, r, kind == Rule::Ban));
     }
     Some(with_pair(cx, &x, &y, &|object, receptacle| match kind {
         Rule::Pin => Intent::Pin { object, receptacle },
