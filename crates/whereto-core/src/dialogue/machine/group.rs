@@ -25,16 +25,9 @@ impl Conversation {
         from_llm: bool,
     ) -> Vec<Effect> {
         let scene = s.scene();
-        if receptacle >= scene.n_receptacles() {
+        let Some(objects) = in_scene(scene, objects, receptacle) else {
             return vec![print("I don't know that place. Nothing changed.")];
-        }
-        let mut objects: Vec<usize> = objects
-            .iter()
-            .copied()
-            .filter(|&o| o < scene.n_objects())
-            .collect();
-        objects.sort_unstable();
-        objects.dedup();
+        };
         let at = at_place(scene, receptacle);
         let c = s.constraints();
         // What a pin or ban already settles, or what does not fit, stays out (and is said).
@@ -118,9 +111,7 @@ impl Conversation {
         });
         self.commit_or_ask(s, change, words, done, what, question)
     }
-}
 
-impl Conversation {
     /// Record "none of these objects goes in `receptacle`" as one change, or say why not;
     /// `from_llm`: the person confirms it first.
     pub(super) fn ban_group(
@@ -132,16 +123,9 @@ impl Conversation {
         from_llm: bool,
     ) -> Vec<Effect> {
         let scene = s.scene();
-        if receptacle >= scene.n_receptacles() {
+        let Some(objects) = in_scene(scene, objects, receptacle) else {
             return vec![print("I don't know that place. Nothing changed.")];
-        }
-        let mut objects: Vec<usize> = objects
-            .iter()
-            .copied()
-            .filter(|&o| o < scene.n_objects())
-            .collect();
-        objects.sort_unstable();
-        objects.dedup();
+        };
         let at = at_place(scene, receptacle);
         let c = s.constraints();
         let (pinned, objects): (Vec<usize>, Vec<usize>) = objects
@@ -184,6 +168,22 @@ impl Conversation {
         let question = from_llm.then(|| format!("Never put {names} {at}?"));
         self.commit_or_ask(s, change, words, done, what, question)
     }
+}
+
+/// The objects of the scene among `objects`, in scene order and each once; `None` when
+/// `receptacle` is not one of its receptacles.
+fn in_scene(scene: &Scene, objects: &[usize], receptacle: usize) -> Option<Vec<usize>> {
+    if receptacle >= scene.n_receptacles() {
+        return None;
+    }
+    let mut objects: Vec<usize> = objects
+        .iter()
+        .copied()
+        .filter(|&o| o < scene.n_objects())
+        .collect();
+    objects.sort_unstable();
+    objects.dedup();
+    Some(objects)
 }
 
 /// "the apples, the bananas and the cracker box".

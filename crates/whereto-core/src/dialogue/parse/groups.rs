@@ -12,8 +12,8 @@ use super::words::join;
 use crate::dialogue::intent::Intent;
 use crate::dialogue::names::{Kind, content_words, word_eq};
 
-/// Words that make a span about every object it names.
-const QUANTIFIERS: &[&str] = &["all", "every", "each", "both", "whole", "any"];
+/// Words that make a span about every object it names (not "whole": "whole milk").
+const QUANTIFIERS: &[&str] = &["all", "every", "each", "both", "any"];
 
 /// Words that take objects out of a group ("all the food except the potatoes").
 const EXCEPT: &[&[&str]] = &[

@@ -394,9 +394,10 @@ fn verbless(w: &[&str], cx: &Context) -> Option<Reading> {
         };
     }
     // Only a plain "<object> <prep> <place>": every word of the object part names it
-    // (a list of them: "the kettle and the tea towel").
+    // (or a list of them: "the kettle and the tea towel").
+    let list = x.contains(&"and");
     if x.iter()
-        .filter(|t| !matches!(**t, "the" | "and" | "all" | "my"))
+        .filter(|t| !(list && matches!(**t, "the" | "and" | "all" | "my")))
         .count()
         > 5
     {
@@ -500,6 +501,10 @@ fn rule(cx: &Context, x: &[&str], y: &[&str], kind: Rule) -> Option<Reading> {
                     | "evening"
                     | "night"
                     | "month"
+                    | "weekend"
+                    | "weekends"
+                    | "weekday"
+                    | "weekdays"
             )
         })
     {
