@@ -240,6 +240,20 @@ mod tests {
         })
     }
 
+    /// The object ids of the demonstration `out` records (it must record one).
+    fn named(out: &[Effect]) -> Vec<String> {
+        demo_of(out)
+            .unwrap_or_else(|| panic!("no demonstration in {out:?}"))
+            .into_iter()
+            .map(|p| p.0)
+            .collect()
+    }
+
+    fn records_pin(out: &[Effect]) -> bool {
+        out.iter()
+            .any(|e| matches!(e, Effect::Record(ev) if matches!(ev.change, Change::Pin { .. })))
+    }
+
     #[test]
     fn a_rule_about_a_tag_is_one_stated_demonstration() {
         let (mut c, mut s) = (Conversation::new(false), kitchen());
@@ -281,11 +295,7 @@ mod tests {
             &mut s,
             "the kettle and the tea towel on the countertop",
         );
-        let objects: Vec<String> = demo_of(&out)
-            .unwrap_or_else(|| panic!("{out:?}"))
-            .into_iter()
-            .map(|p| p.0)
-            .collect();
+        let objects = named(&out);
         assert_eq!(objects, ["electric_kettle", "tea_towel"]);
         // An exception said after the place belongs to the group.
         let out = say(
@@ -293,11 +303,7 @@ mod tests {
             &mut s,
             "keep all the produce in the fridge except the potatoes",
         );
-        let objects: Vec<String> = demo_of(&out)
-            .unwrap_or_else(|| panic!("{out:?}"))
-            .into_iter()
-            .map(|p| p.0)
-            .collect();
+        let objects = named(&out);
         assert_eq!(objects, ["apples", "bananas"]);
         // Words after "but" that name no object leave a one-object pin as it was.
         let out = say(
@@ -305,12 +311,7 @@ mod tests {
             &mut s,
             "keep the kettle on the island but only when I cook",
         );
-        assert!(
-            out.iter().any(
-                |e| matches!(e, Effect::Record(ev) if matches!(ev.change, Change::Pin { .. }))
-            ),
-            "{out:?}"
-        );
+        assert!(records_pin(&out), "{out:?}");
     }
 
     #[test]
@@ -323,11 +324,7 @@ mod tests {
         let mut c = Conversation::new(false);
         // "toys" is the plural of the legos' and the puzzle box's tag.
         let out = say(&mut c, &mut s, "the toys go in the bottom cupboard units");
-        let objects: Vec<String> = demo_of(&out)
-            .unwrap_or_else(|| panic!("{out:?}"))
-            .into_iter()
-            .map(|p| p.0)
-            .collect();
+        let objects = named(&out);
         assert_eq!(objects, ["legos", "puzzle_box"]);
     }
 
@@ -345,12 +342,7 @@ mod tests {
         let out = say(&mut c, &mut s, "the fruit goes in the fridge");
         let _ = out;
         let out = say(&mut c, &mut s, "the bananas");
-        assert!(
-            out.iter().any(
-                |e| matches!(e, Effect::Record(ev) if matches!(ev.change, Change::Pin { .. }))
-            ),
-            "{out:?}"
-        );
+        assert!(records_pin(&out), "{out:?}");
     }
 
     #[test]

@@ -53,8 +53,10 @@ pub(super) fn group_of(cx: &Context, w: &[&str]) -> Option<Group> {
     for part in &items {
         match part_objects(cx, part, quantified) {
             Some(Ok(os)) => objects.extend(os),
-            Some(Err(e)) => return Some(Group::Refuse(e)),
-            None => return None,
+            // "All the …" must name objects; a list only is one when each item does
+            // ("since I grab the bags on my way out, they …" is no list).
+            Some(Err(e)) if quantified => return Some(Group::Refuse(e)),
+            Some(Err(_)) | None => return None,
         }
     }
     if let Some(except) = except {
