@@ -305,6 +305,13 @@ mod tests {
         );
         let objects = named(&out);
         assert_eq!(objects, ["apples", "bananas"]);
+        // A comma before a pronoun makes no list.
+        let out = say(
+            &mut c,
+            &mut s,
+            "since we eat the apples daily, they should always live in the fridge",
+        );
+        assert!(records_pin(&out), "{out:?}");
         // Words after "but" that name no object leave a one-object pin as it was.
         let out = say(
             &mut c,
