@@ -7,23 +7,14 @@
 
 mod common;
 
-use common::{new_user, placement, run_lexical, whereto};
+use common::{new_user, placement, run_lexical, stdout_lexical, whereto};
 use serde_json::Value;
 use std::path::Path;
 
+/// `ARGS --json` with the lexical embeddings, which must succeed, as JSON.
 fn plan_json(db: &Path, args: &[&str]) -> Value {
-    let out = whereto(db)
-        .env("WHERETO_EMBED", "lexical")
-        .args(args)
-        .arg("--json")
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("plan --json is JSON")
+    let args: Vec<&str> = args.iter().copied().chain(["--json"]).collect();
+    serde_json::from_str(&stdout_lexical(db, &args)).expect("plan --json is JSON")
 }
 
 fn demos(db: &Path, user: &str) -> Vec<Value> {
