@@ -15,6 +15,9 @@ const STOPWORDS: &[&str] = &[
     "from", "all", "any", "thing", "things", "one", "stuff", "again",
 ];
 
+/// The most content words a span may have and still be read as one name.
+pub const MAX_NAME_WORDS: usize = 24;
+
 /// Minimum Jaro–Winkler similarity for a fuzzy word match (words of ≥ 4 letters).
 pub const FUZZY_JARO_WINKLER: f64 = 0.88;
 /// Minimum normalised Damerau–Levenshtein similarity for a fuzzy word match.
@@ -251,7 +254,9 @@ pub fn resolve(scene: &Scene, kind: Kind, text: &str) -> Result<usize, NameError
         text: text.trim().to_string(),
         known: nearest_names(&all, text),
     };
-    if span.is_empty() {
+    // No name is this long: a span of more words is not one (and matching each of its
+    // words against every name, typos and all, would take seconds in a whole home).
+    if span.is_empty() || span.len() > MAX_NAME_WORDS {
         return Err(unknown());
     }
     let mut scored: Vec<(usize, Score)> = all
@@ -358,7 +363,9 @@ pub fn resolve_receptacle(scene: &Scene, text: &str) -> Result<usize, NameError>
 
 /// Up to 8 names, most similar to `text` first (all of them when there are few).
 fn nearest_names(all: &[(&str, &str)], text: &str) -> Vec<String> {
-    let t = text.trim().to_lowercase();
+    // Suggestions compare with names, and no name is longer than this: a longer text
+    // would only make Jaro–Winkler slow (it is quadratic in the lengths).
+    let t: String = text.trim().to_lowercase().chars().take(80).collect();
     let mut names: Vec<(f64, &str)> = all.iter().map(|(_, n)| (jaro_winkler(&t, n), *n)).collect();
     names.sort_by(|a, b| b.0.total_cmp(&a.0));
     names

@@ -325,14 +325,27 @@ impl WordNet {
     /// "hammer" is a gun's); `kind` must be a noun of the table as a whole ("kitchen
     /// utensil", "clothing"), also in any of its first senses.
     pub fn is_kind_of(&self, name: &str, kind: &str) -> bool {
+        self.kind(kind).is_some_and(|k| self.is_under(name, &k))
+    }
+
+    /// The senses of what `kind` names as a whole (its first senses), for
+    /// [`WordNet::is_under`]; `None` when it is not a noun of the table, or longer than
+    /// any compound WordNet has (four words).
+    pub fn kind(&self, kind: &str) -> Option<Vec<u32>> {
         let kind_words = crate::text::words(kind);
+        if kind_words.is_empty() || kind_words.len() > 4 {
+            return None;
+        }
         let Some((0, kind_lemma)) = self.head(&kind_words) else {
-            return false;
+            return None;
         };
-        let Some(kinds) = self.lemmas.get(kind_lemma) else {
-            return false;
-        };
-        let kinds: Vec<u32> = kinds.iter().take(PRIOR.len()).copied().collect();
+        let senses = self.lemmas.get(kind_lemma)?;
+        Some(senses.iter().take(PRIOR.len()).copied().collect())
+    }
+
+    /// Whether the thing `name` names lies under one of `kinds` ([`WordNet::kind`]), as
+    /// [`WordNet::is_kind_of`] reads it.
+    pub fn is_under(&self, name: &str, kinds: &[u32]) -> bool {
         let mut words = crate::text::words(name);
         if let Some(k) = words.iter().position(|w| w == "of") {
             words.truncate(k);

@@ -444,6 +444,34 @@ mod tests {
     }
 
     #[test]
+    fn a_list_too_long_is_refused_and_repeats_count_once() {
+        let (mut c, mut s) = (Conversation::new(false), kitchen());
+        let names = ["the apples", "the bananas"];
+        let long: Vec<&str> = names.iter().copied().cycle().take(400).collect();
+        let out = say(
+            &mut c,
+            &mut s,
+            &format!("keep {} in the bowl", long.join(" and ")),
+        );
+        assert_eq!(
+            named(&out),
+            ["apples", "bananas"],
+            "the same two, once each"
+        );
+        let many: Vec<String> = (0..150).map(|k| format!("the thing {k}")).collect();
+        let out = say(
+            &mut c,
+            &mut s,
+            &format!("keep {} in the bowl", many.join(" and ")),
+        );
+        assert!(
+            printed(&out).contains("name at most 100 at once"),
+            "{out:?}"
+        );
+        assert!(demo_of(&out).is_none());
+    }
+
+    #[test]
     fn what_cannot_be_planned_changes_nothing() {
         let (mut c, mut s) = (Conversation::new(false), kitchen());
         // Pinned elsewhere: left out, and said.

@@ -30,12 +30,17 @@ const NO_NAME: &[&str] = &[
     "stuff", "things", "thing", "items", "item", "objects", "kinds",
 ];
 
+/// Most items a list may name at once (each is resolved against every object).
+pub const MAX_LIST: usize = 100;
+
 /// What a group's span names.
 #[derive(Debug)]
 pub(super) enum Group {
     /// The objects, in scene order, without repeats.
     Objects(Vec<usize>),
     Refuse(NotUnderstood),
+    /// A list of more than [`MAX_LIST`] things (refused before any is read).
+    TooLong(NotUnderstood),
 }
 
 /// The objects `w` names together, or `None` when `w` is not about several objects (no
@@ -44,6 +49,16 @@ pub(super) fn group_of(cx: &Context, w: &[&str]) -> Option<Group> {
     let w: Vec<&str> = w.iter().copied().filter(|t| !FILLER.contains(t)).collect();
     let (named, except) = split_except(&w);
     let items = parts(named);
+    let excepted = except.map(parts).unwrap_or_default();
+    if items.len() + excepted.len() > MAX_LIST {
+        return Some(Group::TooLong(refuse_with(
+            format!(
+                "that names {} things; name at most {MAX_LIST} at once, or the kind they are ('all the mugs')",
+                items.len() + excepted.len()
+            ),
+            &["keep all the fruit in the bowl"],
+        )));
+    }
     let quantified = named.iter().any(|t| QUANTIFIERS.contains(t))
         || matches!(items.as_slice(), [one] if plural_of_several(cx, one));
     if !quantified && items.len() < 2 && except.is_none() {
@@ -59,8 +74,8 @@ pub(super) fn group_of(cx: &Context, w: &[&str]) -> Option<Group> {
             Some(Err(_)) | None => return None,
         }
     }
-    if let Some(except) = except {
-        for part in parts(except) {
+    if except.is_some() {
+        for part in excepted {
             match part_objects(cx, &part, true) {
                 Some(Ok(os)) => objects.retain(|o| !os.contains(o)),
                 Some(Err(e)) => return Some(Group::Refuse(e)),
@@ -88,7 +103,7 @@ pub(super) fn group_of(cx: &Context, w: &[&str]) -> Option<Group> {
 /// as ever, several are a [`Intent::PlaceGroup`] (an [`Intent::BanGroup`]).
 pub(super) fn place_group(cx: &Context, group: Group, y: &[&str], ban: bool) -> Reading {
     match group {
-        Group::Refuse(e) => Reading::Refuse(e),
+        Group::Refuse(e) | Group::TooLong(e) => Reading::Refuse(e),
         Group::Objects(os) => with_place(cx, y, &|receptacle| rule_of(&os, receptacle, ban)),
     }
 }
@@ -171,11 +186,12 @@ fn split_except<'a, 'b>(w: &'b [&'a str]) -> (&'b [&'a str], Option<&'b [&'a str
     }
 }
 
-/// The items of a list ("the apples, the bananas and the crackers").
+/// The items of a list ("the apples, the bananas and the crackers"), each once.
 fn parts<'a>(w: &[&'a str]) -> Vec<Vec<&'a str>> {
+    let mut seen = std::collections::HashSet::new();
     w.split(|t| matches!(*t, "and" | "," | "&" | "plus"))
         .map(<[&str]>::to_vec)
-        .filter(|p| !content_words(&join(p)).is_empty())
+        .filter(|p| !content_words(&join(p)).is_empty() && seen.insert(p.clone()))
         .collect()
 }
 
@@ -250,6 +266,7 @@ fn members(cx: &Context, words: &[String]) -> Vec<usize> {
         .find(|(w, _)| *w == kind)
         .map_or(kind.as_str(), |(_, k)| k);
     let wordnet = crate::learn::wordnet::wordnet();
+    let kinds = wordnet.kind(kind);
     cx.scene
         .objects
         .iter()
@@ -259,7 +276,7 @@ fn members(cx: &Context, words: &[String]) -> Vec<usize> {
             own.extend(content_words(&o.id.replace('_', " ")));
             own.extend(o.tags.iter().map(|t| t.to_lowercase()));
             words.iter().all(|w| own.iter().any(|x| word_eq(w, x)))
-                || wordnet.is_kind_of(&o.name, kind)
+                || kinds.as_ref().is_some_and(|k| wordnet.is_under(&o.name, k))
         })
         .map(|(k, _)| k)
         .collect()

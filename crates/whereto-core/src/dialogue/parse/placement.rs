@@ -464,9 +464,14 @@ fn rule(cx: &Context, x: &[&str], y: &[&str], kind: Rule) -> Option<Reading> {
     let x = content(x);
     // The place ends at a comma ("on the couch, full stop").
     let y = y.split(|t| *t == ",").next().unwrap_or(y);
-    // A group only some kind names ("all the containers") is about objects after all.
+    // A group only some kind names ("all the containers") is about objects after all,
+    // and so is a list too long to read.
     let grouped = matches!(kind, Rule::Pin | Rule::Ban);
-    let a_group = grouped && matches!(group_of(cx, said), Some(Group::Objects(_)));
+    let a_group = grouped
+        && matches!(
+            group_of(cx, said),
+            Some(Group::Objects(_) | Group::TooLong(_))
+        );
     if !a_group && matches!(object_of(cx, &x), Found::No(_)) {
         let all: Vec<&str> = x.iter().chain(y).copied().collect();
         let mut used = vec![false; all.len()];
