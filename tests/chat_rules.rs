@@ -7,23 +7,21 @@
 
 mod common;
 
-use common::{new_user, placement, run_lexical, stdout_lexical, whereto};
+use common::{json_lexical, new_user, placement, run_lexical, stdout_lexical};
 use serde_json::Value;
 use std::path::Path;
 
 /// `ARGS --json` with the lexical embeddings, which must succeed, as JSON.
 fn plan_json(db: &Path, args: &[&str]) -> Value {
     let args: Vec<&str> = args.iter().copied().chain(["--json"]).collect();
-    serde_json::from_str(&stdout_lexical(db, &args)).expect("plan --json is JSON")
+    json_lexical(db, &args)
 }
 
 fn demos(db: &Path, user: &str) -> Vec<Value> {
-    let out = whereto(db)
-        .args(["demo", "list", "--user", user, "--json"])
-        .output()
-        .expect("runs");
-    assert!(out.status.success());
-    serde_json::from_slice(&out.stdout).expect("demo list --json is JSON")
+    let list = json_lexical(db, &["demo", "list", "--user", user, "--json"]);
+    list.as_array()
+        .cloned()
+        .expect("demo list --json is a list")
 }
 
 #[test]
@@ -180,16 +178,8 @@ fn a_ban_of_a_group_is_one_event_that_survives_a_profile_file_and_undoes_whole()
     }
     // A profile file carries the one event, and another store reads it back.
     let file = dir.path().join("cy.json");
-    let out = whereto(&db)
-        .args(["profile", "export", "cy", "--out"])
-        .arg(&file)
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let path = file.to_str().expect("a UTF-8 temporary path");
+    stdout_lexical(&db, &["profile", "export", "cy", "--out", path]);
     let doc: Value = serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
     let bans: Vec<&Value> = doc["events"]
         .as_array()
@@ -203,16 +193,7 @@ fn a_ban_of_a_group_is_one_event_that_survives_a_profile_file_and_undoes_whole()
         Some(5)
     );
     let other = dir.path().join("other.db");
-    let out = whereto(&other)
-        .args(["profile", "import"])
-        .arg(&file)
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    stdout_lexical(&other, &["profile", "import", path]);
     let q = plan_json(&other, &["plan", "--user", "cy", "--scene", "kitchen"]);
     assert_eq!(
         p["placements"], q["placements"],
@@ -229,11 +210,7 @@ fn a_ban_of_a_group_is_one_event_that_survives_a_profile_file_and_undoes_whole()
         out.contains("Undid: the ban of the apples, the bag of potatoes, the bananas, the cracker box and the spice jar from the upper cupboards."),
         "{out}"
     );
-    let history = whereto(&db)
-        .args(["profile", "history", "cy"])
-        .output()
-        .expect("runs");
-    let history = String::from_utf8_lossy(&history.stdout);
+    let history = stdout_lexical(&db, &["profile", "history", "cy"]);
     assert!(
         history.contains(
             "banned apples, bag_of_potatoes, bananas, cracker_box, spice_jar from upper_cupboards"
