@@ -300,16 +300,10 @@ impl ChatDriver {
             event.change,
             Change::DemoAdd { .. } | Change::DemoDelete { .. }
         ) {
-            let shown = self.session.weights();
-            let notices = self
-                .session
-                .refresh_demonstrations(&state.demonstrations, Some(&k.store));
-            self.log.extend(notices);
             // The weights the remaining demonstrations imply (balanced without any) are
             // now the person's when their stored events give none; the conversation
             // applies them below, from the weights the person saw, and says what changed.
-            self.keeper.base_weights = self.session.weights();
-            self.session.situation.set_weights(shown);
+            self.keeper.base_weights = self.relearn(&state.demonstrations);
             if state.weights.is_none()
                 && let Err(e) = self.session.require_weights()
             {
@@ -343,17 +337,25 @@ impl ChatDriver {
         let scope = self.session.priors_scene().id.clone();
         match k.store.state(&k.user, Some(&scope)) {
             Ok(state) => {
-                let shown = self.session.weights();
-                let notices = self
-                    .session
-                    .refresh_demonstrations(&state.demonstrations, Some(&k.store));
-                self.log.extend(notices);
-                self.session.situation.set_weights(shown);
+                self.relearn(&state.demonstrations);
             }
             Err(e) => self.told.push(format!(
                 "the demonstrations could not be read again ({e}); the plan learns from them next time"
             )),
         }
+    }
+
+    /// Learn again from the person's stored demonstrations `stored` (then the `--demo`
+    /// files), keeping the weights in force; returns the weights the learning implies.
+    fn relearn(&mut self, stored: &[crate::profile::StoredDemo]) -> Weights {
+        let shown = self.session.weights();
+        let notices = self
+            .session
+            .refresh_demonstrations(stored, Some(&self.keeper.store));
+        self.log.extend(notices);
+        let learned = self.session.weights();
+        self.session.situation.set_weights(shown);
+        learned
     }
 
     /// The weights learned from the session's demonstrations, or why there are none.

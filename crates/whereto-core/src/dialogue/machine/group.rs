@@ -71,14 +71,14 @@ impl Conversation {
                 left_out.join("; ")
             ))];
         }
+        let names = listed(scene, &objects);
         let mut all_there = c.clone();
         all_there
             .pins
             .extend(objects.iter().map(|&o| (o, receptacle)));
         if let Err(e) = Problem::new(scene, s.weights(), all_there) {
             return vec![print(format!(
-                "I can't put {} {at}: {e}. Nothing changed.",
-                listed(scene, &objects)
+                "I can't put {names} {at}: {e}. Nothing changed."
             ))];
         }
         self.last_object = objects.last().copied();
@@ -94,20 +94,16 @@ impl Conversation {
                 .collect(),
         };
         let done = format!(
-            "Noted: {} {} {at}.{told} I'll learn from that as from things you showed me, and what you didn't name learns from them by likeness.",
-            listed(scene, &objects),
+            "Noted: {names} {} {at}.{told} I'll learn from that as from things you showed me, and what you didn't name learns from them by likeness.",
             if objects.len() == 1 && !crate::explain::is_plural(&scene.objects[objects[0]]) {
                 "goes"
             } else {
                 "go"
             },
         );
-        let what = format!("put {} {at}", listed(scene, &objects));
+        let what = format!("put {names} {at}");
         let question = from_llm.then(|| {
-            format!(
-                "Put {} {at}, and learn from it as from something you showed me?",
-                listed(scene, &objects)
-            )
+            format!("Put {names} {at}, and learn from it as from something you showed me?")
         });
         self.commit_or_ask(s, change, words, done, what, question)
     }

@@ -467,11 +467,8 @@ fn rule(cx: &Context, x: &[&str], y: &[&str], kind: Rule) -> Option<Reading> {
     // A group only some kind names ("all the containers") is about objects after all,
     // and so is a list too long to read.
     let grouped = matches!(kind, Rule::Pin | Rule::Ban);
-    let a_group = grouped
-        && matches!(
-            group_of(cx, said),
-            Some(Group::Objects(_) | Group::TooLong(_))
-        );
+    let group = if grouped { group_of(cx, said) } else { None };
+    let a_group = matches!(group, Some(Group::Objects(_) | Group::TooLong(_)));
     if !a_group && matches!(object_of(cx, &x), Found::No(_)) {
         let all: Vec<&str> = x.iter().chain(y).copied().collect();
         let mut used = vec![false; all.len()];
@@ -525,7 +522,7 @@ fn rule(cx: &Context, x: &[&str], y: &[&str], kind: Rule) -> Option<Reading> {
         {
             return Some(place_group(cx, group, &y[..k], ban));
         }
-        if let Some(group) = group_of(cx, said) {
+        if let Some(group) = group {
             return Some(place_group(cx, group, &y, ban));
         }
     }
