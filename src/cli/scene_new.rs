@@ -3,8 +3,9 @@
 //! its receptacles, then its objects, each list comma- or line-separated and ended by a
 //! blank line — or from `--name`, `--receptacles "a, b"` and `--objects "x, y"` (what
 //! is not given on the command line is asked for on stdin). A receptacle may end with
-//! its height, `top shelf (1.8 m)`, and an object with how often it is used, `socks (7 a
-//! week)`. The file is checked by the same parser and derivation as any scene file
+//! its height, `top shelf (1.8 m)`, how many things it holds, `basket (holds 10)`, or
+//! both, `top shelf (1.8 m, holds 10)`, and an object with how often it is used, `socks
+//! (7 a week)`. The file is checked by the same parser and derivation as any scene file
 //! before anything is written, and is written safely (`output::write_file`): to stdout
 //! by default, else to a new file, or over an existing regular file only with `--force`.
 
@@ -70,6 +71,26 @@ fn number_then(text: &str, units: &[&str]) -> Option<f64> {
     num.parse::<f64>().ok().filter(|x| x.is_finite())
 }
 
+/// How many things a receptacle holds: `holds 10`, `10 things`, `10 items`.
+fn capacity(text: &str) -> Option<u64> {
+    let t = text.trim().to_lowercase();
+    let (said, holds) = match t.strip_prefix("holds ") {
+        Some(rest) => (rest.trim(), true),
+        None => (t.as_str(), false),
+    };
+    let digits = said
+        .find(|c: char| !c.is_ascii_digit())
+        .unwrap_or(said.len());
+    let (num, unit) = said.split_at(digits);
+    let unit = unit.trim();
+    let unit_ok = matches!(unit, "things" | "thing" | "items" | "item" | "objects")
+        || holds && unit.is_empty();
+    if num.is_empty() || !unit_ok {
+        return None;
+    }
+    num.parse().ok()
+}
+
 /// A number as JSON: whole numbers without a decimal point (`7`, not `7.0`).
 fn number(x: f64) -> Value {
     if x.fract() == 0.0 && x.abs() < 1e9 {
@@ -102,14 +123,22 @@ fn item(text: &str, kind: Kind, where_: &str) -> Result<Value> {
     let shown = whereto::text::sanitize_snippet(text, 80);
     match kind {
         Kind::Receptacle => {
-            let h = number_then(inner, &["m", "metres", "meters", "metre", "meter"]).with_context(
-                || {
-                    format!(
-                        "{where_}: '{shown}': expected a height in metres, e.g. 'top shelf (1.8 m)'"
-                    )
-                },
-            )?;
-            Ok(json!({"name": name, "height_m": number(h)}))
+            // A height, how many things it holds, or both: "(1.8 m)", "(holds 10)",
+            // "(1.8 m, holds 10)".
+            let mut v = json!({"name": name});
+            for part in inner.split([',', ';']) {
+                let part = part.trim();
+                if let Some(h) = number_then(part, &["m", "metres", "meters", "metre", "meter"]) {
+                    v["height_m"] = number(h);
+                } else if let Some(c) = capacity(part) {
+                    v["capacity"] = json!(c);
+                } else {
+                    bail!(
+                        "{where_}: '{shown}': expected a height in metres or how many things it holds, e.g. 'top shelf (1.8 m)', 'basket (holds 10)' or 'top shelf (1.8 m, holds 10)'"
+                    );
+                }
+            }
+            Ok(v)
         }
         Kind::Object => {
             let u = number_then(
@@ -135,7 +164,17 @@ fn item(text: &str, kind: Kind, where_: &str) -> Result<Value> {
 
 /// The items of one comma-separated line.
 fn items(line: &str, kind: Kind, where_: &str, out: &mut Vec<Value>) -> Result<()> {
-    for part in line.split(',') {
+    // Commas inside a final "( … )" belong to it: "top shelf (1.8 m, holds 10)".
+    let mut depth = 0i32;
+    let parts = line.split(|c: char| {
+        match c {
+            '(' => depth += 1,
+            ')' => depth = (depth - 1).max(0),
+            _ => {}
+        }
+        c == ',' && depth == 0
+    });
+    for part in parts {
         if !part.trim().is_empty() {
             out.push(item(part, kind, where_)?);
         }
@@ -368,6 +407,29 @@ mod tests {
                 json!({"name": "top shelf", "height_m": 1.8}),
                 json!("mug (blue)")
             ]
+        );
+        let mut out = Vec::new();
+        items(
+            "basket (holds 3), top shelf (1.8 m, holds 10), box (12 things)",
+            Kind::Receptacle,
+            "t",
+            &mut out,
+        )
+        .unwrap();
+        assert_eq!(
+            out,
+            vec![
+                json!({"name": "basket", "capacity": 3}),
+                json!({"name": "top shelf", "height_m": 1.8, "capacity": 10}),
+                json!({"name": "box", "capacity": 12}),
+            ]
+        );
+        let e = items("bin (holds 3 or 4)", Kind::Receptacle, "t", &mut out).unwrap_err();
+        assert!(
+            e.to_string().contains(
+                "'bin (holds 3 or 4)': expected a height in metres or how many things it holds"
+            ),
+            "{e}"
         );
         let mut out = Vec::new();
         items("socks (7 a week)", Kind::Object, "t", &mut out).unwrap();

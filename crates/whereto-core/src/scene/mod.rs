@@ -16,6 +16,7 @@ mod geometry;
 pub mod matching;
 pub mod model;
 pub mod names_derived;
+pub mod names_layout;
 pub mod names_only;
 mod objects;
 pub mod place_names;
@@ -35,5 +36,6 @@ pub(crate) use reference::loaded_reference;
 pub use reference::{REFERENCE_SCENES, not_found, reference};
 pub use room::Scene;
 pub use validate::{
-    MAX_FILE_BYTES, MAX_OBJECTS, MAX_RECEPTACLES, from_json_bytes, from_json_str, from_scene_file,
+    MAX_FILE_BYTES, MAX_OBJECTS, MAX_RECEPTACLES, MAX_SLOTS, from_json_bytes, from_json_str,
+    from_scene_file,
 };

@@ -11,6 +11,7 @@ use super::names_only::{
     DEFAULT_USAGE, NEUTRAL_ACCESSIBILITY, NamesOnly, PITCH, SPACING, head_noun, holds_things,
     receptacle_tags,
 };
+use super::validate::MAX_SLOTS;
 use crate::dialogue::semantic::Embeddings;
 use serde_json::{Value, json};
 
@@ -255,7 +256,7 @@ pub fn value_provenance(n: &NamesOnly, d: &Derived) -> Value {
                 "name": "given",
                 "accessibility": accessibility,
                 "access": if r.access.is_some() { "given" } else { "default: open" },
-                "surface": format!("abstract: one surface {SPACING} m from the next, with a cell for every object"),
+                "surface": surface_note(n, r),
                 "height": height,
                 "tags": match (r.tags.is_empty(), holds_things(&r.name)) {
                     (_, true) if !r.tags.iter().any(|t| t == "container") => {
@@ -294,11 +295,53 @@ pub fn value_provenance(n: &NamesOnly, d: &Derived) -> Value {
     json!({"objects": objects, "receptacles": receptacles, "commonsense": commonsense})
 }
 
+/// What the provenance says of one receptacle's abstract surface.
+fn surface_note(n: &NamesOnly, r: &super::names_only::NamedReceptacle) -> String {
+    let count = n.objects.len();
+    match r.capacity {
+        Some(c) if c >= count => format!(
+            "abstract, {SPACING} m from the next: capacity {c} given, a cell for every object"
+        ),
+        Some(c) => format!("abstract, {SPACING} m from the next: capacity {c} given"),
+        None if r.cells >= count => {
+            format!("abstract: one surface {SPACING} m from the next, with a cell for every object")
+        }
+        None => format!(
+            "abstract, {SPACING} m from the next: cells for {} things, its even share of a \
+             room's {MAX_SLOTS} (a cell for every object in each of {} receptacles would be \
+             more); a capacity says how many it holds",
+            r.cells,
+            n.receptacles.len()
+        ),
+    }
+}
+
+/// What the provenance says of the whole abstract layout.
+fn geometry_note(n: &NamesOnly) -> String {
+    let count = n.objects.len();
+    let all = n.receptacles.iter().all(|r| r.cells >= count);
+    let given = n
+        .receptacles
+        .iter()
+        .filter(|r| r.capacity.is_some())
+        .count();
+    let mut note =
+        format!("abstract: receptacles {SPACING} m apart in a row, each a grid of {PITCH} m cells");
+    note.push_str(if all {
+        " (room for every object in each)"
+    } else {
+        " (as many cells as each holds: scene::names_layout)"
+    });
+    match given {
+        0 => {}
+        1 => note.push_str("; a capacity given for 1 receptacle"),
+        _ => note.push_str(&format!("; capacities given for {given} receptacles")),
+    }
+    note
+}
+
 /// The full scene file of a names-only scene with its derived priors.
 pub fn to_scene_file(n: &NamesOnly, d: &Derived, source: &str) -> Result<SceneFile, SceneError> {
-    let count = n.objects.len();
-    let side = (count as f64).sqrt().ceil().max(1.0) as usize;
-    let extent = side as f64 * PITCH;
     let reach = super::geometry::Reach::default();
     let objects: Vec<Value> = n
         .objects
@@ -314,11 +357,19 @@ pub fn to_scene_file(n: &NamesOnly, d: &Derived, source: &str) -> Result<SceneFi
             })
         })
         .collect();
+    // Receptacles in a row along x, SPACING apart edge to edge.
+    let mut x = 0.0;
+    let mut last_half = 0.0;
     let receptacles: Vec<Value> = n
         .receptacles
         .iter()
         .enumerate()
         .map(|(k, r)| {
+            let (blocks, width) = super::names_layout::blocks(r.cells, PITCH);
+            if k > 0 {
+                x += last_half + SPACING + width / 2.0;
+            }
+            last_half = width / 2.0;
             let z = r.height_m.unwrap_or(0.9);
             let access = r.access.unwrap_or_default();
             let accessibility = match r.height_m {
@@ -330,11 +381,11 @@ pub fn to_scene_file(n: &NamesOnly, d: &Derived, source: &str) -> Result<SceneFi
                 "name": r.name,
                 "access": access,
                 "accessibility": (accessibility * 1000.0).round() / 1000.0,
-                "surfaces": [{
-                    "center": [k as f64 * (SPACING + extent), 0.0, z],
-                    "extent": [extent, extent],
-                    "slots": [side, side],
-                }],
+                "surfaces": blocks.iter().map(|b| json!({
+                    "center": [x + b.center[0], b.center[1], z],
+                    "extent": b.extent,
+                    "slots": b.slots,
+                })).collect::<Vec<_>>(),
                 "tags": receptacle_tags(r),
             })
         })
@@ -370,7 +421,7 @@ pub fn to_scene_file(n: &NamesOnly, d: &Derived, source: &str) -> Result<SceneFi
         "commonsense": commonsense,
         "provenance": {
             "format": "names-only",
-            "geometry": format!("abstract: receptacles {SPACING} m apart in a row, each a {side}×{side} grid of {PITCH} m cells (room for every object)"),
+            "geometry": geometry_note(n),
             "ids": "derived from the names (snake_case, made unique)",
             "scene_id": n.id_from,
             "accessibility": format!("from height_m with the default reach model where given, else neutral ({NEUTRAL_ACCESSIBILITY})"),

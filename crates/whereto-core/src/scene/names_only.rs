@@ -5,7 +5,9 @@
 //! from (`provenance`):
 //!
 //! - **geometry**: an abstract layout — receptacles 4 m apart in a row, each a surface
-//!   with a cell for every object (so any arrangement fits), at `height_m` when given;
+//!   with a cell for every object (so any arrangement fits), or for its `capacity` when
+//!   one is given, or for its share of 5,000 cells in a home too large for that
+//!   ([`super::names_layout`]), at `height_m` when given;
 //! - **accessibility**: from `height_m` with the default reach model, else neutral (0.5);
 //! - **usage**: `usage_per_week` when given, else 1 a week (the same for every object:
 //!   habitual convenience then does not tell receptacles apart);
@@ -54,6 +56,11 @@ pub struct NamedReceptacle {
     pub height_m: Option<f64>,
     pub access: Option<Access>,
     pub tags: Vec<String>,
+    /// How many things it holds, when the file says (`capacity`).
+    pub capacity: Option<usize>,
+    /// How many things it holds in the abstract layout: the capacity given, else its
+    /// share of the room's cells ([`super::names_layout::capacities`]).
+    pub cells: usize,
 }
 
 /// A names-only scene, read and checked.
@@ -194,6 +201,28 @@ impl Reader<'_> {
         }
     }
 
+    /// A whole number of things in [1, `hi`] (`capacity`).
+    fn count(
+        &self,
+        field: &str,
+        v: &Value,
+        key: &str,
+        hi: usize,
+    ) -> Result<Option<usize>, SceneError> {
+        match v.get(key) {
+            None | Some(Value::Null) => Ok(None),
+            Some(x) => match x.as_u64() {
+                Some(c) if c >= 1 && c <= hi as u64 => Ok(Some(c as usize)),
+                _ => Err(self.err(
+                    format!("{field}.{key}"),
+                    format!(
+                        "expected how many things it holds, a whole number in [1, {hi}], got {x}"
+                    ),
+                )),
+            },
+        }
+    }
+
     fn tags(&self, field: &str, v: &Value) -> Result<Vec<String>, SceneError> {
         match v.get("tags") {
             None | Some(Value::Null) => Ok(Vec::new()),
@@ -294,7 +323,11 @@ pub fn parse(v: &Value, source: &str) -> Result<NamesOnly, SceneError> {
     let mut recs = Vec::with_capacity(receptacles.len());
     for (k, o) in receptacles.iter().enumerate() {
         let field = format!("receptacles[{k}]");
-        r.keys(&field, o, &["name", "id", "height_m", "access", "tags"])?;
+        r.keys(
+            &field,
+            o,
+            &["name", "id", "height_m", "access", "tags", "capacity"],
+        )?;
         let name = r.name(&field, o)?;
         let access = match o.get("access") {
             None | Some(Value::Null) => None,
@@ -312,8 +345,16 @@ pub fn parse(v: &Value, source: &str) -> Result<NamesOnly, SceneError> {
             height_m: r.number(&field, o, "height_m", 0.0, 3.0)?,
             access,
             tags: r.tags(&field, o)?,
+            capacity: r.count(&field, o, "capacity", super::MAX_SLOTS)?,
+            cells: 0,
             name,
         });
+    }
+    let given: Vec<Option<usize>> = recs.iter().map(|r| r.capacity).collect();
+    let cells = super::names_layout::capacities(objs.len(), &given)
+        .map_err(|problem| r.err("receptacles", problem))?;
+    for (rec, c) in recs.iter_mut().zip(cells) {
+        rec.cells = c;
     }
     let mut ids: Vec<String> = objs.iter().map(|o| o.id.clone()).collect();
     unique(&mut ids, &mut taken);
