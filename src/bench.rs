@@ -35,6 +35,8 @@ pub struct BenchOptions {
     pub seeds: u64,
     /// Only the synthetic row of this N (M = N/5), nothing else.
     pub only: Option<usize>,
+    /// Only the whole home given as names (`bench_home`), nothing else.
+    pub home: bool,
 }
 
 fn ms(d: Duration) -> f64 {
@@ -290,6 +292,7 @@ fn scale_row(n: usize, m: usize, big: f64, opts: BenchOptions) -> Value {
         std::hint::black_box((sum, total));
         (delta, full)
     };
+    let explain = crate::bench_explain::explain_row(&scene, weights, &g.arrangement);
     let (peak_mib, peak_what) = memory::peak(reset);
     let at_top = runs.last().map_or(0.0, |r| r.1);
     let gap = |r: f64| ((bound - r) / bound).max(0.0);
@@ -317,6 +320,7 @@ fn scale_row(n: usize, m: usize, big: f64, opts: BenchOptions) -> Value {
         "replan": {"ms": replan_ms, "reward": re.reward, "fresh_reward": fresh2.reward,
                    "fresh_budget_ms": top, "ratio_to_fresh": re.reward / fresh2.reward,
                    "iterations": re.stats.iterations},
+        "explain": explain,
         "incremental": {"delta_move_ns": delta_ns, "full_reward_ns": full_ns, "full_over_delta": full_ns / delta_ns},
         "peak_rss_mib": peak_mib, "peak_rss_measure": peak_what,
     })
@@ -324,6 +328,13 @@ fn scale_row(n: usize, m: usize, big: f64, opts: BenchOptions) -> Value {
 
 /// Run the whole benchmark.
 pub fn run(opts: BenchOptions) -> Value {
+    if opts.home {
+        return json!({
+            "reference": [], "throughput": {}, "synthetic": [],
+            "whole_home": crate::bench_home::row(opts.quick),
+            "quick": opts.quick,
+        });
+    }
     if let Some(n) = opts.only {
         let n = n.clamp(1, scene::MAX_OBJECTS);
         return json!({
@@ -367,6 +378,7 @@ pub fn run(opts: BenchOptions) -> Value {
         "reference": reference,
         "throughput": throughput,
         "synthetic": scale_rows,
+        "whole_home": crate::bench_home::row(opts.quick),
         "quick": opts.quick,
     })
 }
@@ -473,11 +485,29 @@ pub fn render(v: &Value) -> String {
             f(&r["peak_rss_mib"]),
         );
     }
+    s += "\nExplaining every placement of the greedy plan: the runner-ups found by bounding whole receptacles\n";
+    s += "(explain::runner_up) against reading every slot, in the same run\n";
+    s += "     N    M  slots  pairs  explain_all ms  runner-ups ms  every slot ms  every/bounded  agree\n";
+    for r in &rows {
+        let e = &r["explain"];
+        s += &format!(
+            "  {}  {:>14.1}  {:>13.1}  {:>13.1}  {:>12.1}×  {}\n",
+            label(r),
+            f(&e["explain_all_ms"]),
+            f(&e["runner_ups_ms"]),
+            f(&e["runner_ups_every_slot_ms"]),
+            f(&e["every_slot_over_bounded"]),
+            e["agree"].as_bool().unwrap_or(false),
+        );
+    }
     if let Some(r) = v["synthetic"].as_array().and_then(|a| a.first()) {
         s += &format!(
             "  (b: 5% of the objects need a block of two cells; peak memory: {})\n",
             r["peak_rss_measure"].as_str().unwrap_or("")
         );
+    }
+    if v["whole_home"].is_object() {
+        s += &crate::bench_home::render(&v["whole_home"]);
     }
     s
 }

@@ -12,6 +12,8 @@ pub use whereto_core::{
 };
 
 pub mod bench;
+pub mod bench_explain;
+pub mod bench_home;
 pub mod chat;
 pub mod embed;
 pub mod http;

@@ -30,14 +30,63 @@ fn vectors(texts: &[String]) -> Result<(Embeddings, String, Vec<String>), String
         .resolve()
         .map_err(|e| e.to_string())?;
     let (embedder, notices) = build_embedder(&resolved).map_err(|e| e.to_string())?;
-    let kind = crate::embed::vector_kind(embedder.as_ref());
+    let e = vectors_from(embedder.as_ref(), texts)?;
+    Ok((e, embedder.model_id().to_string(), notices))
+}
+
+/// The vectors of `texts` from `embedder`.
+fn vectors_from(embedder: &dyn Embedder, texts: &[String]) -> Result<Embeddings, String> {
+    let kind = crate::embed::vector_kind(embedder);
     let refs: Vec<&str> = texts.iter().map(String::as_str).collect();
     let vs = embedder.embed(&refs).map_err(|e| e.to_string())?;
     let mut e = Embeddings::new(kind);
     for (t, v) in texts.iter().zip(vs) {
         e.insert(t, v);
     }
-    Ok((e, embedder.model_id().to_string(), notices))
+    Ok(e)
+}
+
+/// The scene of a names-only file with the names embedded by `embedder` rather than the
+/// default backend (`whereto bench` plans a whole home with the lexical fallback, the
+/// same on every machine).
+pub fn scene_with_embedder(
+    v: &serde_json::Value,
+    source: &str,
+    embedder: &dyn Embedder,
+) -> Result<Scene, SceneError> {
+    let parsed = names_only::parse(v, source)?;
+    let texts = names_only::texts_needed(&parsed);
+    let e = vectors_from(embedder, &texts).map_err(|why| SceneError::Parse {
+        source_name: source.to_string(),
+        error: format!("no sentence embeddings: {why}"),
+    })?;
+    let model = embedder.model_id().to_string();
+    assemble(&parsed, &e, model, Vec::new(), source, true)
+}
+
+/// The scene of a parsed names-only room from its names' vectors, recording the backend
+/// (`model`) and its notices in the provenance.
+fn assemble(
+    parsed: &names_only::NamesOnly,
+    e: &Embeddings,
+    model: String,
+    notices: Vec<String>,
+    source: &str,
+    housekeep: bool,
+) -> Result<Scene, SceneError> {
+    let derived = names_derived::derive_with(parsed, e, housekeep);
+    let mut file = names_derived::to_scene_file(parsed, &derived, source)?;
+    file.provenance
+        .insert("vectors".into(), serde_json::json!(model));
+    if !notices.is_empty() {
+        file.provenance
+            .insert(VECTORS_NOTICES.into(), serde_json::json!(notices));
+    }
+    let mut scene = from_scene_file(file, source)?;
+    scene.commonsense_from_names = names_derived::scored_by_names(&derived);
+    scene.usage_stated = names_derived::usage_stated(parsed);
+    scene.accessibility_unknown = names_derived::accessibility_unknown(parsed);
+    Ok(scene)
 }
 
 /// What a scene's provenance says the person should know about how it was derived: the
@@ -78,19 +127,7 @@ pub fn scene_with(
             )],
         ),
     };
-    let derived = names_derived::derive_with(&parsed, &e, housekeep);
-    let mut file = names_derived::to_scene_file(&parsed, &derived, source)?;
-    file.provenance
-        .insert("vectors".into(), serde_json::json!(model));
-    if !notices.is_empty() {
-        file.provenance
-            .insert(VECTORS_NOTICES.into(), serde_json::json!(notices));
-    }
-    let mut scene = from_scene_file(file, source)?;
-    scene.commonsense_from_names = names_derived::scored_by_names(&derived);
-    scene.usage_stated = names_derived::usage_stated(&parsed);
-    scene.accessibility_unknown = names_derived::accessibility_unknown(&parsed);
-    Ok(scene)
+    assemble(&parsed, &e, model, notices, source, housekeep)
 }
 
 /// A reference scene by id, or a scene file by path.

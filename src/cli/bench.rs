@@ -12,8 +12,11 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = 10)]
     pub seeds: u64,
     /// Only the synthetic row of N objects (M = N/5; no reference rows).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", conflicts_with = "home")]
     pub only: Option<usize>,
+    /// Only the whole home given as names (1,000 things in 40 receptacles; no other rows).
+    #[arg(long)]
+    pub home: bool,
     /// Print the table as JSON.
     #[arg(long)]
     pub json: bool,
@@ -25,6 +28,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
         quick: args.quick,
         seeds,
         only: args.only,
+        home: args.home,
     });
     if args.json {
         println!("{}", serde_json::to_string_pretty(&v)?);

@@ -19,6 +19,8 @@ pub struct Evaluator {
     pub pos: Vec<[f64; 3]>,
     /// Slot → receptacle.
     pub slot_receptacle: Vec<usize>,
+    /// Per receptacle, the box around its slots' positions (lowest and highest corner).
+    pub receptacle_box: Vec<([f64; 3], [f64; 3])>,
     /// 2 w₃ / (N(N−1)) — the weight of one unordered pair's penalty in R.
     pub pair_coef: f64,
     /// w₃ (the constant part of w₃·f3).
@@ -26,6 +28,23 @@ pub struct Evaluator {
     /// Adjacency (partner, σ) of object i: `adj[adj_off[i]..adj_off[i + 1]]`, ascending.
     adj_off: Vec<usize>,
     adj: Vec<(usize, f64)>,
+}
+
+/// Per receptacle, the box around its slots' positions (an empty receptacle gets an
+/// inverted box, which no bound reads: it has no slots).
+fn receptacle_boxes(scene: &Scene) -> Vec<([f64; 3], [f64; 3])> {
+    let mut boxes = vec![([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]); scene.n_receptacles()];
+    for s in &scene.slots {
+        let (lo, hi) = &mut boxes[s.receptacle];
+        for (k, x) in [s.position.x, s.position.y, s.position.z]
+            .into_iter()
+            .enumerate()
+        {
+            lo[k] = lo[k].min(x);
+            hi[k] = hi[k].max(x);
+        }
+    }
+    boxes
 }
 
 impl Evaluator {
@@ -48,6 +67,7 @@ impl Evaluator {
                 .map(|s| [s.position.x, s.position.y, s.position.z])
                 .collect(),
             slot_receptacle: scene.slots.iter().map(|s| s.receptacle).collect(),
+            receptacle_box: receptacle_boxes(scene),
             pair_coef: 0.0,
             base: 0.0,
             adj_off,
@@ -151,6 +171,35 @@ impl Evaluator {
             }
         }
         g
+    }
+
+    /// A lower bound on what object i's placed partners cost it at any slot of receptacle
+    /// r (so `gain(i, s, slot_of) ≤ unary(i, s) − pair_floor(i, r, slot_of)` for every
+    /// slot s of r): each pair's penalty at the distance from the partner to the nearest
+    /// point of r's box (an attraction) or to its farthest corner (a repulsion), the
+    /// penalty being monotone in the distance.
+    pub fn pair_floor(&self, i: usize, r: usize, slot_of: &[usize]) -> f64 {
+        let (lo, hi) = &self.receptacle_box[r];
+        let mut floor = 0.0;
+        for &(j, sigma) in self.partners(i) {
+            let t = slot_of[j];
+            if t == usize::MAX {
+                continue;
+            }
+            let q = &self.pos[t];
+            let (mut near, mut far) = (0.0, 0.0);
+            for k in 0..3 {
+                let below = lo[k] - q[k];
+                let above = q[k] - hi[k];
+                let out = below.max(above).max(0.0);
+                near += out * out;
+                let wide = (q[k] - lo[k]).abs().max((hi[k] - q[k]).abs());
+                far += wide * wide;
+            }
+            let d = if sigma > 0.0 { near.sqrt() } else { far.sqrt() };
+            floor += self.pair_coef * pair_penalty(sigma, d);
+        }
+        floor
     }
 
     /// R of a complete arrangement (or of the placed part of a partial one).

@@ -12,7 +12,7 @@ mod weights;
 
 pub use evaluator::Evaluator;
 pub use incremental::Incremental;
-pub use score::{Arrangement, Scores, decompose, reward, scores};
+pub use score::{Arrangement, Decomposed, Scores, decompose, reward, scores};
 pub use terms::{NEUTRAL_SPATIAL, habitual_term, pair_penalty, spatial_term};
 pub use weights::{Construct, Weights, WeightsError};
 

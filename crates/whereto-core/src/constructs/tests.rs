@@ -110,3 +110,79 @@ fn pair_penalty_cases() {
     assert!(close(pair_penalty(0.0, 3.0), 0.0));
     assert!(close(pair_penalty(-1.0, 0.0), 1.0));
 }
+
+/// `Evaluator::pair_floor` is what the planners prune by: at every slot of a receptacle,
+/// what an object's placed partners cost it is at least the floor (attractions and
+/// repulsions, partners in the receptacle and outside it, some unplaced).
+#[test]
+fn the_pair_floor_is_below_every_slot_of_its_receptacle() {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let mut checked = 0usize;
+    for id in ["kitchen", "living_room"] {
+        let scene = crate::scene::loaded_reference(id);
+        let e = Evaluator::new(&scene, &Weights::uniform());
+        for _ in 0..30 {
+            // A random placement of each object (feasibility does not matter here), a
+            // fifth of them unplaced.
+            let slot_of: Vec<usize> = (0..scene.n_objects())
+                .map(|i| {
+                    let fits = &scene.fits[i];
+                    if rng.random_range(0..5) == 0 {
+                        usize::MAX
+                    } else {
+                        fits[rng.random_range(0..fits.len())]
+                    }
+                })
+                .collect();
+            for i in 0..scene.n_objects() {
+                for r in 0..scene.n_receptacles() {
+                    let floor = e.pair_floor(i, r, &slot_of);
+                    assert!(floor >= 0.0);
+                    for s in (0..scene.slots.len()).filter(|&s| e.slot_receptacle[s] == r) {
+                        let cost = e.unary(i, s) - e.gain(i, s, &slot_of);
+                        assert!(
+                            cost >= floor - 1e-15,
+                            "{id}: object {i} at slot {s} of receptacle {r}: {cost} < {floor}"
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(checked > 10_000, "{checked}");
+}
+
+/// `Decomposed::scores_after` gives the very numbers `scores` gives for the moved
+/// arrangement (explanations compare with it, one object at a time).
+#[test]
+fn scores_after_a_move_are_the_scores_of_the_moved_arrangement() {
+    for id in ["kitchen", "living_room"] {
+        let scene = crate::scene::loaded_reference(id);
+        let p = crate::planner::Problem::new(
+            &scene,
+            Weights::uniform(),
+            crate::planner::Constraints::default(),
+        )
+        .expect("satisfiable");
+        let x = crate::planner::greedy(&p).arrangement;
+        let base = Decomposed::of(&scene, &x);
+        assert_eq!(base.scores, scores(&scene, &x));
+        let mut checked = 0;
+        for i in 0..scene.n_objects() {
+            for j in 0..scene.n_objects() {
+                // i and j swap slots (i == j: nothing moves).
+                let mut moved = x.clone();
+                moved.swap(i, j);
+                assert_eq!(
+                    base.scores_after(&scene, &moved, &[i, j]),
+                    scores(&scene, &moved),
+                    "{id}: {i} ↔ {j}"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked >= 64);
+    }
+}

@@ -3,8 +3,9 @@
 
 use super::compare::apply;
 use super::evidence::{is_plural, preposition};
+use super::runner_up::{best_by_reward, best_by_reward_every_slot};
 use super::types::{Alternative, ExplainError};
-use crate::constructs::{Weights, pair_penalty, scores};
+use crate::constructs::{Weights, scores};
 use crate::planner::Constraints;
 use crate::scene::Scene;
 
@@ -12,33 +13,6 @@ use crate::scene::Scene;
 pub fn position(scene: &Scene, slot: usize) -> [f64; 3] {
     let p = &scene.slots[slot].position;
     [p.x, p.y, p.z]
-}
-
-/// The change in R (up to a constant) of object `object` at slot `s`, others fixed:
-/// its unary terms plus its full share of the f3 pair penalties.
-fn local_reward(
-    scene: &Scene,
-    w: &[f64; 4],
-    arrangement: &[usize],
-    object: usize,
-    s: usize,
-) -> f64 {
-    let n = scene.n_objects() as f64;
-    let o = &scene.objects[object];
-    let slot = &scene.slots[s];
-    let rec = &scene.receptacles[slot.receptacle];
-    let f1 = o.spatial_term(&slot.position);
-    let f2 = crate::constructs::habitual_term(o.usage, scene.usage_max(), rec.accessibility);
-    let f4 = scene.commonsense_score(object, slot.receptacle);
-    let mut pen = 0.0;
-    if n >= 2.0 {
-        for &(j, sigma) in scene.partners(object) {
-            let d = (slot.position - scene.slots[arrangement[j]].position).norm();
-            pen += pair_penalty(sigma, d);
-        }
-        pen *= 2.0 / (n * (n - 1.0));
-    }
-    (w[0] * f1 + w[1] * f2 + w[3] * f4) / n - w[2] * pen
 }
 
 /// Free slots the object fits, outside receptacle `exclude`, passing `keep`.
@@ -60,25 +34,6 @@ fn free_slots<'a>(
     scene.fits[object].iter().copied().filter(move |s| {
         scene.slots[*s].cells.iter().all(|&c| !taken[c]) && keep(scene.slots[*s].receptacle)
     })
-}
-
-/// The best free slot by R among `candidates` (first on ties).
-fn best_by_reward(
-    scene: &Scene,
-    weights: &Weights,
-    arrangement: &[usize],
-    object: usize,
-    candidates: impl Iterator<Item = usize>,
-) -> Option<usize> {
-    let w = weights.as_array();
-    let mut best: Option<(usize, f64)> = None;
-    for s in candidates {
-        let r = local_reward(scene, &w, arrangement, object, s);
-        if best.is_none_or(|(_, b)| r > b) {
-            best = Some((s, r));
-        }
-    }
-    best.map(|(s, _)| s)
 }
 
 fn alternative_at(scene: &Scene, slot: usize, swap_with: Option<usize>) -> Alternative {
@@ -103,6 +58,23 @@ pub fn best_alternative(
     let keep = move |r: usize| r != current && !constraints.banned(object, r);
     let candidates = free_slots(scene, arrangement, object, keep);
     best_by_reward(scene, weights, arrangement, object, candidates)
+        .map(|s| alternative_at(scene, s, None))
+}
+
+/// [`best_alternative`], reading every slot instead of bounding whole receptacles
+/// (`explain::runner_up`): the same answer, for `whereto bench` to time beside it.
+#[doc(hidden)]
+pub fn best_alternative_every_slot(
+    scene: &Scene,
+    weights: &Weights,
+    arrangement: &[usize],
+    object: usize,
+    constraints: &Constraints,
+) -> Option<Alternative> {
+    let current = scene.slots[arrangement[object]].receptacle;
+    let keep = move |r: usize| r != current && !constraints.banned(object, r);
+    let candidates = free_slots(scene, arrangement, object, keep);
+    best_by_reward_every_slot(scene, weights, arrangement, object, candidates)
         .map(|s| alternative_at(scene, s, None))
 }
 

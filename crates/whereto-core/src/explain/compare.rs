@@ -2,7 +2,7 @@
 //! primary, secondary and trade-off constructs named from them.
 
 use super::types::{AGAINST_RATIO, Alternative, EPS, SECONDARY_RATIO};
-use crate::constructs::{Construct, Weights, scores};
+use crate::constructs::{Construct, Decomposed, Weights};
 use crate::scene::Scene;
 
 /// The numbers of one comparison X vs X'.
@@ -23,12 +23,12 @@ impl Comparison {
     /// No alternative: zero contributions; the primary is the construct with the largest
     /// weighted share of the object's own terms.
     pub(super) fn none(
-        scene: &Scene,
+        base: &Decomposed,
         weights: &Weights,
         arrangement: &[usize],
         object: usize,
     ) -> Self {
-        let terms = crate::constructs::decompose(scene, arrangement)[object];
+        let terms = base.terms[object];
         let w = weights.as_array();
         let weighted = [0, 1, 2, 3].map(|k| w[k] * terms[k]);
         Comparison {
@@ -43,16 +43,19 @@ impl Comparison {
     }
 }
 
-/// Exact comparison of X with X' (the object moved to `alt`, its occupant swapped back).
+/// Exact comparison of X with X' (the object moved to `alt`, its occupant swapped back);
+/// `base` is X decomposed.
 pub(super) fn compare(
     scene: &Scene,
     weights: &Weights,
+    base: &Decomposed,
     arrangement: &[usize],
     object: usize,
     alt: &Alternative,
 ) -> Comparison {
     let moved = apply(arrangement, object, alt);
-    let (fx, fy) = (scores(scene, arrangement).0, scores(scene, &moved).0);
+    let changed: Vec<usize> = std::iter::once(object).chain(alt.swap_with).collect();
+    let (fx, fy) = (base.scores.0, base.scores_after(scene, &moved, &changed).0);
     let w = weights.as_array();
     let contributions = [0, 1, 2, 3].map(|k| w[k] * (fx[k] - fy[k]));
     let margin = contributions.iter().sum();

@@ -17,10 +17,11 @@ mod alternative;
 mod compare;
 mod evidence;
 mod placement;
+mod runner_up;
 pub mod templates;
 mod types;
 
-pub use alternative::{at_place, best_alternative, position};
+pub use alternative::{at_place, best_alternative, best_alternative_every_slot, position};
 pub use compare::argmax;
 pub use evidence::{NEXT_TO_DISTANCE, capitalise, is_plural, preposition, usage_words};
 pub use placement::{check_arrangement, explain_all, explain_placement, explain_versus};

@@ -5,7 +5,7 @@ use super::alternative::{at_place, best_alternative, position, versus_alternativ
 use super::compare::{Comparison, compare};
 use super::evidence::{self, is_plural};
 use super::types::{Alternative, ExplainError, Explanation};
-use crate::constructs::Weights;
+use crate::constructs::{Decomposed, Weights};
 use crate::planner::Constraints;
 use crate::scene::Scene;
 
@@ -37,8 +37,9 @@ pub fn explain_all(
     arrangement: &[usize],
     constraints: &Constraints,
 ) -> Vec<Explanation> {
+    let base = Decomposed::of(scene, arrangement);
     (0..scene.n_objects())
-        .map(|i| explain_placement(scene, weights, arrangement, i, constraints))
+        .map(|i| explain_with(scene, weights, &base, arrangement, i, constraints))
         .collect()
 }
 
@@ -55,13 +56,26 @@ pub fn explain_placement(
     object: usize,
     constraints: &Constraints,
 ) -> Explanation {
+    let base = Decomposed::of(scene, arrangement);
+    explain_with(scene, weights, &base, arrangement, object, constraints)
+}
+
+/// [`explain_placement`] with the arrangement already decomposed.
+fn explain_with(
+    scene: &Scene,
+    weights: &Weights,
+    base: &Decomposed,
+    arrangement: &[usize],
+    object: usize,
+    constraints: &Constraints,
+) -> Explanation {
     let slot = arrangement[object];
     let receptacle = scene.slots[slot].receptacle;
     let pinned = constraints.pinned(object) == Some(receptacle);
     let alternative = best_alternative(scene, weights, arrangement, object, constraints);
     let cmp = match &alternative {
-        Some(alt) => compare(scene, weights, arrangement, object, alt),
-        None => Comparison::none(scene, weights, arrangement, object),
+        Some(alt) => compare(scene, weights, base, arrangement, object, alt),
+        None => Comparison::none(base, weights, arrangement, object),
     };
     let banned = |r: usize| constraints.banned(object, r);
     let words = evidence::placement_text(
@@ -107,7 +121,8 @@ pub fn explain_versus(
     let alt = versus_alternative(scene, weights, arrangement, object, receptacle)?;
     let pinned = constraints.pinned(object) == Some(current);
     let banned = constraints.banned(object, receptacle);
-    let cmp = compare(scene, weights, arrangement, object, &alt);
+    let base = Decomposed::of(scene, arrangement);
+    let cmp = compare(scene, weights, &base, arrangement, object, &alt);
     let words = evidence::versus_text(scene, arrangement, object, &alt, &cmp, pinned, banned);
     Ok(finish(
         scene,

@@ -95,6 +95,26 @@ impl<'p, 'a> Builder<'p, 'a> {
         let better = |g: f64, s: usize, best: &Option<(f64, usize)>| {
             best.is_none_or(|(bg, bs)| g > bg || (g == bg && s < bs))
         };
+        // gain(s) ≤ unary(s) − the least i's placed partners can cost anywhere in s's
+        // receptacle (`Evaluator::pair_floor`): a slot whose bound is below the best gain
+        // found cannot be better. In a names-only room every slot of a receptacle (and of
+        // receptacles named only by where they are) has the same unary term, and only
+        // that floor keeps the scan from pricing every slot's pairs.
+        let mut floors = vec![f64::NAN; p.scene.n_receptacles()];
+        let mut hopeless = |s: usize, best: &Option<(f64, usize)>| {
+            let Some((bg, _)) = *best else {
+                return false;
+            };
+            if !p.pair_floors {
+                return false;
+            }
+            let r = e.slot_receptacle[s];
+            if floors[r].is_nan() {
+                // A margin for rounding: the floor sums the same terms as the gain.
+                floors[r] = e.pair_floor(i, r, &self.slot_of) * (1.0 - 1e-9);
+            }
+            e.unary(i, s) - floors[r] < bg
+        };
         let short = p.shortlist();
         let mut best: Option<(f64, usize)> = None;
         for &s in short.of(i) {
@@ -103,7 +123,7 @@ impl<'p, 'a> Builder<'p, 'a> {
             if best.is_some_and(|(bg, _)| u < bg) {
                 break;
             }
-            if ok(s) {
+            if ok(s) && !hopeless(s, &best) {
                 let g = e.gain(i, s, &self.slot_of);
                 if better(g, s, &best) {
                     best = Some((g, s));
@@ -113,7 +133,7 @@ impl<'p, 'a> Builder<'p, 'a> {
         let decided = best.is_some_and(|(bg, _)| short.cut[i] < bg);
         if !decided && short.cut[i] > f64::NEG_INFINITY {
             for &s in &p.candidates[i] {
-                if ok(s) {
+                if ok(s) && !hopeless(s, &best) {
                     let g = e.gain(i, s, &self.slot_of);
                     if better(g, s, &best) {
                         best = Some((g, s));

@@ -559,20 +559,37 @@ fn best_move(cx: &Ctx, arr: &mut [usize], occupied: &mut Occupancy, i: usize, be
     };
     if cx.prune {
         // Best unary first; gain(t) ≤ unary(t) (pairs only cost): stop when the unary
-        // term alone cannot beat the best change found.
+        // term alone cannot beat the best change found. A slot is also passed over when
+        // its unary term less the least its partners can cost anywhere in its receptacle
+        // cannot beat it: in a names-only room every slot of a receptacle has the same
+        // unary term, and only that floor tells them apart (`Evaluator::pair_floor`).
         let short = p.shortlist();
         let bar = |best: &Best| here + best.0;
+        let mut floors = vec![f64::NAN; p.scene.n_receptacles()];
+        let mut could = |t: usize, best: &Best| {
+            if !p.pair_floors {
+                return true;
+            }
+            let r = p.eval.slot_receptacle[t];
+            if floors[r].is_nan() {
+                // A margin for rounding: the floor sums the same terms as the gain.
+                floors[r] = p.eval.pair_floor(i, r, arr) * (1.0 - 1e-9);
+            }
+            p.eval.unary(i, t) - floors[r] > bar(best)
+        };
         let mut stopped = false;
         for &t in short.of(i) {
             if p.eval.unary(i, t as usize) <= bar(best) {
                 stopped = true;
                 break;
             }
-            consider(t as usize, best);
+            if could(t as usize, best) {
+                consider(t as usize, best);
+            }
         }
         if !stopped && short.cut[i] > bar(best) {
             for &t in &p.candidates[i] {
-                if p.eval.unary(i, t) > bar(best) {
+                if p.eval.unary(i, t) > bar(best) && could(t, best) {
                     consider(t, best);
                 }
             }

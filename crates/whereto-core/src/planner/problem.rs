@@ -82,6 +82,9 @@ pub struct Problem<'a> {
     /// The relaxation bound and its prices (lazily built, redone with more time when a
     /// deadline cut it short; weight-dependent).
     pub(super) relaxation: Arc<Mutex<Option<Arc<Relaxation>>>>,
+    /// Greedy and the polish pass over slots by `Evaluator::pair_floor` (always, except
+    /// for `whereto bench`, which times them without it).
+    pub(crate) pair_floors: bool,
 }
 
 /// Per object the `SHORTLIST` allowed slots with the largest unary term, best first (ties
@@ -217,7 +220,18 @@ impl<'a> Problem<'a> {
             shared,
             shortlist: Arc::new(OnceLock::new()),
             relaxation: Arc::new(Mutex::new(None)),
+            pair_floors: true,
         }
+    }
+
+    /// The same problem with greedy and the polish reading every slot's pairs, as they
+    /// did before they passed over slots by `Evaluator::pair_floor`: the same plans,
+    /// slower (for `whereto bench` to time beside the problem itself).
+    #[doc(hidden)]
+    pub fn without_pair_floors(&self) -> Problem<'a> {
+        let mut p = self.clone();
+        p.pair_floors = false;
+        p
     }
 
     /// The same problem with other weights: the weight-independent tables (what may go
