@@ -15,6 +15,7 @@ mod polish;
 mod problem;
 mod relaxation;
 mod run;
+mod swap_bound;
 pub mod trajectory;
 mod types;
 mod witness;

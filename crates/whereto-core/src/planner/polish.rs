@@ -61,6 +61,8 @@ struct Ctx<'p, 'a> {
     pair_bound: Vec<f64>,
     /// Prune scans with bounds (large problems).
     prune: bool,
+    /// The swap scan's bound (`swap_bound`), in a full polish of a large problem.
+    swaps: Option<super::swap_bound::SwapBound>,
 }
 
 impl Ctx<'_, '_> {
@@ -84,6 +86,8 @@ pub fn polish_with(
             .map(|i| p.eval.pair_coef * p.eval.partners(i).iter().map(|x| x.1.abs()).sum::<f64>())
             .collect(),
         prune: Level::affordable(p) == Level::Light,
+        swaps: (Level::affordable(p) == Level::Light && p.pair_floors)
+            .then(|| super::swap_bound::SwapBound::new(p)),
     };
     let mut occupied = Occupancy::of(p.layout(), p.eval.n_slots, arrangement);
     let before = p.eval.reward(arrangement);
@@ -160,6 +164,7 @@ pub(crate) fn polish_focus(
             .map(|i| p.eval.pair_coef * p.eval.partners(i).iter().map(|x| x.1.abs()).sum::<f64>())
             .collect(),
         prune: Level::affordable(p) == Level::Light,
+        swaps: None,
     };
     let n = arrangement.len();
     let mut occupied = Occupancy::of(p.layout(), p.eval.n_slots, arrangement);
@@ -197,11 +202,7 @@ pub(crate) fn polish_focus(
         if let Some(change) = best.1 {
             apply(p, arrangement, &mut occupied, change);
             moves += 1;
-            let touched = match change {
-                Change::Move(a, _) => [a, a],
-                Change::Swap(a, b) | Change::Pair(a, _, b, _) | Change::Eject(a, _, b, _) => [a, b],
-            };
-            for t in touched {
+            for t in change.objects() {
                 if !std::mem::replace(&mut queued[t], true) {
                     queue.push(t);
                 }
@@ -211,6 +212,16 @@ pub(crate) fn polish_focus(
     PolishStats {
         moves,
         gain: p.eval.reward(arrangement) - before,
+    }
+}
+
+impl Change {
+    /// The objects the change moves (one twice for a single move).
+    fn objects(self) -> [usize; 2] {
+        match self {
+            Change::Move(a, _) => [a, a],
+            Change::Swap(a, b) | Change::Pair(a, _, b, _) | Change::Eject(a, _, b, _) => [a, b],
+        }
     }
 }
 
@@ -340,6 +351,11 @@ fn consider_swap(cx: &Ctx, arr: &mut [usize], i: usize, j: usize, best: &mut Bes
         let e = &p.eval;
         let du = e.unary(i, sj) + e.unary(j, si) - e.unary(i, si) - e.unary(j, sj);
         if du + cx.pair_bound[i] + cx.pair_bound[j] <= best.0 {
+            return;
+        }
+        if let Some(b) = &cx.swaps
+            && b.swap_gain_at_most(p, arr, i, j) <= best.0
+        {
             return;
         }
     }
@@ -528,6 +544,9 @@ fn sweep(
     find: impl Fn(&Ctx, &mut [usize], &mut Occupancy, usize, &mut Best),
 ) -> bool {
     let mut improved = false;
+    if let Some(b) = &cx.swaps {
+        b.clear();
+    }
     for i in 0..arr.len() {
         if cx.past() {
             break;
@@ -536,6 +555,9 @@ fn sweep(
         find(cx, arr, occupied, i, &mut best);
         if let Some(change) = best.1 {
             apply(cx.p, arr, occupied, change);
+            if let Some(b) = &cx.swaps {
+                b.moved(cx.p, &change.objects());
+            }
             *moves += 1;
             improved = true;
         }
