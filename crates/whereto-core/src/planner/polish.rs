@@ -9,8 +9,10 @@
 //! [`crate::constructs::Incremental`]); "free" means no cell of the target is taken by
 //! another object. At scale the move and swap scans are pruned by bounds: a candidate
 //! slot is looked at only while its unary term could still beat the best change found
-//! (the pair terms of an object can change R by at most c·Σ|σ|). The deadline is checked
-//! inside every loop.
+//! (the pair terms of an object can change R by at most c·Σ|σ|), and, where slots tie on
+//! their unary terms (a names-only room), while that term less the least the object's
+//! partners can cost in the slot's receptacle could (`Evaluator::pair_floor`; for swaps,
+//! `swap_bound`). The deadline is checked inside every loop.
 
 use super::occupancy::Occupancy;
 use super::problem::Problem;
