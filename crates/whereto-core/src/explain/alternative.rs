@@ -54,11 +54,14 @@ pub fn best_alternative(
     object: usize,
     constraints: &Constraints,
 ) -> Option<Alternative> {
-    let current = scene.slots[arrangement[object]].receptacle;
-    let keep = move |r: usize| r != current && !constraints.banned(object, r);
-    let candidates = free_slots(scene, arrangement, object, keep);
-    best_by_reward(scene, weights, arrangement, object, candidates)
-        .map(|s| alternative_at(scene, s, None))
+    runner_up(
+        scene,
+        weights,
+        arrangement,
+        object,
+        constraints,
+        best_by_reward,
+    )
 }
 
 /// [`best_alternative`], reading every slot instead of bounding whole receptacles
@@ -71,12 +74,28 @@ pub fn best_alternative_every_slot(
     object: usize,
     constraints: &Constraints,
 ) -> Option<Alternative> {
+    let every = best_by_reward_every_slot;
+    runner_up(scene, weights, arrangement, object, constraints, every)
+}
+
+/// The free, allowed slots of other receptacles, and the best of them by `best`.
+fn runner_up<'a>(
+    scene: &'a Scene,
+    weights: &Weights,
+    arrangement: &'a [usize],
+    object: usize,
+    constraints: &'a Constraints,
+    best: impl FnOnce(&Scene, &Weights, &[usize], usize, Candidates<'a>) -> Option<usize>,
+) -> Option<Alternative> {
     let current = scene.slots[arrangement[object]].receptacle;
     let keep = move |r: usize| r != current && !constraints.banned(object, r);
     let candidates = free_slots(scene, arrangement, object, keep);
-    best_by_reward_every_slot(scene, weights, arrangement, object, candidates)
+    best(scene, weights, arrangement, object, Box::new(candidates))
         .map(|s| alternative_at(scene, s, None))
 }
+
+/// The candidate slots of a runner-up search.
+type Candidates<'a> = Box<dyn Iterator<Item = usize> + 'a>;
 
 /// The best placement of the object in `receptacle`: a free slot, else a swap.
 pub(super) fn versus_alternative(
