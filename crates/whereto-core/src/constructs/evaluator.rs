@@ -1,8 +1,9 @@
 //! The evaluator: precomputed tables for evaluating R inside the planners.
 
-use super::terms::{habitual_term, pair_penalty};
+use super::terms::{Box3, habitual_term, pair_penalty};
 use super::weights::Weights;
 use crate::scene::Scene;
+use nalgebra::Vector3;
 
 /// Precomputed tables for fast, allocation-free evaluation inside the planners.
 ///
@@ -19,8 +20,8 @@ pub struct Evaluator {
     pub pos: Vec<[f64; 3]>,
     /// Slot → receptacle.
     pub slot_receptacle: Vec<usize>,
-    /// Per receptacle, the box around its slots' positions (lowest and highest corner).
-    pub receptacle_box: Vec<([f64; 3], [f64; 3])>,
+    /// Per receptacle, the box around its slots' positions.
+    pub receptacle_box: Vec<Box3>,
     /// 2 w₃ / (N(N−1)) — the weight of one unordered pair's penalty in R.
     pub pair_coef: f64,
     /// w₃ (the constant part of w₃·f3).
@@ -28,23 +29,6 @@ pub struct Evaluator {
     /// Adjacency (partner, σ) of object i: `adj[adj_off[i]..adj_off[i + 1]]`, ascending.
     adj_off: Vec<usize>,
     adj: Vec<(usize, f64)>,
-}
-
-/// Per receptacle, the box around its slots' positions (an empty receptacle gets an
-/// inverted box, which no bound reads: it has no slots).
-fn receptacle_boxes(scene: &Scene) -> Vec<([f64; 3], [f64; 3])> {
-    let mut boxes = vec![([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]); scene.n_receptacles()];
-    for s in &scene.slots {
-        let (lo, hi) = &mut boxes[s.receptacle];
-        for (k, x) in [s.position.x, s.position.y, s.position.z]
-            .into_iter()
-            .enumerate()
-        {
-            lo[k] = lo[k].min(x);
-            hi[k] = hi[k].max(x);
-        }
-    }
-    boxes
 }
 
 impl Evaluator {
@@ -67,7 +51,17 @@ impl Evaluator {
                 .map(|s| [s.position.x, s.position.y, s.position.z])
                 .collect(),
             slot_receptacle: scene.slots.iter().map(|s| s.receptacle).collect(),
-            receptacle_box: receptacle_boxes(scene),
+            receptacle_box: (0..scene.n_receptacles())
+                .map(|r| {
+                    Box3::around(
+                        scene
+                            .slots
+                            .iter()
+                            .filter(|s| s.receptacle == r)
+                            .map(|s| s.position),
+                    )
+                })
+                .collect(),
             pair_coef: 0.0,
             base: 0.0,
             adj_off,
@@ -175,31 +169,19 @@ impl Evaluator {
 
     /// A lower bound on what object i's placed partners cost it at any slot of receptacle
     /// r (so `gain(i, s, slot_of) ≤ unary(i, s) − pair_floor(i, r, slot_of)` for every
-    /// slot s of r): each pair's penalty at the distance from the partner to the nearest
-    /// point of r's box (an attraction) or to its farthest corner (a repulsion), the
-    /// penalty being monotone in the distance.
+    /// slot s of r): each pair's least penalty with the partner where it is and i in r's
+    /// box ([`Box3::least_penalty`]), less a relative margin of 10⁻⁹ for rounding (the
+    /// gain sums the same terms in another order).
     pub fn pair_floor(&self, i: usize, r: usize, slot_of: &[usize]) -> f64 {
-        let (lo, hi) = &self.receptacle_box[r];
+        let b = &self.receptacle_box[r];
         let mut floor = 0.0;
         for &(j, sigma) in self.partners(i) {
             let t = slot_of[j];
-            if t == usize::MAX {
-                continue;
+            if t != usize::MAX {
+                floor += self.pair_coef * b.least_penalty(sigma, &Vector3::from(self.pos[t]));
             }
-            let q = &self.pos[t];
-            let (mut near, mut far) = (0.0, 0.0);
-            for k in 0..3 {
-                let below = lo[k] - q[k];
-                let above = q[k] - hi[k];
-                let out = below.max(above).max(0.0);
-                near += out * out;
-                let wide = (q[k] - lo[k]).abs().max((hi[k] - q[k]).abs());
-                far += wide * wide;
-            }
-            let d = if sigma > 0.0 { near.sqrt() } else { far.sqrt() };
-            floor += self.pair_coef * pair_penalty(sigma, d);
         }
-        floor
+        floor * (1.0 - 1e-9)
     }
 
     /// R of a complete arrangement (or of the placed part of a partial one).
@@ -218,5 +200,29 @@ impl Evaluator {
             }
         }
         r
+    }
+}
+
+/// One object's pair floors ([`Evaluator::pair_floor`]) per receptacle, each computed
+/// the first time it is asked for: greedy's and the polish's scans of one object.
+pub struct Floors {
+    object: usize,
+    floor: Vec<f64>,
+}
+
+impl Floors {
+    pub fn new(object: usize, n_receptacles: usize) -> Floors {
+        Floors {
+            object,
+            floor: vec![f64::NAN; n_receptacles],
+        }
+    }
+
+    /// The object's pair floor in receptacle `r`, with the others at `slot_of`.
+    pub fn get(&mut self, e: &Evaluator, r: usize, slot_of: &[usize]) -> f64 {
+        if self.floor[r].is_nan() {
+            self.floor[r] = e.pair_floor(self.object, r, slot_of);
+        }
+        self.floor[r]
     }
 }

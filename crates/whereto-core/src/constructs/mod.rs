@@ -10,10 +10,10 @@ mod score;
 pub(crate) mod terms;
 mod weights;
 
-pub use evaluator::Evaluator;
+pub use evaluator::{Evaluator, Floors};
 pub use incremental::Incremental;
 pub use score::{Arrangement, Decomposed, Scores, decompose, reward, scores};
-pub use terms::{NEUTRAL_SPATIAL, habitual_term, pair_penalty, spatial_term};
+pub use terms::{Box3, NEUTRAL_SPATIAL, habitual_term, pair_penalty, spatial_term};
 pub use weights::{Construct, Weights, WeightsError};
 
 #[cfg(test)]

@@ -13,7 +13,7 @@
 //! read at all. The answer is the one reading every slot gives, first slot (in the
 //! candidates' order) on ties.
 
-use crate::constructs::{Weights, pair_penalty};
+use crate::constructs::{Box3, Weights, pair_penalty};
 use crate::scene::Scene;
 use nalgebra::Vector3;
 
@@ -26,53 +26,17 @@ pub(super) fn local_reward(
     object: usize,
     s: usize,
 ) -> f64 {
-    let n = scene.n_objects() as f64;
-    let o = &scene.objects[object];
     let slot = &scene.slots[s];
-    let rec = &scene.receptacles[slot.receptacle];
-    let f1 = o.spatial_term(&slot.position);
-    let f2 = crate::constructs::habitual_term(o.usage, scene.usage_max(), rec.accessibility);
-    let f4 = scene.commonsense_score(object, slot.receptacle);
-    let mut pen = 0.0;
-    if n >= 2.0 {
-        for &(j, sigma) in scene.partners(object) {
-            let d = (slot.position - scene.slots[arrangement[j]].position).norm();
-            pen += pair_penalty(sigma, d);
-        }
-        pen *= 2.0 / (n * (n - 1.0));
-    }
-    (w[0] * f1 + w[1] * f2 + w[3] * f4) / n - w[2] * pen
-}
-
-/// An axis-aligned box around some slot positions.
-struct Box3 {
-    lo: Vector3<f64>,
-    hi: Vector3<f64>,
-}
-
-impl Box3 {
-    fn around(points: impl Iterator<Item = Vector3<f64>>) -> Box3 {
-        let mut b = Box3 {
-            lo: Vector3::repeat(f64::INFINITY),
-            hi: Vector3::repeat(f64::NEG_INFINITY),
-        };
-        for p in points {
-            b.lo = b.lo.inf(&p);
-            b.hi = b.hi.sup(&p);
-        }
-        b
-    }
-
-    /// The distance from `q` to the nearest point of the box.
-    fn nearest(&self, q: &Vector3<f64>) -> f64 {
-        let d = (self.lo - q).sup(&(q - self.hi)).sup(&Vector3::zeros());
-        d.norm()
-    }
-
-    /// The distance from `q` to the farthest corner of the box.
-    fn farthest(&self, q: &Vector3<f64>) -> f64 {
-        (q - self.lo).abs().sup(&(self.hi - q).abs()).norm()
-    }
+    let f1 = scene.objects[object].spatial_term(&slot.position);
+    combine(
+        scene,
+        w,
+        arrangement,
+        object,
+        slot.receptacle,
+        f1,
+        |sigma, q| pair_penalty(sigma, (slot.position - q).norm()),
+    )
 }
 
 /// An upper bound on [`local_reward`] over the slots inside `b` of receptacle `r`.
@@ -84,25 +48,38 @@ fn bound(
     r: usize,
     b: &Box3,
 ) -> f64 {
+    let f1 = match &scene.objects[object].spatial_prior {
+        Some(prior) => 1.0 / (1.0 + b.nearest(prior)),
+        None => crate::constructs::NEUTRAL_SPATIAL,
+    };
+    combine(scene, w, arrangement, object, r, f1, |sigma, q| {
+        b.least_penalty(sigma, q)
+    })
+}
+
+/// The object's weighted unary terms in receptacle `r` with f1 = `f1`, less its share of
+/// the pairs, each priced by `penalty(σ, where the partner is)`.
+fn combine(
+    scene: &Scene,
+    w: &[f64; 4],
+    arrangement: &[usize],
+    object: usize,
+    r: usize,
+    f1: f64,
+    penalty: impl Fn(f64, &Vector3<f64>) -> f64,
+) -> f64 {
     let n = scene.n_objects() as f64;
     let o = &scene.objects[object];
-    let f1 = match &o.spatial_prior {
-        Some(prior) => 1.0 / (1.0 + b.nearest(prior)),
-        None => crate::constructs::terms::NEUTRAL_SPATIAL,
-    };
-    let rec = &scene.receptacles[r];
-    let f2 = crate::constructs::habitual_term(o.usage, scene.usage_max(), rec.accessibility);
+    let f2 = crate::constructs::habitual_term(
+        o.usage,
+        scene.usage_max(),
+        scene.receptacles[r].accessibility,
+    );
     let f4 = scene.commonsense_score(object, r);
     let mut pen = 0.0;
     if n >= 2.0 {
         for &(j, sigma) in scene.partners(object) {
-            let q = &scene.slots[arrangement[j]].position;
-            let d = if sigma > 0.0 {
-                b.nearest(q)
-            } else {
-                b.farthest(q)
-            };
-            pen += pair_penalty(sigma, d);
+            pen += penalty(sigma, &scene.slots[arrangement[j]].position);
         }
         pen *= 2.0 / (n * (n - 1.0));
     }

@@ -100,7 +100,7 @@ impl<'p, 'a> Builder<'p, 'a> {
         // found cannot be better. In a names-only room every slot of a receptacle (and of
         // receptacles named only by where they are) has the same unary term, and only
         // that floor keeps the scan from pricing every slot's pairs.
-        let mut floors = vec![f64::NAN; p.scene.n_receptacles()];
+        let mut floors = crate::constructs::Floors::new(i, p.scene.n_receptacles());
         let mut hopeless = |s: usize, best: &Option<(f64, usize)>| {
             let Some((bg, _)) = *best else {
                 return false;
@@ -108,12 +108,7 @@ impl<'p, 'a> Builder<'p, 'a> {
             if !p.pair_floors {
                 return false;
             }
-            let r = e.slot_receptacle[s];
-            if floors[r].is_nan() {
-                // A margin for rounding: the floor sums the same terms as the gain.
-                floors[r] = e.pair_floor(i, r, &self.slot_of) * (1.0 - 1e-9);
-            }
-            e.unary(i, s) - floors[r] < bg
+            e.unary(i, s) - floors.get(e, e.slot_receptacle[s], &self.slot_of) < bg
         };
         let short = p.shortlist();
         let mut best: Option<(f64, usize)> = None;

@@ -589,17 +589,13 @@ fn best_move(cx: &Ctx, arr: &mut [usize], occupied: &mut Occupancy, i: usize, be
         // unary term, and only that floor tells them apart (`Evaluator::pair_floor`).
         let short = p.shortlist();
         let bar = |best: &Best| here + best.0;
-        let mut floors = vec![f64::NAN; p.scene.n_receptacles()];
+        let mut floors = crate::constructs::Floors::new(i, p.scene.n_receptacles());
         let mut could = |t: usize, best: &Best| {
             if !p.pair_floors {
                 return true;
             }
             let r = p.eval.slot_receptacle[t];
-            if floors[r].is_nan() {
-                // A margin for rounding: the floor sums the same terms as the gain.
-                floors[r] = p.eval.pair_floor(i, r, arr) * (1.0 - 1e-9);
-            }
-            p.eval.unary(i, t) - floors[r] > bar(best)
+            p.eval.unary(i, t) - floors.get(&p.eval, r, arr) > bar(best)
         };
         let mut stopped = false;
         for &t in short.of(i) {

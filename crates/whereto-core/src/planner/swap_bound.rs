@@ -79,8 +79,7 @@ impl SwapBound {
         let mut floor = |k: usize, r: usize| {
             let x = &mut c.floor[k * m + r];
             if x.is_nan() {
-                // A margin for rounding: the floor sums the same terms as the gain.
-                *x = e.pair_floor(k, r, arr) * (1.0 - 1e-9);
+                *x = e.pair_floor(k, r, arr);
             }
             *x
         };
