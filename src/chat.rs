@@ -412,6 +412,7 @@ impl ChatDriver {
         let event = Event::Planned {
             arrangement: outcome.plan.arrangement.clone(),
             reward: outcome.plan.reward,
+            settled: outcome.plan.stats.settled,
         };
         out.push(ChatOutput::Planned {
             outcome: Box::new(outcome.clone()),

@@ -104,6 +104,7 @@ impl Chat {
                         Some(Event::Planned {
                             arrangement: p.arrangement,
                             reward: p.reward,
+                            settled: p.stats.settled,
                         })
                     }
                     Effect::Record(ev) => {
@@ -719,6 +720,7 @@ fn a_bad_plan_from_the_driver_is_reported_not_used() {
     let fx = c.handle(Event::Planned {
         arrangement: vec![9999; 3],
         reward: 0.0,
+        settled: None,
     });
     assert!(printed(&fx).contains("unusable"));
     assert_eq!(c.conv.plan().map(<[usize]>::to_vec), before);

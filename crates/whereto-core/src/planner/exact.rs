@@ -144,6 +144,7 @@ pub fn solve_exact_from(p: &Problem, time_limit: Option<Duration>, warm: Option<
         extraction: None,
         nodes: b.nodes,
         polish: None,
+        settled: None,
         bound: bound.is_finite().then_some(bound),
     };
     Plan::new(p, b.best_arrangement, p.order.clone(), stats)

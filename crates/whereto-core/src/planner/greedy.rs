@@ -248,6 +248,7 @@ fn stats_of(evaluated: u64, start: Instant, n: usize) -> PlanStats {
         extraction: None,
         nodes: n as u64,
         polish: None,
+        settled: None,
         bound: None,
     }
 }

@@ -305,6 +305,7 @@ pub fn mcts_from(
         extraction: Some(extraction),
         nodes: s.nodes.len() as u64,
         polish: polished,
+        settled: None,
         bound,
     };
     let order = if extraction == "mean-reward" {

@@ -15,6 +15,7 @@ mod polish;
 mod problem;
 mod relaxation;
 mod run;
+mod settle;
 mod swap_bound;
 pub mod trajectory;
 mod types;
@@ -27,8 +28,9 @@ pub use mcts::{MctsConfig, mcts, mcts_from};
 pub use polish::{Level as PolishLevel, PolishStats, polish, polish_with};
 pub use problem::{Constraints, PlanError, Problem};
 pub use run::{PlanOptions, plan, replan};
+pub use settle::SETTLE_TOLERANCE;
 pub use trajectory::{Step, trajectory};
-pub use types::{Budget, DEFAULT_ITERATIONS, Plan, PlanStats, PlannerKind, Progress};
+pub use types::{Budget, DEFAULT_ITERATIONS, Plan, PlanStats, PlannerKind, Progress, Settled};
 
 #[cfg(test)]
 mod tests;

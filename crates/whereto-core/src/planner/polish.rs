@@ -65,6 +65,9 @@ struct Ctx<'p, 'a> {
     prune: bool,
     /// The swap scan's bound (`swap_bound`), in a full polish of a large problem.
     swaps: Option<super::swap_bound::SwapBound>,
+    /// The least gain a sweep's change must make per object it moves (`EPS`, or a
+    /// replan's threshold for moving things that were already somewhere: `settle`).
+    min_gain: f64,
 }
 
 impl Ctx<'_, '_> {
@@ -81,6 +84,18 @@ pub fn polish_with(
     level: Level,
     deadline: Option<Instant>,
 ) -> PolishStats {
+    polish_at_least(p, arrangement, level, EPS, deadline)
+}
+
+/// Polish with the neighbourhoods of `level`, where a sweep's change is made only when it
+/// gains more than `min_gain` for each object it moves.
+pub(crate) fn polish_at_least(
+    p: &Problem,
+    arrangement: &mut [usize],
+    level: Level,
+    min_gain: f64,
+    deadline: Option<Instant>,
+) -> PolishStats {
     let cx = Ctx {
         p,
         deadline,
@@ -90,6 +105,7 @@ pub fn polish_with(
         prune: Level::affordable(p) == Level::Light,
         swaps: (Level::affordable(p) == Level::Light && p.pair_floors)
             .then(|| super::swap_bound::SwapBound::new(p)),
+        min_gain: min_gain.max(EPS),
     };
     let mut occupied = Occupancy::of(p.layout(), p.eval.n_slots, arrangement);
     let before = p.eval.reward(arrangement);
@@ -167,6 +183,7 @@ pub(crate) fn polish_focus(
             .collect(),
         prune: Level::affordable(p) == Level::Light,
         swaps: None,
+        min_gain: EPS,
     };
     let n = arrangement.len();
     let mut occupied = Occupancy::of(p.layout(), p.eval.n_slots, arrangement);
@@ -553,9 +570,14 @@ fn sweep(
         if cx.past() {
             break;
         }
-        let mut best: Best = (EPS, None);
+        let mut best: Best = (cx.min_gain, None);
         find(cx, arr, occupied, i, &mut best);
-        if let Some(change) = best.1 {
+        // A change that moves two objects must gain the least gain for each.
+        let enough = |c: Change| match c {
+            Change::Move(..) => true,
+            _ => cx.min_gain <= EPS || best.0 > 2.0 * cx.min_gain,
+        };
+        if let Some(change) = best.1.filter(|&c| enough(c)) {
             apply(cx.p, arr, occupied, change);
             if let Some(b) = &cx.swaps {
                 b.moved(cx.p, &change.objects());

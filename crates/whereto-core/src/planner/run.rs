@@ -21,8 +21,11 @@ pub fn plan(problem: &Problem, opts: PlanOptions<'_>) -> Plan {
 }
 
 /// Plan again from a previous arrangement (e.g. after a re-weight, with
-/// [`Problem::with_weights`]): MCTS and the exact solver start from `previous` when it is
-/// feasible, so the plan is never worse than it; greedy ignores it.
+/// [`Problem::with_weights`], or a pin): `previous` is made feasible with as few changes
+/// as possible, MCTS and the exact solver start from it (greedy plans afresh), and the
+/// result is the planner's unless keeping things where they were costs at most
+/// [`super::SETTLE_TOLERANCE`] of R ([`super::settle`]). Never worse than `previous`
+/// when `previous` is feasible.
 pub fn replan(problem: &Problem, opts: PlanOptions<'_>, previous: &[usize]) -> Plan {
     run(problem, opts, Some(previous))
 }
@@ -30,6 +33,8 @@ pub fn replan(problem: &Problem, opts: PlanOptions<'_>, previous: &[usize]) -> P
 fn run(problem: &Problem, opts: PlanOptions<'_>, warm: Option<&[usize]>) -> Plan {
     let start = std::time::Instant::now();
     let deadline = opts.budget.time.map(|t| start + t);
+    let warm = warm.map(|w| super::settle::repair(problem, w));
+    let warm_ref = warm.as_deref();
     let mut plan = match opts.kind {
         PlannerKind::Mcts => {
             let cfg = MctsConfig {
@@ -37,11 +42,14 @@ fn run(problem: &Problem, opts: PlanOptions<'_>, warm: Option<&[usize]>) -> Plan
                 budget: opts.budget,
                 ..MctsConfig::default()
             };
-            mcts_from(problem, &cfg, opts.progress, warm)
+            mcts_from(problem, &cfg, opts.progress, warm_ref)
         }
-        PlannerKind::Exact => solve_exact_from(problem, opts.budget.time, warm),
+        PlannerKind::Exact => solve_exact_from(problem, opts.budget.time, warm_ref),
         PlannerKind::Greedy => greedy_until(problem, deadline),
     };
+    if let Some(stay) = warm {
+        plan = super::settle::settle(problem, plan, stay, deadline);
+    }
     // The bound with what is left of a time budget (it stops at the deadline and is valid
     // wherever it stops), when the planner has none and time is left.
     let left = opts.budget.time.map(|t| start + t.mul_f64(0.9));

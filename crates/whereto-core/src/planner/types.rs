@@ -58,6 +58,17 @@ pub struct Progress {
     pub fraction: f64,
 }
 
+/// What keeping things where they were cost a replan.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settled {
+    /// Objects left in the receptacle they were in (after the repair) that the fresh plan
+    /// would have put in another.
+    pub kept: usize,
+    /// How much higher the fresh plan scored (≤ [`super::SETTLE_TOLERANCE`]; 0 when it scored
+    /// no higher).
+    pub given_up: f64,
+}
+
 /// What a planner ran and how.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanStats {
@@ -76,6 +87,9 @@ pub struct PlanStats {
     /// An upper bound on R over every feasible arrangement, when known (see
     /// [`bound`](super::bound)): the optimum lies in [reward, bound].
     pub bound: Option<f64>,
+    /// For a replan: the things it kept where they were although the fresh plan would
+    /// have moved them (see `planner::settle`); None when it kept the fresh plan.
+    pub settled: Option<Settled>,
 }
 
 impl PlanStats {

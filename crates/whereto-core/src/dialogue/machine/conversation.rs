@@ -163,7 +163,8 @@ impl Conversation {
             Event::Planned {
                 arrangement,
                 reward,
-            } => self.on_planned(s, arrangement, reward),
+                settled,
+            } => self.on_planned(s, arrangement, reward, settled),
             Event::PlanFailed(why) => vec![print(format!("Planning failed: {why}"))],
             Event::Undone(result) => self.on_undone(s, result),
             Event::Learned { words, learned } => self.on_learned(s, learned, &words),
@@ -310,7 +311,13 @@ impl Conversation {
         }
     }
 
-    fn on_planned(&mut self, s: &Situation, arrangement: Vec<usize>, reward: f64) -> Vec<Effect> {
+    fn on_planned(
+        &mut self,
+        s: &Situation,
+        arrangement: Vec<usize>,
+        reward: f64,
+        settled: Option<crate::planner::Settled>,
+    ) -> Vec<Effect> {
         if let Err(e) = explain::check_arrangement(s.scene(), &arrangement) {
             return vec![print(format!(
                 "The planner's answer is unusable ({e}); the plan is unchanged."
@@ -320,7 +327,24 @@ impl Conversation {
         let previous_reward = self.reward.replace(reward);
         let text = match (previous, previous_reward) {
             (Some(prev), Some(r0)) => {
-                let diff = self.diff(s, &prev);
+                let mut diff = self.diff(s, &prev);
+                if let Some(k) = settled.filter(|k| k.kept > 0) {
+                    let other = if diff.starts_with("Nothing") {
+                        ""
+                    } else {
+                        " other"
+                    };
+                    let (n, verb) = match k.kept {
+                        1 => (format!("1{other} thing"), "stays"),
+                        n => (format!("{n}{other} things"), "stay"),
+                    };
+                    diff.push_str(&format!(
+                        " {n} {verb} where {}: moving {} would gain less than {} in R.",
+                        if k.kept == 1 { "it was" } else { "they were" },
+                        if k.kept == 1 { "it" } else { "them" },
+                        crate::planner::SETTLE_TOLERANCE
+                    ));
+                }
                 self.last_diff = Some(diff.clone());
                 format!("{diff} (R {} → {})", fmt_r(r0), fmt_r(reward))
             }

@@ -15,6 +15,9 @@ pub enum Event {
     Planned {
         arrangement: Vec<usize>,
         reward: f64,
+        /// What the replan kept where it was although a fresh plan would have moved it
+        /// ([`crate::planner::Settled`]).
+        settled: Option<crate::planner::Settled>,
     },
     /// The planner failed.
     PlanFailed(String),
