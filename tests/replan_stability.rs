@@ -103,6 +103,12 @@ fn a_pin_moves_the_pinned_thing_and_little_else() {
         if let Some(s) = again.stats.settled {
             assert!(s.given_up <= SETTLE_TOLERANCE + 1e-12, "{s:?}");
         }
+        // Scripts see what the replan kept in the plan's `planner` block.
+        let j = whereto::report::planner_json(&again.stats);
+        assert_eq!(
+            j["settled"]["kept"].as_u64(),
+            again.stats.settled.map(|s| s.kept as u64)
+        );
     }
 }
 
