@@ -143,3 +143,61 @@ fn a_worthwhile_change_is_still_made() {
     assert!(again.reward >= fresh.reward - SETTLE_TOLERANCE - 1e-12);
     assert!(again.reward > p2.eval.reward(&first.arrangement) + SETTLE_TOLERANCE);
 }
+
+#[test]
+fn a_replan_that_moves_many_things_lists_a_dozen_and_what_changed_lists_all() {
+    use whereto::dialogue::{Conversation, Effect, Event};
+    use whereto::profile::Preferences;
+    use whereto::situation::Situation;
+    let scene = room();
+    let p = Problem::new(&scene, Weights::uniform(), Constraints::default()).expect("ok");
+    let first = plan(&p, opts(PlannerKind::Mcts));
+    let w = Weights::new([0.0, 0.0, 1.0, 0.0]).expect("valid weights");
+    let second = plan(&p.with_weights(w), opts(PlannerKind::Mcts));
+    let (a, b) = (
+        receptacles(&scene, &first.arrangement),
+        receptacles(&scene, &second.arrangement),
+    );
+    let moved = (0..a.len()).filter(|&i| a[i] != b[i]).count();
+    assert!(moved > 12, "the test needs a big change, got {moved} moves");
+    let (mut s, _) = Situation::new(
+        std::sync::Arc::new(scene.clone()),
+        Preferences::new(Weights::uniform()),
+    )
+    .expect("applies");
+    let mut conv = Conversation::new(false);
+    let text = |fx: Vec<Effect>| {
+        fx.into_iter()
+            .filter_map(|e| match e {
+                Effect::Print(t) => Some(t),
+                _ => None,
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    for x in [&first, &second] {
+        let said = text(conv.handle(
+            &mut s,
+            Event::Planned {
+                arrangement: x.arrangement.clone(),
+                reward: x.reward,
+                settled: None,
+            },
+        ));
+        if std::ptr::eq(x, &second) {
+            assert!(
+                said.starts_with(&format!("{moved} objects moved: ")),
+                "{said}"
+            );
+            assert!(
+                said.contains(&format!("; and {} more (say 'what changed'", moved - 12)),
+                "{said}"
+            );
+            // Twelve moves and "(R a → b)".
+            assert_eq!(said.matches(" → ").count(), 12 + 1, "{said}");
+        }
+    }
+    let all = text(conv.handle(&mut s, Event::Line("what changed".into())));
+    assert_eq!(all.matches(" → ").count(), moved, "{all}");
+    assert!(!all.contains("more (say"), "{all}");
+}

@@ -24,7 +24,7 @@ pub fn plan(problem: &Problem, opts: PlanOptions<'_>) -> Plan {
 /// [`Problem::with_weights`], or a pin): `previous` is made feasible with as few changes
 /// as possible, MCTS and the exact solver start from it (greedy plans afresh), and the
 /// result is the planner's unless keeping things where they were costs at most
-/// [`super::SETTLE_TOLERANCE`] of R ([`super::settle`]). Never worse than `previous`
+/// [`super::SETTLE_TOLERANCE`] of R (`planner::settle`). Never worse than `previous`
 /// when `previous` is feasible.
 pub fn replan(problem: &Problem, opts: PlanOptions<'_>, previous: &[usize]) -> Plan {
     run(problem, opts, Some(previous))

@@ -7,6 +7,10 @@ use super::format::{at_place, fmt_num, fmt_r, weights_line};
 use crate::explain::{self, ExplainError};
 use crate::situation::Situation;
 
+/// How many moves a replan's message lists before it says how many more there are (the
+/// whole list is what "what changed" answers).
+const MOVES_LISTED: usize = 12;
+
 impl Conversation {
     pub(super) fn why_here(&mut self, s: &Situation, object: usize) -> Vec<Effect> {
         let Some(plan) = self.plan.as_deref() else {
@@ -63,8 +67,9 @@ impl Conversation {
         }
     }
 
-    /// "3 objects moved: electric kettle: countertop → kitchen island (you pinned it); …"
-    pub(super) fn diff(&self, s: &Situation, prev: &[usize]) -> String {
+    /// "3 objects moved: electric kettle: countertop → kitchen island (you pinned it); …",
+    /// every move listed when `all`, else the first [`MOVES_LISTED`] and how many more.
+    pub(super) fn diff(&self, s: &Situation, prev: &[usize], all: bool) -> String {
         let Some(now) = self.plan.as_deref() else {
             return "Nothing moved.".into();
         };
@@ -93,7 +98,12 @@ impl Conversation {
         match moved.len() {
             0 => "Nothing moved.".into(),
             1 => format!("1 object moved: {}.", moved[0]),
-            k => format!("{k} objects moved: {}.", moved.join("; ")),
+            k if all || k <= MOVES_LISTED => format!("{k} objects moved: {}.", moved.join("; ")),
+            k => format!(
+                "{k} objects moved: {}; and {} more (say 'what changed' for every one).",
+                moved[..MOVES_LISTED].join("; "),
+                k - MOVES_LISTED
+            ),
         }
     }
 

@@ -327,7 +327,8 @@ impl Conversation {
         let previous_reward = self.reward.replace(reward);
         let text = match (previous, previous_reward) {
             (Some(prev), Some(r0)) => {
-                let mut diff = self.diff(s, &prev);
+                let mut diff = self.diff(s, &prev, false);
+                let mut full = self.diff(s, &prev, true);
                 if let Some(k) = settled.filter(|k| k.kept > 0) {
                     let other = if diff.starts_with("Nothing") {
                         ""
@@ -338,14 +339,16 @@ impl Conversation {
                         1 => (format!("1{other} thing"), "stays"),
                         n => (format!("{n}{other} things"), "stay"),
                     };
-                    diff.push_str(&format!(
+                    let kept = format!(
                         " {n} {verb} where {}: moving {} would gain less than {} in R.",
                         if k.kept == 1 { "it was" } else { "they were" },
                         if k.kept == 1 { "it" } else { "them" },
                         crate::planner::SETTLE_TOLERANCE
-                    ));
+                    );
+                    diff.push_str(&kept);
+                    full.push_str(&kept);
                 }
-                self.last_diff = Some(diff.clone());
+                self.last_diff = Some(full);
                 format!("{diff} (R {} → {})", fmt_r(r0), fmt_r(reward))
             }
             _ => self.summary(s, reward),
