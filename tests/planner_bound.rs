@@ -168,3 +168,41 @@ fn a_replan_starts_from_the_previous_plan() {
         .check_arrangement(&again.arrangement)
         .expect("feasible");
 }
+
+#[test]
+fn the_bound_holds_where_slots_tie() {
+    // A names-only room: every slot of a receptacle scores the same alone, so the
+    // relaxation's auction meets ties (40 slots, more than the 24 it watches per object).
+    for objects in [
+        vec!["red mug", "blue mug", "wool scarf"],
+        vec!["tea towel", "apples", "oven glove"],
+        vec!["red sock", "black sock", "book"],
+    ] {
+        let v = serde_json::json!({
+            "id": "ties",
+            "receptacles": [{"name": "kitchen drawer", "capacity": 10},
+                            {"name": "top shelf", "capacity": 10},
+                            {"name": "wardrobe", "capacity": 10},
+                            {"name": "storage box", "capacity": 10}],
+            "objects": objects,
+        });
+        let scene =
+            whereto::scenes::scene_with_embedder(&v, "ties.json", &whereto::embed::LexicalEmbedder)
+                .expect("derives");
+        for w in [[0.25; 4], [0.1, 0.1, 0.7, 0.1]] {
+            let p = Problem::new(&scene, Weights::new(w).expect("ok"), Constraints::default())
+                .expect("satisfiable");
+            let opt = brute_force(&p);
+            let r = relax(&p, None).expect("no deadline, a bound");
+            assert!(
+                r.bound >= opt - 1e-12,
+                "{objects:?} {w:?}: bound {} vs optimum {opt}",
+                r.bound
+            );
+            if let Some(a) = &r.assignment {
+                assert!(p.is_feasible(a));
+                assert!(p.eval.reward(a) <= opt + 1e-12);
+            }
+        }
+    }
+}
