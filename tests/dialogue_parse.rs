@@ -353,6 +353,16 @@ fn refuses_what_it_does_not_understand() {
         ("why?", "which object"),
         ("convenience, grouping", "more or less"),
         ("\u{1b}[31m", ""),
+        // A group no name, tag or kind tells: a rule the parser cannot read, not a
+        // re-weight ("keep" and "all" are weight words too).
+        (
+            "keep all the electronics on the countertop",
+            "which things 'electronics' are",
+        ),
+        (
+            "put all the gadgets in the drawers",
+            "which things 'gadgets' are",
+        ),
     ];
     for (text, must_mention) in refusals {
         match parse(text, &s) {

@@ -241,6 +241,16 @@ fn part_objects(
         Found::One(o) if !quantified || members.is_empty() => Ok(vec![o]),
         _ if !members.is_empty() => Ok(members),
         Found::One(o) => Ok(vec![o]),
+        // "All the electronics": no name, tag or WordNet kind says which things they are.
+        Found::No(e) if quantified => Err(NotUnderstood {
+            reason: format!(
+                "I can't tell which things '{}' are: no name, tag or kind in this room says so; name them, e.g. 'the {} and the {}'",
+                naming_words(part).join(" "),
+                e.suggestions.first().map_or("kettle", String::as_str),
+                e.suggestions.get(1).map_or("toaster", String::as_str),
+            ),
+            suggestions: e.suggestions,
+        }),
         Found::Either(_) => Err(refuse_with(
             format!(
                 "I'm not sure which objects '{}' means; name them, e.g. 'the apples and the bananas'",

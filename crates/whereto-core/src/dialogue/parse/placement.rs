@@ -469,6 +469,17 @@ fn rule(cx: &Context, x: &[&str], y: &[&str], kind: Rule) -> Option<Reading> {
     let grouped = matches!(kind, Rule::Pin | Rule::Ban);
     let group = if grouped { group_of(cx, said) } else { None };
     let a_group = matches!(group, Some(Group::Objects(_) | Group::TooLong(_)));
+    // "Keep all the electronics on the tv stand" where no object's words or kind are
+    // "electronics": a rule about things it cannot tell, not a re-weight ("keep" and "all"
+    // are weight words too). Said so when the place is one of the room's.
+    if let Some(Group::Refuse(e)) = &group
+        && matches!(
+            super::spans::place_of(cx, content(y).as_slice()),
+            Found::One(_)
+        )
+    {
+        return Some(Reading::Refuse(e.clone()));
+    }
     if !a_group && matches!(object_of(cx, &x), Found::No(_)) {
         let all: Vec<&str> = x.iter().chain(y).copied().collect();
         let mut used = vec![false; all.len()];
