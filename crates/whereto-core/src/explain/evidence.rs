@@ -177,8 +177,41 @@ pub fn is_plural(o: &crate::scene::Object) -> bool {
     let name = o.name.to_lowercase();
     let head = name.split(" of ").next().unwrap_or(&name);
     let last = head.split_whitespace().last().unwrap_or("");
-    last.ends_with('s') && !(last.ends_with("ss") || last.ends_with("us") || last.ends_with("is"))
+    last.ends_with('s')
+        && !(last.ends_with("ss") || last.ends_with("us") || last.ends_with("is"))
+        && (PLURAL_ONLY.contains(&last)
+            || !crate::learn::wordnet::wordnet().is_own_lemma_ending_in_s(last))
 }
+
+/// Nouns that end in s, have no singular, and take "they" ("the scissors are"): WordNet
+/// has them as lemmas like "atlas", so only a list tells them apart.
+const PLURAL_ONLY: &[&str] = &[
+    "scissors",
+    "pliers",
+    "tongs",
+    "tweezers",
+    "shears",
+    "binoculars",
+    "trousers",
+    "shorts",
+    "jeans",
+    "pants",
+    "pyjamas",
+    "pajamas",
+    "leggings",
+    "tights",
+    "overalls",
+    "dungarees",
+    "glasses",
+    "spectacles",
+    "goggles",
+    "sunglasses",
+    "headphones",
+    "earphones",
+    "clothes",
+    "oats",
+    "scales",
+];
 
 /// "Surface cleaner bottle" from "surface cleaner bottle".
 pub fn capitalise(s: &str) -> String {
@@ -580,5 +613,43 @@ fn commonsense_evidence(cx: &Ctx<'_>) -> String {
         cx.fill_commonsense("evidence.commonsense.expected", &[cx.here], &[])
     } else {
         cx.fill_commonsense("evidence.commonsense.more_usual", &[cx.here, cx.alt], &[])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::is_plural;
+
+    #[test]
+    fn plural_by_the_words_and_by_wordnet() {
+        let scene = crate::scene::reference("kitchen")
+            .expect("a reference scene")
+            .expect("valid");
+        let named = |name: &str| {
+            let mut o = scene.objects[0].clone();
+            o.name = name.to_string();
+            o.tags.clear();
+            o
+        };
+        for (name, plural) in [
+            ("apples", true),
+            ("reusable shopping bags", true),
+            ("bag of potatoes", false),
+            ("legos", true),
+            // Nouns whose s is their own (WordNet has no singular of them).
+            ("atlas", false),
+            ("world atlas", false),
+            ("lens", false),
+            ("canvas", false),
+            // Plural with no singular: they take "they" all the same.
+            ("scissors", true),
+            ("kitchen scissors", true),
+            ("pliers", true),
+            ("jeans", true),
+            ("glass", false),
+            ("cactus", false),
+        ] {
+            assert_eq!(is_plural(&named(name)), plural, "{name}");
+        }
     }
 }

@@ -66,6 +66,19 @@ pub struct Features {
     norm: f64,
 }
 
+/// WordNet's rules for the singular of a regular plural (suffix, replacement), in the
+/// order they are tried.
+const PLURAL_RULES: [(&str, &str); 8] = [
+    ("ses", "s"),
+    ("xes", "x"),
+    ("zes", "z"),
+    ("ches", "ch"),
+    ("shes", "sh"),
+    ("men", "man"),
+    ("ies", "y"),
+    ("s", ""),
+];
+
 /// The table, read once.
 pub fn wordnet() -> &'static WordNet {
     static W: OnceLock<WordNet> = OnceLock::new();
@@ -155,6 +168,20 @@ impl WordNet {
         })
     }
 
+    /// Whether `word` is a noun of the table as written whose plural-looking end is its
+    /// own ("atlas", "canvas", "lens"): no singular of it by WordNet's rules is a noun.
+    /// False for "apples" ("apple" is one) and for words the table does not have.
+    pub fn is_own_lemma_ending_in_s(&self, word: &str) -> bool {
+        let word = word.to_lowercase();
+        word.ends_with('s')
+            && self.lemmas.contains_key(&word)
+            && !self.plurals.contains_key(&word)
+            && !PLURAL_RULES.iter().any(|(suffix, with)| {
+                word.strip_suffix(suffix)
+                    .is_some_and(|stem| self.lemmas.contains_key(&format!("{stem}{with}")))
+            })
+    }
+
     /// `find` of the word as written, else of its singular by WordNet's rules.
     fn singular<T>(&self, word: &str, find: impl Fn(&str) -> Option<T>) -> Option<T> {
         if let Some(x) = find(word) {
@@ -163,17 +190,7 @@ impl WordNet {
         if let Some(x) = self.plurals.get(word).and_then(|l| find(l)) {
             return Some(x);
         }
-        const RULES: [(&str, &str); 8] = [
-            ("ses", "s"),
-            ("xes", "x"),
-            ("zes", "z"),
-            ("ches", "ch"),
-            ("shes", "sh"),
-            ("men", "man"),
-            ("ies", "y"),
-            ("s", ""),
-        ];
-        RULES.iter().find_map(|(suffix, with)| {
+        PLURAL_RULES.iter().find_map(|(suffix, with)| {
             let stem = word.strip_suffix(suffix)?;
             find(&format!("{stem}{with}"))
         })
