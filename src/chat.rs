@@ -412,7 +412,7 @@ impl ChatDriver {
         let event = Event::Planned {
             arrangement: outcome.plan.arrangement.clone(),
             reward: outcome.plan.reward,
-            settled: outcome.plan.stats.settled,
+            settled: outcome.plan.stats.settled.clone(),
         };
         out.push(ChatOutput::Planned {
             outcome: Box::new(outcome.clone()),

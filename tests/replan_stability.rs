@@ -100,14 +100,14 @@ fn a_pin_moves_the_pinned_thing_and_little_else() {
             again.reward,
             fresh.reward
         );
-        if let Some(s) = again.stats.settled {
+        if let Some(s) = &again.stats.settled {
             assert!(s.given_up <= SETTLE_TOLERANCE + 1e-12, "{s:?}");
         }
         // Scripts see what the replan kept in the plan's `planner` block.
         let j = whereto::report::planner_json(&again.stats);
         assert_eq!(
             j["settled"]["kept"].as_u64(),
-            again.stats.settled.map(|s| s.kept as u64)
+            again.stats.settled.as_ref().map(|s| s.kept as u64)
         );
     }
 }
@@ -200,4 +200,75 @@ fn a_replan_that_moves_many_things_lists_a_dozen_and_what_changed_lists_all() {
     let all = text(conv.handle(&mut s, Event::Line("what changed".into())));
     assert_eq!(all.matches(" → ").count(), moved, "{all}");
     assert!(!all.contains("more (say"), "{all}");
+}
+
+#[test]
+fn the_chat_names_what_a_replan_kept() {
+    use whereto::dialogue::{Conversation, Effect, Event};
+    use whereto::planner::Settled;
+    use whereto::profile::Preferences;
+    use whereto::situation::Situation;
+    let scene = room();
+    let p = Problem::new(&scene, Weights::uniform(), Constraints::default()).expect("ok");
+    let first = plan(&p, opts(PlannerKind::Greedy));
+    let (mut s, _) = Situation::new(
+        std::sync::Arc::new(scene.clone()),
+        Preferences::new(Weights::uniform()),
+    )
+    .expect("applies");
+    let mut conv = Conversation::new(false);
+    let here = scene.slots[first.arrangement[0]].receptacle;
+    let there = (here + 1) % scene.n_receptacles();
+    let said = |conv: &mut Conversation, s: &mut Situation, settled| {
+        conv.handle(
+            s,
+            Event::Planned {
+                arrangement: first.arrangement.clone(),
+                reward: first.reward,
+                settled,
+            },
+        )
+        .into_iter()
+        .filter_map(|e| match e {
+            Effect::Print(t) => Some(t),
+            _ => None,
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+    };
+    said(&mut conv, &mut s, None);
+    let one = said(
+        &mut conv,
+        &mut s,
+        Some(Settled {
+            kept: 1,
+            kept_objects: vec![(0, there)],
+            given_up: 1e-5,
+        }),
+    );
+    let expected = format!(
+        "Nothing moved. The {} stays {} the {}: ",
+        scene.objects[0].name,
+        if one.contains(" stays in the ") {
+            "in"
+        } else {
+            "on"
+        },
+        scene.receptacles[here].name
+    );
+    assert!(one.starts_with(&expected), "{one}");
+    assert!(one.contains(&scene.receptacles[there].name), "{one}");
+    let many = said(
+        &mut conv,
+        &mut s,
+        Some(Settled {
+            kept: 5,
+            kept_objects: (0..5).map(|o| (o, there)).collect(),
+            given_up: 1e-5,
+        }),
+    );
+    assert!(
+        many.starts_with("Nothing moved. 5 things stay where they were: moving them would add less than 0.0005 to R."),
+        "{many}"
+    );
 }

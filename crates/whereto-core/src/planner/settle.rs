@@ -64,11 +64,12 @@ pub(crate) fn settle(
     let per_object = SETTLE_TOLERANCE / p.n().max(1) as f64;
     polish_at_least(p, &mut stable, Level::Light, per_object, deadline);
     let rec = |x: &[usize], i: usize| p.scene.slots[x[i]].receptacle;
-    let kept = (0..p.n())
+    let kept_objects: Vec<(usize, usize)> = (0..p.n())
         .filter(|&i| {
             rec(&stable, i) == rec(&start, i) && rec(&fresh.arrangement, i) != rec(&start, i)
         })
-        .count();
+        .map(|i| (i, rec(&fresh.arrangement, i)))
+        .collect();
     if stable == fresh.arrangement {
         return fresh;
     }
@@ -78,7 +79,8 @@ pub(crate) fn settle(
     }
     let mut plan = candidate;
     plan.stats.settled = Some(Settled {
-        kept,
+        kept: kept_objects.len(),
+        kept_objects,
         given_up: (fresh.reward - plan.reward).max(0.0),
     });
     plan

@@ -59,11 +59,13 @@ pub struct Progress {
 }
 
 /// What keeping things where they were cost a replan.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Settled {
     /// Objects left in the receptacle they were in (after the repair) that the fresh plan
     /// would have put in another.
     pub kept: usize,
+    /// Those objects, each with the receptacle the fresh plan had for it.
+    pub kept_objects: Vec<(usize, usize)>,
     /// How much higher the fresh plan scored (≤ [`super::SETTLE_TOLERANCE`]; 0 when it scored
     /// no higher).
     pub given_up: f64,

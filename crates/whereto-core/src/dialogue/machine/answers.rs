@@ -107,6 +107,51 @@ impl Conversation {
         }
     }
 
+    /// What a replan kept where it was although planning afresh would have moved it
+    /// (`planner::settle`): each thing by name when there are at most three ("The lego
+    /// set stays in the sideboard: in the toy box it would add less than 0.0005 to R."),
+    /// else how many.
+    pub(super) fn kept_note(
+        &self,
+        s: &Situation,
+        k: &crate::planner::Settled,
+        nothing_moved: bool,
+    ) -> String {
+        let scene = s.scene();
+        let tol = crate::planner::SETTLE_TOLERANCE;
+        let now = self.plan.as_deref().unwrap_or(&[]);
+        let named = k.kept_objects.len() <= 3
+            && k.kept_objects.iter().all(|&(o, r)| {
+                o < now.len() && now[o] < scene.slots.len() && r < scene.n_receptacles()
+            });
+        if !named {
+            let other = if nothing_moved { "" } else { " other" };
+            return match k.kept {
+                1 => format!(
+                    "1{other} thing stays where it was: moving it would add less than {tol} to R."
+                ),
+                n => format!(
+                    "{n}{other} things stay where they were: moving them would add less than {tol} to R."
+                ),
+            };
+        }
+        k.kept_objects
+            .iter()
+            .map(|&(o, r)| {
+                let plural = explain::is_plural(&scene.objects[o]);
+                format!(
+                    "The {} {} {}: {} {} would add less than {tol} to R.",
+                    scene.objects[o].name,
+                    if plural { "stay" } else { "stays" },
+                    at_place(scene, scene.slots[now[o]].receptacle),
+                    at_place(scene, r),
+                    if plural { "they" } else { "it" },
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+
     /// Why object `i` is now where it is rather than in `from`.
     fn move_reason(&self, s: &Situation, now: &[usize], i: usize, from: usize) -> String {
         let c = s.constraints();

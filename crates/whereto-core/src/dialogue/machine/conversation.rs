@@ -330,22 +330,10 @@ impl Conversation {
                 let mut diff = self.diff(s, &prev, false);
                 let mut full = self.diff(s, &prev, true);
                 if let Some(k) = settled.filter(|k| k.kept > 0) {
-                    let other = if diff.starts_with("Nothing") {
-                        ""
-                    } else {
-                        " other"
-                    };
-                    let (n, verb) = match k.kept {
-                        1 => (format!("1{other} thing"), "stays"),
-                        n => (format!("{n}{other} things"), "stay"),
-                    };
-                    let kept = format!(
-                        " {n} {verb} where {}: moving {} would gain less than {} in R.",
-                        if k.kept == 1 { "it was" } else { "they were" },
-                        if k.kept == 1 { "it" } else { "them" },
-                        crate::planner::SETTLE_TOLERANCE
-                    );
+                    let kept = self.kept_note(s, &k, diff.starts_with("Nothing"));
+                    diff.push(' ');
                     diff.push_str(&kept);
+                    full.push(' ');
                     full.push_str(&kept);
                 }
                 self.last_diff = Some(full);
