@@ -48,7 +48,7 @@ pub fn similarity(
     let refs: Vec<&str> = texts.iter().map(String::as_str).collect();
     let vectors = match store {
         Some(store) => CachedEmbedder::new(embedder.as_ref(), store).embed(&refs),
-        None => embedder.embed(&refs),
+        None => crate::vectors_kept::embed(embedder.as_ref(), &refs),
     }
     .map_err(|e| e.to_string())?;
     // Unit vectors once, then dot products over each table's upper triangle: at

@@ -28,3 +28,4 @@ pub mod session;
 pub mod store;
 pub mod svg;
 pub mod tui;
+pub mod vectors_kept;

@@ -30,15 +30,25 @@ fn vectors(texts: &[String]) -> Result<(Embeddings, String, Vec<String>), String
         .resolve()
         .map_err(|e| e.to_string())?;
     let (embedder, notices) = build_embedder(&resolved).map_err(|e| e.to_string())?;
-    let e = vectors_from(embedder.as_ref(), texts)?;
+    let e = vectors_from(embedder.as_ref(), texts, true)?;
     Ok((e, embedder.model_id().to_string(), notices))
 }
 
-/// The vectors of `texts` from `embedder`.
-fn vectors_from(embedder: &dyn Embedder, texts: &[String]) -> Result<Embeddings, String> {
+/// The vectors of `texts` from `embedder` (`kept`: read from and written to the vectors
+/// kept in the database, [`crate::vectors_kept`]).
+fn vectors_from(
+    embedder: &dyn Embedder,
+    texts: &[String],
+    kept: bool,
+) -> Result<Embeddings, String> {
     let kind = crate::embed::vector_kind(embedder);
     let refs: Vec<&str> = texts.iter().map(String::as_str).collect();
-    let vs = embedder.embed(&refs).map_err(|e| e.to_string())?;
+    let vs = if kept {
+        crate::vectors_kept::embed(embedder, &refs)
+    } else {
+        embedder.embed(&refs)
+    }
+    .map_err(|e| e.to_string())?;
     let mut e = Embeddings::new(kind);
     for (t, v) in texts.iter().zip(vs) {
         e.insert(t, v);
@@ -56,7 +66,7 @@ pub fn scene_with_embedder(
 ) -> Result<Scene, SceneError> {
     let parsed = names_only::parse(v, source)?;
     let texts = names_only::texts_needed(&parsed);
-    let e = vectors_from(embedder, &texts).map_err(|why| SceneError::Parse {
+    let e = vectors_from(embedder, &texts, false).map_err(|why| SceneError::Parse {
         source_name: source.to_string(),
         error: format!("no sentence embeddings: {why}"),
     })?;

@@ -121,6 +121,7 @@ fn run(cli: &Cli) -> anyhow::Result<()> {
         None => Store::default_path()?,
     };
     start_logging(cli, &db);
+    whereto::vectors_kept::keep_in(&db);
     let Some(command) = &cli.command else {
         if tui::on_terminal() {
             return tui::run(&tui::TuiArgs::default(), &db);

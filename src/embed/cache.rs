@@ -5,9 +5,9 @@
 
 use super::embedder::Embedder;
 use super::error::EmbedError;
-use std::cell::Cell;
 use std::collections::HashMap;
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Mutex, OnceLock};
 
 /// Where vectors are kept. Implementations treat their own failures as misses (a cache
 /// can cost a recomputation, never an error) and must not return a vector of the wrong
@@ -62,6 +62,15 @@ impl EmbedCache for MemoryEmbedCache {
     }
 }
 
+/// The process's own cache of the local model's vectors: a command that derives a
+/// names-only room and then learns from a demonstration of it embeds the same names
+/// twice, and a chat or the TUI replans many times. Keyed by the model's id, which the
+/// model's files determine, so a reinstalled model is never answered with old vectors.
+pub fn process_memo() -> &'static MemoryEmbedCache {
+    static MEMO: OnceLock<MemoryEmbedCache> = OnceLock::new();
+    MEMO.get_or_init(MemoryEmbedCache::new)
+}
+
 /// How many texts were answered from the cache and how many computed.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct CacheStats {
@@ -74,8 +83,8 @@ pub struct CacheStats {
 pub struct CachedEmbedder<E, C> {
     inner: E,
     cache: C,
-    hits: Cell<usize>,
-    computed: Cell<usize>,
+    hits: AtomicUsize,
+    computed: AtomicUsize,
 }
 
 impl<E: Embedder, C: EmbedCache> CachedEmbedder<E, C> {
@@ -83,16 +92,16 @@ impl<E: Embedder, C: EmbedCache> CachedEmbedder<E, C> {
         CachedEmbedder {
             inner,
             cache,
-            hits: Cell::new(0),
-            computed: Cell::new(0),
+            hits: AtomicUsize::new(0),
+            computed: AtomicUsize::new(0),
         }
     }
 
     /// Totals since construction.
     pub fn stats(&self) -> CacheStats {
         CacheStats {
-            hits: self.hits.get(),
-            computed: self.computed.get(),
+            hits: self.hits.load(Ordering::Relaxed),
+            computed: self.computed.load(Ordering::Relaxed),
         }
     }
 
@@ -120,8 +129,10 @@ impl<E: Embedder, C: EmbedCache> Embedder for CachedEmbedder<E, C> {
                 missing.push(t);
             }
         }
-        self.hits
-            .set(self.hits.get() + out.iter().filter(|s| s.is_some()).count());
+        self.hits.fetch_add(
+            out.iter().filter(|s| s.is_some()).count(),
+            Ordering::Relaxed,
+        );
         if !missing.is_empty() {
             let fresh = self.inner.embed(&missing)?;
             if fresh.len() != missing.len() {
@@ -131,7 +142,7 @@ impl<E: Embedder, C: EmbedCache> Embedder for CachedEmbedder<E, C> {
                     missing.len()
                 )));
             }
-            self.computed.set(self.computed.get() + missing.len());
+            self.computed.fetch_add(missing.len(), Ordering::Relaxed);
             let entries: Vec<(&str, &[f32])> = missing
                 .iter()
                 .copied()

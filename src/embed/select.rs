@@ -6,6 +6,7 @@
 //! server settings (base URL, `OPENAI_API_KEY`, timeouts, retries) are the chat
 //! client's, resolved the same way.
 
+use super::cache::{CachedEmbedder, process_memo};
 use super::embedder::Embedder;
 use super::error::EmbedError;
 use super::lexical::{LexicalEmbedder, fallback_notice};
@@ -224,7 +225,8 @@ pub fn build_embedder(
                 )),
             };
             match loaded {
-                Ok(m) => Box::new(m),
+                // In front of the model, the process's memo of what it already embedded.
+                Ok(m) => Box::new(CachedEmbedder::new(m, process_memo())),
                 Err(e) if resolved.explicit => return Err(e),
                 Err(e) => {
                     let reason = match (&e, &resolved.model_dir) {

@@ -12,7 +12,7 @@ use super::names_only::{
     receptacle_tags,
 };
 use super::validate::MAX_SLOTS;
-use crate::dialogue::semantic::Embeddings;
+use crate::dialogue::semantic::{Embeddings, cosine};
 use serde_json::{Value, json};
 
 /// Affinity σ of two objects from the cosine of their names: below 0.35 nothing, above
@@ -85,14 +85,18 @@ pub fn derive_with(n: &NamesOnly, e: &Embeddings, housekeep: bool) -> Derived {
     let objects: Vec<&str> = n.objects.iter().map(|o| o.name.as_str()).collect();
     let heads: Vec<String> = n.objects.iter().map(|o| head_noun(&o.name)).collect();
     let kin = crate::learn::wordnet::Kinship::of(&objects);
+    // Each name's vector looked up once: a whole home has half a million pairs.
+    let name_vectors: Vec<Option<&[f32]>> = objects.iter().map(|o| e.get(o)).collect();
+    let head_vectors: Vec<Option<&[f32]>> = heads.iter().map(|h| e.get(h)).collect();
+    let cos = |v: &[Option<&[f32]>], i: usize, j: usize| Some(cosine(v[i]?, v[j]?));
     let mut affinities = Vec::new();
     for i in 0..objects.len() {
         for j in i + 1..objects.len() {
             // The names' cosines, each raised to their kinship in WordNet where that is
             // higher; the reason names the kinship where it decided.
-            let full = e.similarity(objects[i], objects[j]);
+            let full = cos(&name_vectors, i, j);
             let k = kin.get(i, j).map(|k| k as f32);
-            let h = e.similarity(&heads[i], &heads[j]).unwrap_or(0.0);
+            let h = cos(&head_vectors, i, j).unwrap_or(0.0);
             let raised = match (full, k) {
                 (Some(c), Some(k)) => with_kinship(c, k),
                 (Some(c), None) => c,
@@ -125,18 +129,20 @@ pub fn derive_with(n: &NamesOnly, e: &Embeddings, housekeep: bool) -> Derived {
     let hk = crate::learn::housekeep::table();
     let receptacle_names: Vec<&str> = n.receptacles.iter().map(|r| r.name.as_str()).collect();
     let groups = super::place_names::PlaceGroups::of(&receptacle_names);
+    let receptacle_vectors: Vec<Option<&[f32]>> =
+        n.receptacles.iter().map(|r| e.get(&r.name)).collect();
     let commonsense = n
         .objects
         .iter()
-        .map(|o| {
-            let mut cos: Vec<f32> = n
-                .receptacles
-                .iter()
-                .map(|r| e.similarity(&o.name, &r.name).unwrap_or(0.0))
+        .zip(&name_vectors)
+        .map(|(o, &ov)| {
+            let to = |r: usize| Some(cosine(ov?, receptacle_vectors[r]?));
+            let mut cos: Vec<f32> = (0..n.receptacles.len())
+                .map(|r| to(r).unwrap_or(0.0))
                 .collect();
             // Receptacles named by where they are do not differ in what they hold.
             groups.pool(&mut cos);
-            let have_vectors = e.similarity(&o.name, &n.receptacles[0].name).is_some();
+            let have_vectors = to(0).is_some();
             let from_names = commonsense_from_cosines(&cos);
             let category = if housekeep {
                 hk.category_of(&o.name)
