@@ -7,8 +7,9 @@
 //! accumulated incrementally from [`crate::constructs::Evaluator::gain`].
 //!
 //! At scale (N·S > 2,000) an iteration stays cheap and useful: the search starts from
-//! the best of the relaxation's assignment ([`super::bound`]), a warm start (a replan's
-//! previous plan) and the problem's feasible arrangement, polished; a rollout's greedy
+//! the better of the relaxation's assignment ([`super::bound`]) and a warm start (a
+//! replan's previous plan), each polished (the problem's feasible arrangement only when
+//! there is neither); a rollout's greedy
 //! choice is the incumbent's slot when it is free — so a rollout evaluates the tree's
 //! decisions in the context of the best completion known — and otherwise the best of
 //! the object's shortlist by look-ahead gain minus the relaxation's slot price (so
@@ -163,7 +164,13 @@ pub fn mcts_from(
                 seeds.push(a.clone());
             }
         }
-        seeds.push(p.feasible().to_vec());
+        // The problem's feasible arrangement is a start of no quality, there for when
+        // nothing else is: polishing it costs seconds at this size, and it ended below
+        // the relaxation's assignment polished (0.892165 against 0.892295 on the whole
+        // home of `whereto bench` with the local model).
+        if seeds.is_empty() {
+            seeds.push(p.feasible().to_vec());
+        }
     } else {
         // Small problems: the bound costs next to nothing (its prices are not used).
         bound = p.relaxation(at(0.05)).map(|r| r.bound);

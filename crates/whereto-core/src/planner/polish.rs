@@ -182,12 +182,15 @@ pub(crate) fn polish_focus(
             .map(|i| p.eval.pair_coef * p.eval.partners(i).iter().map(|x| x.1.abs()).sum::<f64>())
             .collect(),
         prune: Level::affordable(p) == Level::Light,
-        swaps: None,
+        swaps: (Level::affordable(p) == Level::Light && p.pair_floors)
+            .then(|| super::swap_bound::SwapBound::new(p)),
         min_gain: EPS,
     };
     let n = arrangement.len();
     let mut occupied = Occupancy::of(p.layout(), p.eval.n_slots, arrangement);
-    let before = p.eval.reward(arrangement);
+    // The gain is the sum of the changes' own prices, each exact to rounding: R twice
+    // would cost more than the polish itself at scale, where it runs every iteration.
+    let mut gain = 0.0;
     let mut queued = vec![false; n];
     let mut queue = Vec::with_capacity(focus.len());
     for i in focus {
@@ -220,6 +223,10 @@ pub(crate) fn polish_focus(
         }
         if let Some(change) = best.1 {
             apply(p, arrangement, &mut occupied, change);
+            if let Some(b) = &cx.swaps {
+                b.moved(p, &change.objects());
+            }
+            gain += best.0;
             moves += 1;
             for t in change.objects() {
                 if !std::mem::replace(&mut queued[t], true) {
@@ -228,10 +235,7 @@ pub(crate) fn polish_focus(
             }
         }
     }
-    PolishStats {
-        moves,
-        gain: p.eval.reward(arrangement) - before,
-    }
+    PolishStats { moves, gain }
 }
 
 impl Change {
@@ -343,19 +347,31 @@ fn ejections(
     }
 }
 
-fn swap_delta(p: &Problem, arr: &mut [usize], i: usize, j: usize) -> f64 {
+fn swap_delta(cx: &Ctx, arr: &mut [usize], i: usize, j: usize) -> f64 {
+    let p = cx.p;
     let (si, sj) = (arr[i], arr[j]);
+    // What i and j add to R where they are: at scale from the gains the swap bound keeps
+    // (each counts the pair of i and j, so it is added back once).
+    let old = match &cx.swaps {
+        Some(b) => b.here(p, arr, i) + b.here(p, arr, j) + p.eval.pair(i, si, j, sj),
+        None => {
+            arr[i] = UNPLACED;
+            arr[j] = UNPLACED;
+            let old_i = p.eval.gain(i, si, arr);
+            arr[i] = si;
+            let old_j = p.eval.gain(j, sj, arr);
+            arr[j] = sj;
+            old_i + old_j
+        }
+    };
     arr[i] = UNPLACED;
     arr[j] = UNPLACED;
-    let old_i = p.eval.gain(i, si, arr);
     let new_i = p.eval.gain(i, sj, arr);
-    arr[i] = si;
-    let old_j = p.eval.gain(j, sj, arr);
     arr[i] = sj;
     let new_j = p.eval.gain(j, si, arr);
     arr[i] = si;
     arr[j] = sj;
-    (new_i + new_j) - (old_i + old_j)
+    (new_i + new_j) - old
 }
 
 /// If swapping objects i and j is allowed and beats `best`, make it the best (with the
@@ -378,7 +394,7 @@ fn consider_swap(cx: &Ctx, arr: &mut [usize], i: usize, j: usize, best: &mut Bes
             return;
         }
     }
-    let d = swap_delta(p, arr, i, j);
+    let d = swap_delta(cx, arr, i, j);
     if d > best.0 {
         *best = (d, Some(Change::Swap(i, j)));
     }
@@ -669,3 +685,7 @@ fn apply(p: &Problem, arr: &mut [usize], occupied: &mut Occupancy, change: Chang
         }
     }
 }
+
+#[cfg(test)]
+#[path = "polish_tests.rs"]
+mod tests;

@@ -62,20 +62,24 @@ impl SwapBound {
         }
     }
 
+    /// Object k's gain where it is in `arr` (every object placed), cached: what the swap's
+    /// price takes away too (`polish::swap_delta`).
+    pub fn here(&self, p: &Problem, arr: &[usize], k: usize) -> f64 {
+        let mut c = self.cache.borrow_mut();
+        if c.here[k].is_nan() {
+            c.here[k] = p.eval.gain(k, arr[k], arr);
+        }
+        c.here[k]
+    }
+
     /// An upper bound on `swap_delta(p, arr, i, j)` (a margin for rounding included).
     pub fn swap_gain_at_most(&self, p: &Problem, arr: &[usize], i: usize, j: usize) -> f64 {
         let e = &p.eval;
         let (si, sj) = (arr[i], arr[j]);
         let (ri, rj) = (e.slot_receptacle[si], e.slot_receptacle[sj]);
+        let (here_i, here_j) = (self.here(p, arr, i), self.here(p, arr, j));
         let mut c = self.cache.borrow_mut();
         let m = c.m;
-        let mut here = |k: usize| {
-            if c.here[k].is_nan() {
-                c.here[k] = e.gain(k, arr[k], arr);
-            }
-            c.here[k]
-        };
-        let (here_i, here_j) = (here(i), here(j));
         let mut floor = |k: usize, r: usize| {
             let x = &mut c.floor[k * m + r];
             if x.is_nan() {
