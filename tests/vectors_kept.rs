@@ -31,6 +31,22 @@ impl Respond for ByBytes {
     }
 }
 
+/// A local embeddings server that answers every input ([`ByBytes`]).
+fn embeddings_server() -> (tokio::runtime::Runtime, MockServer) {
+    let rt = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .unwrap();
+    let server = rt.block_on(MockServer::start());
+    rt.block_on(
+        Mock::given(method("POST"))
+            .and(path("/v1/embeddings"))
+            .respond_with(ByBytes)
+            .mount(&server),
+    );
+    (rt, server)
+}
+
 fn scene(dir: &Path) -> std::path::PathBuf {
     let file = dir.join("laundry.json");
     let text = json!({
@@ -65,17 +81,7 @@ fn asked(rt: &tokio::runtime::Runtime, server: &MockServer) -> usize {
 
 #[test]
 fn a_second_scene_load_reads_the_kept_vectors_and_no_database_is_created_for_it() {
-    let rt = tokio::runtime::Builder::new_current_thread()
-        .enable_all()
-        .build()
-        .unwrap();
-    let server = rt.block_on(MockServer::start());
-    rt.block_on(
-        Mock::given(method("POST"))
-            .and(path("/v1/embeddings"))
-            .respond_with(ByBytes)
-            .mount(&server),
-    );
+    let (rt, server) = embeddings_server();
     let home = tempfile::tempdir().unwrap();
     let file = scene(home.path());
     let db = home.path().join("whereto.db");
@@ -120,17 +126,7 @@ fn a_second_scene_load_reads_the_kept_vectors_and_no_database_is_created_for_it(
 
 #[test]
 fn a_damaged_database_is_left_as_it_was_and_the_scene_still_loads() {
-    let rt = tokio::runtime::Builder::new_current_thread()
-        .enable_all()
-        .build()
-        .unwrap();
-    let server = rt.block_on(MockServer::start());
-    rt.block_on(
-        Mock::given(method("POST"))
-            .and(path("/v1/embeddings"))
-            .respond_with(ByBytes)
-            .mount(&server),
-    );
+    let (_rt, server) = embeddings_server();
     let home = tempfile::tempdir().unwrap();
     let file = scene(home.path());
     let db = home.path().join("whereto.db");

@@ -354,24 +354,28 @@ fn swap_delta(cx: &Ctx, arr: &mut [usize], i: usize, j: usize) -> f64 {
     // (each counts the pair of i and j, so it is added back once).
     let old = match &cx.swaps {
         Some(b) => b.here(p, arr, i) + b.here(p, arr, j) + p.eval.pair(i, si, j, sj),
-        None => {
-            arr[i] = UNPLACED;
-            arr[j] = UNPLACED;
-            let old_i = p.eval.gain(i, si, arr);
-            arr[i] = si;
-            let old_j = p.eval.gain(j, sj, arr);
-            arr[j] = sj;
-            old_i + old_j
-        }
+        None => two_gains(p, arr, (i, si), (j, sj)),
     };
+    two_gains(p, arr, (i, sj), (j, si)) - old
+}
+
+/// What objects i and j add to R at slots tᵢ and tⱼ, everything else where it is in
+/// `arr` (which is left as it was): i's gain with neither placed, then j's with i at tᵢ.
+fn two_gains(
+    p: &Problem,
+    arr: &mut [usize],
+    (i, ti): (usize, usize),
+    (j, tj): (usize, usize),
+) -> f64 {
+    let (si, sj) = (arr[i], arr[j]);
     arr[i] = UNPLACED;
     arr[j] = UNPLACED;
-    let new_i = p.eval.gain(i, sj, arr);
-    arr[i] = sj;
-    let new_j = p.eval.gain(j, si, arr);
+    let gi = p.eval.gain(i, ti, arr);
+    arr[i] = ti;
+    let gj = p.eval.gain(j, tj, arr);
     arr[i] = si;
     arr[j] = sj;
-    (new_i + new_j) - old
+    gi + gj
 }
 
 /// If swapping objects i and j is allowed and beats `best`, make it the best (with the
