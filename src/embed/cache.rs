@@ -28,15 +28,25 @@ impl<C: EmbedCache + ?Sized> EmbedCache for &C {
     }
 }
 
-/// An in-memory [`EmbedCache`].
+/// An in-memory [`EmbedCache`], holding at most `limit` vectors when it has one (past it
+/// new vectors are not kept: a miss costs a recomputation, never memory without end).
 #[derive(Debug, Default)]
 pub struct MemoryEmbedCache {
     entries: Mutex<HashMap<(String, String), Vec<f32>>>,
+    limit: Option<usize>,
 }
 
 impl MemoryEmbedCache {
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// A cache that keeps at most `limit` vectors.
+    pub fn bounded(limit: usize) -> Self {
+        MemoryEmbedCache {
+            entries: Mutex::default(),
+            limit: Some(limit),
+        }
     }
     pub fn len(&self) -> usize {
         self.entries.lock().unwrap_or_else(|p| p.into_inner()).len()
@@ -57,6 +67,9 @@ impl EmbedCache for MemoryEmbedCache {
     fn put_many(&self, model: &str, entries: &[(&str, &[f32])]) {
         let mut m = self.entries.lock().unwrap_or_else(|p| p.into_inner());
         for (t, v) in entries {
+            if self.limit.is_some_and(|l| m.len() >= l) {
+                break;
+            }
             m.insert((model.to_string(), t.to_string()), v.to_vec());
         }
     }
@@ -66,10 +79,15 @@ impl EmbedCache for MemoryEmbedCache {
 /// names-only room and then learns from a demonstration of it embeds the same names
 /// twice, and a chat or the TUI replans many times. Keyed by the model's id, which the
 /// model's files determine, so a reinstalled model is never answered with old vectors.
+/// At most [`PROCESS_MEMO_LIMIT`] vectors (a whole home of a thousand names needs about
+/// 1,100; a long chat adds one a line).
 pub fn process_memo() -> &'static MemoryEmbedCache {
     static MEMO: OnceLock<MemoryEmbedCache> = OnceLock::new();
-    MEMO.get_or_init(MemoryEmbedCache::new)
+    MEMO.get_or_init(|| MemoryEmbedCache::bounded(PROCESS_MEMO_LIMIT))
 }
+
+/// The most vectors [`process_memo`] keeps: about 31 MB of 384-dimensional ones.
+pub const PROCESS_MEMO_LIMIT: usize = 20_000;
 
 /// How many texts were answered from the cache and how many computed.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -175,6 +193,25 @@ impl<E: Embedder, C: EmbedCache> Embedder for CachedEmbedder<E, C> {
 mod tests {
     use super::*;
     use crate::embed::LexicalEmbedder;
+
+    #[test]
+    fn a_bounded_cache_keeps_no_more_than_its_limit_and_still_answers() {
+        let cache = MemoryEmbedCache::bounded(2);
+        let e = CachedEmbedder::new(LexicalEmbedder, &cache);
+        let first = e.embed(&["kettle", "mug", "tea towel"]).unwrap();
+        assert_eq!(cache.len(), 2);
+        // The one not kept is computed again, to the same vector.
+        let again = e.embed(&["kettle", "mug", "tea towel"]).unwrap();
+        assert_eq!(first, again);
+        assert_eq!(
+            e.stats(),
+            CacheStats {
+                hits: 2,
+                computed: 4
+            }
+        );
+        assert_eq!(cache.len(), 2);
+    }
 
     #[test]
     fn second_call_computes_nothing() {
