@@ -6,8 +6,11 @@ use anyhow::{Result, bail};
 use clap::Args;
 use std::io::{IsTerminal, Write};
 use std::path::Path;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use whereto::chat::{ChatDriver, ChatOutput};
 use whereto::dialogue::IntentModel;
+use whereto::planner::Progress;
 
 #[derive(Args, Debug)]
 pub struct ChatArgs {
@@ -43,9 +46,16 @@ pub fn run(args: &ChatArgs, db: &Path) -> Result<()> {
     };
     let embedder = super::common::embedder(&mut session, &args.embed, &args.llm)?;
     let mut driver = ChatDriver::new(session, store, llm)?.with_embedder(embedder);
+    // A plan of a whole home takes a while: on a terminal its progress is shown on
+    // stderr, as `plan` shows it, and wiped before the answer is printed.
+    let shown = Arc::new(AtomicBool::new(false));
+    if std::io::stderr().is_terminal() {
+        driver.set_progress(Some(progress_sink(Arc::clone(&shown))));
+    }
     let interactive = std::io::stdin().is_terminal();
     let mut stdout = std::io::stdout().lock();
     let first = driver.start();
+    wipe_progress(&shown);
     if print_outputs(&mut stdout, first)? {
         return Ok(());
     }
@@ -66,11 +76,35 @@ pub fn run(args: &ChatArgs, db: &Path) -> Result<()> {
             writeln!(stdout, "› {}", whereto::text::sanitize(line.trim()))?;
         }
         let outputs = driver.handle_line(&line);
+        wipe_progress(&shown);
         if print_outputs(&mut stdout, outputs)? {
             break;
         }
     }
     Ok(())
+}
+
+/// Progress of a plan that has run half a second, every 2% (on stderr); `shown` says a
+/// line is standing there.
+fn progress_sink(shown: Arc<AtomicBool>) -> Box<dyn FnMut(Progress) + Send> {
+    let mut last = 0.0;
+    Box::new(move |p: Progress| {
+        if p.fraction < last {
+            last = 0.0; // a new plan
+        }
+        if p.elapsed.as_millis() >= 500 && p.fraction - last >= 0.02 {
+            last = p.fraction;
+            eprint!("\r{}", super::plan::progress_line(&p));
+            shown.store(true, Ordering::Relaxed);
+        }
+    })
+}
+
+/// Clear the progress line, if one is standing, so that the answer starts on a clean line.
+fn wipe_progress(shown: &AtomicBool) {
+    if shown.swap(false, Ordering::Relaxed) {
+        eprint!("\r\x1b[2K");
+    }
 }
 
 /// Print driver outputs; returns true on quit.

@@ -66,12 +66,7 @@ pub fn plan_with_progress(session: &Session) -> Result<PlanOutcome> {
     let mut cb = |p: Progress| {
         if show && p.elapsed.as_millis() >= 500 && p.fraction - last >= 0.02 {
             last = p.fraction;
-            eprint!(
-                "\rplanning… {:>3.0}%  {} iterations  best R {:.4}",
-                p.fraction * 100.0,
-                p.iterations,
-                p.best_reward
-            );
+            eprint!("\r{}", progress_line(&p));
         }
     };
     let outcome = session.plan(Some(&mut cb))?;
@@ -79,6 +74,16 @@ pub fn plan_with_progress(session: &Session) -> Result<PlanOutcome> {
         eprintln!();
     }
     Ok(outcome)
+}
+
+/// The line that shows a plan's progress (`plan` and `chat` on a terminal).
+pub fn progress_line(p: &Progress) -> String {
+    format!(
+        "planning… {:>3.0}%  {} iterations  best R {:.4}",
+        p.fraction * 100.0,
+        p.iterations,
+        p.best_reward
+    )
 }
 
 /// The human-readable plan.
