@@ -30,7 +30,7 @@ pub fn planner_json(stats: &PlanStats) -> Value {
     }
     if let Some(s) = &stats.settled {
         // A replan that kept things where they were (`planner::settle`).
-        v["settled"] = json!({"kept": s.kept, "given_up": s.given_up,
+        v["settled"] = json!({"kept": s.kept(), "given_up": s.given_up,
                               "tolerance": crate::planner::SETTLE_TOLERANCE});
     }
     v

@@ -107,7 +107,7 @@ fn a_pin_moves_the_pinned_thing_and_little_else() {
         let j = whereto::report::planner_json(&again.stats);
         assert_eq!(
             j["settled"]["kept"].as_u64(),
-            again.stats.settled.as_ref().map(|s| s.kept as u64)
+            again.stats.settled.as_ref().map(|s| s.kept() as u64)
         );
     }
 }
@@ -241,7 +241,6 @@ fn the_chat_names_what_a_replan_kept() {
         &mut conv,
         &mut s,
         Some(Settled {
-            kept: 1,
             kept_objects: vec![(0, there)],
             given_up: 1e-5,
         }),
@@ -262,7 +261,6 @@ fn the_chat_names_what_a_replan_kept() {
         &mut conv,
         &mut s,
         Some(Settled {
-            kept: 5,
             kept_objects: (0..5).map(|o| (o, there)).collect(),
             given_up: 1e-5,
         }),

@@ -84,17 +84,11 @@ pub fn run(args: &ChatArgs, db: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Progress of a plan that has run half a second, every 2% (on stderr); `shown` says a
-/// line is standing there.
+/// Every plan's progress, as `plan` shows it (on stderr); `shown` says a line is standing.
 fn progress_sink(shown: Arc<AtomicBool>) -> Box<dyn FnMut(Progress) + Send> {
-    let mut last = 0.0;
+    let mut line = super::plan::ProgressLine::default();
     Box::new(move |p: Progress| {
-        if p.fraction < last {
-            last = 0.0; // a new plan
-        }
-        if p.elapsed.as_millis() >= 500 && p.fraction - last >= 0.02 {
-            last = p.fraction;
-            eprint!("\r{}", super::plan::progress_line(&p));
+        if line.show(&p) {
             shown.store(true, Ordering::Relaxed);
         }
     })

@@ -62,28 +62,50 @@ pub fn run(args: &PlanArgs, db: &Path) -> Result<()> {
 /// Plan, showing progress on stderr for runs longer than a moment when it is a terminal.
 pub fn plan_with_progress(session: &Session) -> Result<PlanOutcome> {
     let show = std::io::stderr().is_terminal();
-    let mut last = 0.0;
+    let mut line = ProgressLine::default();
     let mut cb = |p: Progress| {
-        if show && p.elapsed.as_millis() >= 500 && p.fraction - last >= 0.02 {
-            last = p.fraction;
-            eprint!("\r{}", progress_line(&p));
+        if show {
+            line.show(&p);
         }
     };
     let outcome = session.plan(Some(&mut cb))?;
-    if show && last > 0.0 {
+    if line.shown() {
         eprintln!();
     }
     Ok(outcome)
 }
 
-/// The line that shows a plan's progress (`plan` and `chat` on a terminal).
-pub fn progress_line(p: &Progress) -> String {
-    format!(
-        "planning… {:>3.0}%  {} iterations  best R {:.4}",
-        p.fraction * 100.0,
-        p.iterations,
-        p.best_reward
-    )
+/// A plan's progress on stderr (`plan` and `chat` on a terminal): once it has run half a
+/// second, every 2%.
+#[derive(Debug, Default)]
+pub struct ProgressLine {
+    last: f64,
+}
+
+impl ProgressLine {
+    /// Show `p` when it is due; returns whether it was shown. A fraction below the last
+    /// one shown is a new plan's.
+    pub fn show(&mut self, p: &Progress) -> bool {
+        if p.fraction < self.last {
+            self.last = 0.0;
+        }
+        if p.elapsed.as_millis() < 500 || p.fraction - self.last < 0.02 {
+            return false;
+        }
+        self.last = p.fraction;
+        eprint!(
+            "\rplanning… {:>3.0}%  {} iterations  best R {:.4}",
+            p.fraction * 100.0,
+            p.iterations,
+            p.best_reward
+        );
+        true
+    }
+
+    /// Whether a line is standing (shown since the last plan started).
+    pub fn shown(&self) -> bool {
+        self.last > 0.0
+    }
 }
 
 /// The human-readable plan.

@@ -30,7 +30,7 @@ pub mod tokenizer;
 mod unicode_tables;
 mod vector;
 
-pub use cache::{CacheStats, CachedEmbedder, EmbedCache, MemoryEmbedCache, process_memo};
+pub use cache::{CacheStats, CachedEmbedder, EmbedCache, MemoryEmbedCache};
 pub use embedder::{Embedder, vector_kind};
 pub use error::EmbedError;
 pub use lexical::LexicalEmbedder;

@@ -70,7 +70,24 @@ struct Ctx<'p, 'a> {
     min_gain: f64,
 }
 
-impl Ctx<'_, '_> {
+impl<'p, 'a> Ctx<'p, 'a> {
+    /// The context of a polish of `p`: bounds and pruning for large problems.
+    fn new(p: &'p Problem<'a>, deadline: Option<Instant>, min_gain: f64) -> Ctx<'p, 'a> {
+        let large = Level::affordable(p) == Level::Light;
+        Ctx {
+            p,
+            deadline,
+            pair_bound: (0..p.n())
+                .map(|i| {
+                    p.eval.pair_coef * p.eval.partners(i).iter().map(|x| x.1.abs()).sum::<f64>()
+                })
+                .collect(),
+            prune: large,
+            swaps: (large && p.pair_floors).then(|| super::swap_bound::SwapBound::new(p)),
+            min_gain: min_gain.max(EPS),
+        }
+    }
+
     fn past(&self) -> bool {
         self.deadline.is_some_and(|d| Instant::now() >= d)
     }
@@ -96,17 +113,7 @@ pub(crate) fn polish_at_least(
     min_gain: f64,
     deadline: Option<Instant>,
 ) -> PolishStats {
-    let cx = Ctx {
-        p,
-        deadline,
-        pair_bound: (0..p.n())
-            .map(|i| p.eval.pair_coef * p.eval.partners(i).iter().map(|x| x.1.abs()).sum::<f64>())
-            .collect(),
-        prune: Level::affordable(p) == Level::Light,
-        swaps: (Level::affordable(p) == Level::Light && p.pair_floors)
-            .then(|| super::swap_bound::SwapBound::new(p)),
-        min_gain: min_gain.max(EPS),
-    };
+    let cx = Ctx::new(p, deadline, min_gain);
     let mut occupied = Occupancy::of(p.layout(), p.eval.n_slots, arrangement);
     let before = p.eval.reward(arrangement);
     let mut moves = 0u32;
@@ -175,17 +182,7 @@ pub(crate) fn polish_focus(
     focus: Vec<usize>,
     deadline: Option<Instant>,
 ) -> PolishStats {
-    let cx = Ctx {
-        p,
-        deadline,
-        pair_bound: (0..p.n())
-            .map(|i| p.eval.pair_coef * p.eval.partners(i).iter().map(|x| x.1.abs()).sum::<f64>())
-            .collect(),
-        prune: Level::affordable(p) == Level::Light,
-        swaps: (Level::affordable(p) == Level::Light && p.pair_floors)
-            .then(|| super::swap_bound::SwapBound::new(p)),
-        min_gain: EPS,
-    };
+    let cx = Ctx::new(p, deadline, EPS);
     let n = arrangement.len();
     let mut occupied = Occupancy::of(p.layout(), p.eval.n_slots, arrangement);
     // The gain is the sum of the changes' own prices, each exact to rounding: R twice

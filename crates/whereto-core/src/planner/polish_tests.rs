@@ -14,22 +14,12 @@ fn large_problem(scene: &crate::scene::Scene) -> Problem<'_> {
     p
 }
 
-fn ctx<'p, 'a>(p: &'p Problem<'a>) -> Ctx<'p, 'a> {
-    Ctx {
-        p,
-        deadline: None,
-        pair_bound: vec![f64::INFINITY; p.n()],
-        prune: true,
-        swaps: Some(super::super::swap_bound::SwapBound::new(p)),
-        min_gain: EPS,
-    }
-}
-
 #[test]
 fn a_swap_priced_from_kept_gains_is_what_it_does_to_r() {
     let scene = from_scene_file(synthetic(70, 10, 11), "synthetic").expect("valid");
     let p = large_problem(&scene);
-    let cx = ctx(&p);
+    let cx = Ctx::new(&p, None, EPS);
+    assert!(cx.swaps.is_some(), "no kept gains to price from");
     let mut arr = greedy(&p).arrangement;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
     let mut priced = 0;

@@ -79,7 +79,6 @@ pub(crate) fn settle(
     }
     let mut plan = candidate;
     plan.stats.settled = Some(Settled {
-        kept: kept_objects.len(),
         kept_objects,
         given_up: (fresh.reward - plan.reward).max(0.0),
     });

@@ -62,13 +62,18 @@ pub struct Progress {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Settled {
     /// Objects left in the receptacle they were in (after the repair) that the fresh plan
-    /// would have put in another.
-    pub kept: usize,
-    /// Those objects, each with the receptacle the fresh plan had for it.
+    /// would have put in another, each with the receptacle the fresh plan had for it.
     pub kept_objects: Vec<(usize, usize)>,
     /// How much higher the fresh plan scored (≤ [`super::SETTLE_TOLERANCE`]; 0 when it scored
     /// no higher).
     pub given_up: f64,
+}
+
+impl Settled {
+    /// How many objects were kept where they were.
+    pub fn kept(&self) -> usize {
+        self.kept_objects.len()
+    }
 }
 
 /// What a planner ran and how.

@@ -126,7 +126,7 @@ impl Conversation {
             });
         if !named {
             let other = if nothing_moved { "" } else { " other" };
-            return match k.kept {
+            return match k.kept() {
                 1 => format!(
                     "1{other} thing stays where it was: moving it would add less than {tol} to R."
                 ),

@@ -329,7 +329,7 @@ impl Conversation {
             (Some(prev), Some(r0)) => {
                 let mut diff = self.diff(s, &prev, false);
                 let mut full = self.diff(s, &prev, true);
-                if let Some(k) = settled.filter(|k| k.kept > 0) {
+                if let Some(k) = settled.filter(|k| k.kept() > 0) {
                     let kept = self.kept_note(s, &k, diff.starts_with("Nothing"));
                     diff.push(' ');
                     diff.push_str(&kept);
