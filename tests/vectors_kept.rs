@@ -3,6 +3,8 @@
 //! back instead of asking the embedder again; with no database nothing is created, and
 //! a damaged database is left as it was. Against a local wiremock embeddings server.
 
+mod common;
+
 use serde_json::{Value, json};
 use std::path::Path;
 use wiremock::matchers::{method, path};
@@ -33,11 +35,7 @@ impl Respond for ByBytes {
 
 /// A local embeddings server that answers every input ([`ByBytes`]).
 fn embeddings_server() -> (tokio::runtime::Runtime, MockServer) {
-    let rt = tokio::runtime::Builder::new_current_thread()
-        .enable_all()
-        .build()
-        .unwrap();
-    let server = rt.block_on(MockServer::start());
+    let (rt, server) = common::llm::server();
     rt.block_on(
         Mock::given(method("POST"))
             .and(path("/v1/embeddings"))
